@@ -1,0 +1,139 @@
+#include "flexid/ancf/cantilever_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace flexid::ancf {
+
+namespace {
+BeamElement make_element(const CantileverSpec& s) {
+  s.validate();
+  const double A = s.section.area_m2(), I = s.section.second_moment_m4();
+  return BeamElement(s.length_m / s.elements, s.youngs_modulus_pa * A, s.youngs_modulus_pa * I, s.density_kg_m3 * A,
+                     s.integration);
+}
+}  // namespace
+
+CantileverModel::CantileverModel(const CantileverSpec& spec) : spec_(spec), element_(make_element(spec)) {
+  if (spec_.tip_body)
+    tip_.emplace(spec_.tip_body->mass_kg, spec_.tip_body->com_offset_m, spec_.tip_body->inertia_kg_m2);
+  const int n = num_dofs();
+  const Eigen::Vector2d dir(std::cos(spec_.clamp_angle_rad), std::sin(spec_.clamp_angle_rad));
+  clamp_ << 0.0, 0.0, dir[0], dir[1];
+
+  mass_ = make_matrix();
+  gravity_.setZero(n);
+  const Matrix8<double>& me = element_.mass_matrix();
+  const Vector8<double> ge = element_.gravity_forces(spec_.gravity_m_s2);
+  for (int k = 0; k < spec_.elements; ++k) {
+    const int first = k == 0 ? 4 : 0, offset = 4 * (k - 1);
+    for (int i = first; i < 8; ++i) {
+      gravity_[offset + i] += ge[i];
+      for (int j = first; j < 8; ++j) mass_(offset + i, offset + j) += me(i, j);
+    }
+  }
+
+  scale_.resize(n);
+  straight_.resize(n);
+  const double le = element_.length();
+  for (int node = 1; node <= spec_.elements; ++node) {
+    const int o = 4 * (node - 1);
+    scale_.segment<4>(o) << spec_.length_m, spec_.length_m, 1.0, 1.0;
+    straight_.segment<2>(o) = node * le * dir;
+    straight_.segment<2>(o + 2) = dir;
+  }
+}
+
+Parameters<double> CantileverModel::nominal_parameters() const {
+  Parameters<double> p;
+  p.alpha_per_s = spec_.damping.alpha_per_s;
+  p.beta_s = spec_.damping.beta_s;
+  return p;
+}
+
+Eigen::VectorXd CantileverModel::straight_configuration() const { return straight_; }
+
+std::vector<Eigen::Vector2d> CantileverModel::centreline(const Eigen::VectorXd& q, int per_element) const {
+  std::vector<Eigen::Vector2d> pts;
+  pts.reserve(static_cast<size_t>(spec_.elements * per_element + 1));
+  for (int k = 0; k < spec_.elements; ++k) {
+    const Vector8<double> e = element_coordinates(q, k);
+    for (int i = (k == 0 ? 0 : 1); i <= per_element; ++i)
+      pts.push_back(element_.position(e, static_cast<double>(i) / per_element));
+  }
+  return pts;
+}
+
+BandedMatrix CantileverModel::mass_matrix(const Eigen::VectorXd& q, double tip_mass_factor) const {
+  BandedMatrix M = mass_;
+  if (tip_) {
+    const Eigen::Matrix4d mt = tip_->mass_matrix(q.tail<4>(), tip_mass_factor);
+    const int o = num_dofs() - 4;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) M(o + i, o + j) += mt(i, j);
+  }
+  return M;
+}
+
+void CantileverModel::iteration_matrix(const Eigen::VectorXd& q, double c_m, double c_d, double c_k,
+                                       const Parameters<double>& p, double load_factor, BandedMatrix* S) const {
+  Eigen::VectorXd Q;
+  BandedMatrix K = make_matrix();
+  elastic_forces(q, &Q, &K);
+  S->set_zero();
+  S->add_scaled(mass_, c_m + c_d * p.alpha_per_s);
+  S->add_scaled(K, c_k * p.stiffness_factor + c_d * p.beta_s * p.stiffness_factor);
+  if (tip_) {
+    const Vector4<double> qt = q.tail<4>();
+    const Eigen::Matrix4d mt = tip_->mass_matrix(qt, p.tip_mass_factor);
+    const Eigen::Matrix4d kg = tip_->gravity_stiffness(qt, spec_.gravity_m_s2, p.tip_mass_factor);
+    const Eigen::Matrix4d st = (c_m + c_d * p.alpha_per_s) * mt - (c_k * load_factor) * kg;
+    const int o = num_dofs() - 4;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) (*S)(o + i, o + j) += st(i, j);
+  }
+}
+
+double CantileverModel::kinetic_energy(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {
+  Eigen::VectorXd Mv;
+  mass_.multiply(v, Mv);
+  double e = 0.5 * v.dot(Mv);
+  if (tip_) e += tip_->kinetic_energy(q.tail<4>(), v.tail<4>());
+  return e;
+}
+
+double CantileverModel::potential_energy(const Eigen::VectorXd& q, double stiffness_factor) const {
+  double u = 0.0;
+  for (int k = 0; k < spec_.elements; ++k) u += element_.strain_energy(element_coordinates(q, k));
+  u *= stiffness_factor;
+  u -= gravity_.dot(q - straight_);
+  if (tip_) {
+    const Vector4<double> qt = q.tail<4>(), q0 = straight_.tail<4>();
+    u += tip_->potential_energy(qt, spec_.gravity_m_s2) - tip_->potential_energy(q0, spec_.gravity_m_s2);
+  }
+  return u;
+}
+
+double CantileverModel::max_abs_axial_strain(const Eigen::VectorXd& q) const {
+  const GaussRule rule = GaussRule::points(spec_.integration.axial_points);
+  double m = 0.0;
+  for (int k = 0; k < spec_.elements; ++k) {
+    const Vector8<double> e = element_coordinates(q, k);
+    for (int g = 0; g < rule.n; ++g) m = std::max(m, std::abs(element_.axial_strain(e, rule.xi[g])));
+  }
+  return m;
+}
+
+std::string CantileverModel::check_state(const Eigen::VectorXd& q) const {
+  if (!q.allFinite()) return "coordinates are not finite";
+  const double eps = max_abs_axial_strain(q);
+  if (eps > kMaxAxialStrain) {
+    std::ostringstream s;
+    s << "axial strain " << eps << " exceeds " << kMaxAxialStrain << " (the integration diverged)";
+    return s.str();
+  }
+  return {};
+}
+
+}  // namespace flexid::ancf

@@ -1,0 +1,29 @@
+#include "flexid/ancf/generalized_alpha.h"
+
+#include <stdexcept>
+
+#include "flexid/ancf/cantilever_model.h"
+
+namespace flexid::ancf {
+
+void IntegratorOptions::validate() const {
+  if (!(step_s > 0.0) || !std::isfinite(step_s)) throw std::invalid_argument("integrator step_s must be positive");
+  if (!(spectral_radius >= 0.0 && spectral_radius <= 1.0))
+    throw std::invalid_argument("integrator spectral_radius must be in [0, 1]");
+  if (!(tolerance > 0.0)) throw std::invalid_argument("integrator tolerance must be positive");
+  if (max_newton_iterations < 1) throw std::invalid_argument("integrator max_newton_iterations must be >= 1");
+  if (!(slow_contraction > 0.0 && slow_contraction < 1.0))
+    throw std::invalid_argument("integrator slow_contraction must be in (0, 1)");
+}
+
+std::string IntegratorSummary::brief_report() const {
+  std::ostringstream s;
+  s << steps << " steps, " << newton_iterations << " Newton iterations ("
+    << (steps ? static_cast<double>(newton_iterations) / steps : 0.0) << " per step), " << factorizations
+    << " factorisations, " << residual_evaluations << " residual evaluations";
+  return s.str();
+}
+
+template class GeneralizedAlpha<CantileverModel, double>;
+
+}  // namespace flexid::ancf

@@ -1,0 +1,45 @@
+// flexid: one binary, a table of subcommands (COLMAP-style). Bad input ends in a one-line error
+// on stderr and exit code 2; no output file is left half-written (apps/atomic_file.h).
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "input_error.h"
+#include "verbs.h"
+
+int main(int argc, char** argv) {
+  using namespace flexid::app;
+  CLI::App app{"flexid: high-speed footage of a flexible structure to validated material and damping parameters"};
+  app.require_subcommand(1);
+  app.fallthrough(false);
+  std::vector<Verb> verbs = {
+      add_simulate(app),
+  };
+  std::string verb_name = "flexid";
+  try {
+    app.parse(argc, argv);
+    for (const Verb& v : verbs) {
+      if (v.command->parsed()) {
+        verb_name = "flexid " + v.command->get_name();
+        v.run();
+      }
+    }
+    return 0;
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "flexid: " << e.what() << " (see flexid --help)" << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::string msg = e.what();
+    for (char& c : msg)
+      if (c == '\n') c = ' ';
+    std::cerr << verb_name << ": error: " << msg << std::endl;
+    return 2;
+  }
+}

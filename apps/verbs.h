@@ -1,0 +1,17 @@
+// The table of flexid's verbs: each adds its subcommand (options, --help) and says how to run it.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace flexid::app {
+
+struct Verb {
+  CLI::App* command = nullptr;
+  std::function<void()> run;  ///< throws InputError / library exceptions on bad input
+};
+
+Verb add_simulate(CLI::App& app);
+
+}  // namespace flexid::app

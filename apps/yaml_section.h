@@ -1,0 +1,52 @@
+// Strict reading of one YAML mapping: unknown keys, missing keys and wrong types are InputErrors
+// that name the file, the line and the key.
+#pragma once
+
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <yaml-cpp/yaml.h>
+
+namespace flexid::app {
+
+/// Loads a YAML file; throws InputError for a missing file or a syntax error.
+YAML::Node load_yaml_file(const std::string& file);
+
+class YamlSection {
+ public:
+  /// `where` names the mapping for messages ("beam", "beam.cross_section"; "" for the top level).
+  /// Every key of `node` must be one of `allowed`, else InputError (with a suggestion).
+  YamlSection(std::string file, YAML::Node node, std::string where, std::vector<std::string> allowed);
+
+  bool has(const std::string& key) const;
+  double number(const std::string& key) const;
+  double number_or(const std::string& key, double fallback) const;
+  int integer_or(const std::string& key, int fallback) const;
+  std::string text(const std::string& key) const;
+  std::string text_or(const std::string& key, const std::string& fallback) const;
+  bool boolean_or(const std::string& key, bool fallback) const;
+  /// A sequence of exactly n numbers.
+  Eigen::VectorXd numbers(const std::string& key, int n) const;
+  Eigen::Vector2d vector2_or(const std::string& key, const Eigen::Vector2d& fallback) const;
+  YamlSection section(const std::string& key, std::vector<std::string> allowed) const;
+  std::optional<YamlSection> optional_section(const std::string& key, std::vector<std::string> allowed) const;
+
+  /// An InputError at `key`'s line (or the section's).
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  const std::string& file() const { return file_; }
+  const YAML::Node& node() const { return node_; }
+
+ private:
+  std::string qualified(const std::string& key) const { return where_.empty() ? key : where_ + "." + key; }
+  int line_of(const std::string& key) const;
+  YAML::Node get(const std::string& key) const;
+
+  std::string file_;
+  YAML::Node node_;
+  std::string where_;
+};
+
+}  // namespace flexid::app

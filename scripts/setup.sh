@@ -1,0 +1,21 @@
+#!/bin/sh
+# Installs every Debian 12 package flexid needs to build, test and run (as root, or with sudo).
+# Idempotent: packages already installed are left as they are.
+set -eu
+PACKAGES="build-essential cmake pkg-config git
+  libeigen3-dev libceres-dev libopencv-dev libfftw3-dev liblapack-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  ffmpeg"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+missing=""
+for p in $PACKAGES; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
+done
+if [ -n "$missing" ]; then
+  echo "flexid setup: installing$missing" >&2
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends $missing >/dev/null
+fi
+echo "flexid setup: all packages present" >&2

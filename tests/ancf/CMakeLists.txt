@@ -1,0 +1,3 @@
+flexid_test(test_ancf SOURCES
+  beam_element_test.cc
+  LIBS flexid::ancf)

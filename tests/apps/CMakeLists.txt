@@ -1,0 +1,4 @@
+flexid_test(test_apps SOURCES
+  cli_test.cc
+  LIBS flexid_cli)
+add_dependencies(test_apps flexid)

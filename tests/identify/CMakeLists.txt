@@ -1,0 +1,4 @@
+flexid_test(test_identify SOURCES
+  cantilever_frequency_test.cc
+  material_test.cc
+  LIBS flexid::identify)

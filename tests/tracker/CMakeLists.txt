@@ -1,0 +1,3 @@
+flexid_test(test_tracker SOURCES
+  calibration_test.cc
+  LIBS flexid::tracker)

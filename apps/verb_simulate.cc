@@ -9,16 +9,12 @@
 #include "experiment_yaml.h"
 #include "flexid/ancf/errors.h"
 #include "input_error.h"
+#include "verb_simulate.h"
 #include "verbs.h"
 
 namespace flexid::app {
 
 namespace {
-struct SimulateArgs {
-  std::string experiment;
-  std::string output;
-};
-
 void write_path(std::ostream& out, const ancf::MarkerPath<double>& path) {
   out << "t_s,x_m,y_m,vx_m_s,vy_m_s\n";
   char line[160];
@@ -28,6 +24,8 @@ void write_path(std::ostream& out, const ancf::MarkerPath<double>& path) {
     out << line;
   }
 }
+
+}  // namespace
 
 void run_simulate(const SimulateArgs& a) {
   const ancf::CantileverExperiment ex = read_experiment(a.experiment);
@@ -48,7 +46,6 @@ void run_simulate(const SimulateArgs& a) {
   std::cerr << "flexid simulate: " << summary.brief_report() << (a.output.empty() ? "" : "; wrote " + a.output)
             << std::endl;
 }
-}  // namespace
 
 Verb add_simulate(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();

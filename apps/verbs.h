@@ -1,4 +1,6 @@
 // The table of flexid's verbs: each adds its subcommand (options, --help) and says how to run it.
+// A verb's work is also callable directly (for `flexid run`): apps/verb_<name>.h declares
+// `struct <Name>Args` and `void run_<name>(const <Name>Args&)`.
 #pragma once
 
 #include <functional>

@@ -1,0 +1,39 @@
+// TRACK.csv (interface.md) read strictly: every problem is an InputError naming the file, the line
+// and the column.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace flexid::app {
+
+/// The columns of a TRACK.csv by name; an empty cell is NaN. Rows are frames in order.
+struct TrackTable {
+  std::string file;
+  std::vector<std::string> header;
+  std::map<std::string, std::vector<double>> columns;
+
+  size_t rows() const { return columns.empty() ? 0 : columns.begin()->second.size(); }
+  bool has(const std::string& name) const { return columns.count(name) != 0; }
+  /// A column; throws InputError naming the file when it is absent.
+  const std::vector<double>& column(const std::string& name) const;
+};
+
+/// The samples of one signal column: the frames with quality > 0 and a value, in order.
+struct Samples {
+  std::vector<double> t_s;
+  std::vector<double> value;
+  std::vector<long> frame;      ///< the frame number of each sample
+  size_t skipped_frames = 0;    ///< frames left out (quality 0 or an empty cell)
+};
+
+/// Reads and checks a TRACK.csv: header `frame,t_s,...` with the columns of interface.md (extra
+/// columns allowed), the same number of cells on every line, numbers or empty cells only (a NaN or
+/// infinity written out is an error), frame numbers and t_s increasing, quality in [0, 1].
+TrackTable read_track_csv(const std::string& file);
+
+/// The valid samples of `signal` (e.g. "y_m"); an InputError when the column is missing.
+Samples valid_samples(const TrackTable& track, const std::string& signal);
+
+}  // namespace flexid::app

@@ -1,0 +1,60 @@
+// TRACK.csv reading: gaps kept as NaN and left out of the samples, bad cells named by line and column.
+#include "track_csv.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "input_error.h"
+
+namespace flexid::app {
+namespace {
+
+std::string write(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / (name + std::to_string(::getpid()) + ".csv");
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+TEST(TrackCsv, GapsAreNotSamples) {
+  const std::string f = write("trk", "frame,t_s,u_px,v_px,x_m,y_m,quality\n0,0.0,1,2,0.1,0.2,1\n1,0.01,,,,,0\n2,0.02,1,2,0.1,0.3,0.9\n");
+  const TrackTable t = read_track_csv(f);
+  EXPECT_EQ(t.rows(), 3u);
+  EXPECT_TRUE(std::isnan(t.column("y_m")[1]));
+  const Samples s = valid_samples(t, "y_m");
+  ASSERT_EQ(s.value.size(), 2u);
+  EXPECT_EQ(s.frame[1], 2);
+  EXPECT_DOUBLE_EQ(s.value[1], 0.3);
+  EXPECT_EQ(s.skipped_frames, 1u);
+  std::filesystem::remove(f);
+}
+
+TEST(TrackCsv, NanCellIsAnErrorNamingLineAndColumn) {
+  const std::string f = write("nan", "frame,t_s,u_px,v_px,x_m,y_m,quality\n0,0.0,1,2,0.1,0.2,1\n1,0.01,1,2,0.1,nan,1\n");
+  try {
+    read_track_csv(f);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(":3:"), std::string::npos) << m;
+    EXPECT_NE(m.find("y_m"), std::string::npos) << m;
+  }
+  std::filesystem::remove(f);
+}
+
+TEST(TrackCsv, MissingColumnAndRaggedRows) {
+  std::string f = write("nocol", "frame,t_s,u_px\n0,0,1\n");
+  EXPECT_THROW(read_track_csv(f), InputError);
+  std::filesystem::remove(f);
+  f = write("ragged", "frame,t_s,y_m,quality\n0,0,1,1\n1,0.1,1\n");
+  EXPECT_THROW(read_track_csv(f), InputError);
+  std::filesystem::remove(f);
+  f = write("noy", "frame,t_s,quality\n0,0,1\n");
+  EXPECT_THROW(valid_samples(read_track_csv(f), "y_m"), InputError);
+  std::filesystem::remove(f);
+}
+
+}  // namespace
+}  // namespace flexid::app

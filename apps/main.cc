@@ -19,6 +19,19 @@ int main(int argc, char** argv) {
       add_simulate(app),
   };
   std::string verb_name = "flexid";
+  if (argc > 1 && argv[1][0] != '-') {
+    // An unknown verb is an error even with --help after it (CLI11 would print the main help).
+    bool known = false;
+    std::string names;
+    for (const Verb& v : verbs) {
+      known |= v.command->get_name() == argv[1];
+      names += " " + v.command->get_name();
+    }
+    if (!known) {
+      std::cerr << "flexid: unknown verb '" << argv[1] << "' (verbs:" << names << ")" << std::endl;
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
     for (const Verb& v : verbs) {

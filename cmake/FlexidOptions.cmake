@@ -6,7 +6,6 @@ if(FLEXID_SANITIZE)
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(flexid_options INTERFACE -fsanitize=address,undefined)
 endif()
-install(TARGETS flexid_options EXPORT flexidTargets)
 
 # flexid_library(NAME <name> SOURCES ... DEPENDS ...): the library target flexid_<name>,
 # alias flexid::<name>, public headers in <name>/include, installed and exported.

@@ -115,3 +115,10 @@ TEST_F(Cli, SimulateWritesTheMarkerPath) {
 }
 
 }  // namespace
+
+namespace {
+TEST(CliVerbs, UnknownVerbIsAnErrorEvenWithHelp) {
+  EXPECT_EQ(run("no-such-verb --help").code, 2);
+  EXPECT_EQ(run("no-such-verb").code, 2);
+}
+}  // namespace

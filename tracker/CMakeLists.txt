@@ -1,4 +1,8 @@
 flexid_library(tracker
   SOURCES
     src/calibration.cc
+    src/footage.cc
+    src/photron.cc
+    src/target.cc
+    src/tracker.cc
   PUBLIC_DEPENDS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d)

@@ -1,0 +1,65 @@
+// Footage in: video files (OpenCV's FFmpeg backend), folders of numbered images, Photron .cih/.mraw.
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace flexid::tracker {
+
+/// Damaged or unreadable footage. `frames_read` frames were delivered before the damage (0 when the
+/// file could not be opened at all); a caller may keep them (`flexid track --partial`).
+class FootageError : public std::runtime_error {
+ public:
+  FootageError(const std::string& what, long frames_read) : std::runtime_error(what), frames_read_(frames_read) {}
+  long frames_read() const { return frames_read_; }
+  /// Replaces the frame rate (the `--fps` override); notes the change when the footage claimed another.
+  void override_fps(double fps);
+
+ private:
+  long frames_read_;
+};
+
+struct FootageInfo {
+  int width = 0, height = 0;
+  int bit_depth = 8;         ///< significant bits per pixel: 8, 12 or 16 (12-bit Photron data is held in CV_16U)
+  long frame_count = -1;     ///< frames the container announces; -1 when it does not say
+  double fps = 0.0;          ///< frame rate the footage claims (0: none); an override replaces it
+  std::string fps_source;    ///< where fps came from: "--fps", "container", "fps file", "cih Record Rate / Save Step"
+  std::string format;        ///< "video (FFmpeg)", "image folder", "Photron MRAW"
+  std::vector<std::string> notes;  ///< warnings worth telling the user (e.g. a Save Step)
+};
+
+struct FootageOptions {
+  double fps_override = 0.0;  ///< > 0: replaces the footage's frame rate
+};
+
+/// A sequence of single-channel frames, CV_8U (8-bit sources) or CV_16U (12- and 16-bit sources,
+/// values as stored: 0..4095 for 12 bit). Colour video is converted to grey (BGR -> Y).
+class FootageReader {
+ public:
+  virtual ~FootageReader() = default;
+  const FootageInfo& info() const { return info_; }
+  /// The next frame into `frame`; false at the regular end. Throws FootageError on damage (a frame
+  /// that cannot be decoded, a file shorter than its header announces).
+  virtual bool read(cv::Mat& frame) = 0;
+  /// Frames delivered so far.
+  long frames_read() const { return frames_read_; }
+  /// Replaces the frame rate (the `--fps` override); notes the change when the footage claimed another.
+  void override_fps(double fps);
+
+ protected:
+  FootageInfo info_;
+  long frames_read_ = 0;
+};
+
+/// Opens `path`: a directory of numbered .png/.tif/.tiff images (sorted by the last number in the
+/// name; fps from the override or a file named `fps` in that directory holding one number), a
+/// Photron .cih (its .mraw beside it, same stem), or a video file. Throws FootageError (frames 0)
+/// when the footage cannot be opened, and std::invalid_argument when an image folder has no frame rate.
+std::unique_ptr<FootageReader> open_footage(const std::string& path, const FootageOptions& options = {});
+
+}  // namespace flexid::tracker

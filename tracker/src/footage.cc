@@ -1,0 +1,253 @@
+#include "flexid/tracker/footage.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "flexid/tracker/photron.h"
+
+namespace fs = std::filesystem;
+
+namespace flexid::tracker {
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string fmt_fps(double f) {
+  std::ostringstream o;
+  o << f;
+  return o.str();
+}
+
+void to_grey(const cv::Mat& in, cv::Mat& out) {
+  if (in.channels() == 1) {
+    out = in;
+  } else if (in.channels() == 3) {
+    cv::cvtColor(in, out, cv::COLOR_BGR2GRAY);
+  } else if (in.channels() == 4) {
+    cv::cvtColor(in, out, cv::COLOR_BGRA2GRAY);
+  } else {
+    throw std::invalid_argument("frames with " + std::to_string(in.channels()) + " channels are not supported");
+  }
+}
+
+// ---- video files ------------------------------------------------------------------------------
+class VideoReader : public FootageReader {
+ public:
+  explicit VideoReader(const std::string& path) : path_(path) {
+    cap_.open(path, cv::CAP_FFMPEG);
+    if (!cap_.isOpened()) throw FootageError("cannot be opened as a video by OpenCV's FFmpeg backend", 0);
+    info_.format = "video (FFmpeg)";
+    info_.width = static_cast<int>(cap_.get(cv::CAP_PROP_FRAME_WIDTH));
+    info_.height = static_cast<int>(cap_.get(cv::CAP_PROP_FRAME_HEIGHT));
+    const double n = cap_.get(cv::CAP_PROP_FRAME_COUNT);
+    info_.frame_count = n > 0 ? static_cast<long>(std::llround(n)) : -1;
+    info_.fps = cap_.get(cv::CAP_PROP_FPS);
+    if (!(info_.fps > 0.0 && std::isfinite(info_.fps))) info_.fps = 0.0;
+    info_.fps_source = "container";
+  }
+  bool read(cv::Mat& frame) override {
+    if (!cap_.read(buf_) || buf_.empty()) {
+      if (info_.frame_count > 0 && frames_read_ < info_.frame_count)
+        throw FootageError("the video ends after " + std::to_string(frames_read_) + " of the " +
+                               std::to_string(info_.frame_count) + " frames its container announces (truncated or damaged)",
+                           frames_read_);
+      return false;
+    }
+    if (buf_.depth() != CV_8U && buf_.depth() != CV_16U)
+      throw FootageError("frame " + std::to_string(frames_read_) + " has an unsupported pixel depth", frames_read_);
+    to_grey(buf_, grey_);
+    frame = grey_;
+    if (frames_read_ == 0) info_.bit_depth = frame.depth() == CV_16U ? 16 : 8;
+    ++frames_read_;
+    return true;
+  }
+
+ private:
+  std::string path_;
+  cv::VideoCapture cap_;
+  cv::Mat buf_, grey_;
+};
+
+// ---- numbered image folders ----------------------------------------------------------------------
+class ImageFolderReader : public FootageReader {
+ public:
+  ImageFolderReader(const std::string& dir, const FootageOptions& opt) {
+    std::vector<std::pair<long long, fs::path>> files;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      if (!e.is_regular_file()) continue;
+      const std::string ext = lower(e.path().extension().string());
+      if (ext != ".png" && ext != ".tif" && ext != ".tiff") continue;
+      const std::string stem = e.path().stem().string();
+      size_t end = stem.find_last_of("0123456789");
+      if (end == std::string::npos)
+        throw FootageError("the image '" + e.path().filename().string() + "' has no frame number in its name", 0);
+      size_t begin = end;
+      while (begin > 0 && std::isdigit(static_cast<unsigned char>(stem[begin - 1]))) --begin;
+      files.emplace_back(std::stoll(stem.substr(begin, end - begin + 1)), e.path());
+    }
+    if (ec) throw FootageError("cannot list the folder: " + ec.message(), 0);
+    if (files.empty()) throw FootageError("the folder holds no .png, .tif or .tiff images", 0);
+    std::sort(files.begin(), files.end());
+    for (size_t i = 1; i < files.size(); ++i)
+      if (files[i].first == files[i - 1].first)
+        throw FootageError("two images carry the frame number " + std::to_string(files[i].first) + ": '" +
+                               files[i - 1].second.filename().string() + "' and '" + files[i].second.filename().string() + "'",
+                           0);
+    for (auto& f : files) files_.push_back(f.second);
+    info_.format = "image folder";
+    info_.frame_count = static_cast<long>(files_.size());
+    const fs::path fps_file = fs::path(dir) / "fps";
+    if (opt.fps_override <= 0.0) {
+      std::ifstream in(fps_file);
+      if (!in)
+        throw std::invalid_argument("an image folder has no frame rate: give --fps F or put a file named 'fps' holding the frame rate in the folder");
+      std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      char* endp = nullptr;
+      const double f = std::strtod(text.c_str(), &endp);
+      while (endp && *endp && std::isspace(static_cast<unsigned char>(*endp))) ++endp;
+      if (!(f > 0.0 && std::isfinite(f)) || (endp && *endp))
+        throw std::invalid_argument(fps_file.string() + ": expected one positive number (frames per second)");
+      info_.fps = f;
+      info_.fps_source = "fps file";
+    }
+    cv::Mat first;
+    load(0, first);
+    info_.width = first.cols;
+    info_.height = first.rows;
+    info_.bit_depth = first.depth() == CV_16U ? 16 : 8;
+    first_ = first;
+  }
+  bool read(cv::Mat& frame) override {
+    if (static_cast<size_t>(frames_read_) >= files_.size()) return false;
+    if (frames_read_ == 0 && !first_.empty()) {
+      frame = first_;
+      first_.release();
+    } else {
+      load(static_cast<size_t>(frames_read_), frame);
+      if (frame.cols != info_.width || frame.rows != info_.height || (frame.depth() == CV_16U) != (info_.bit_depth == 16))
+        throw FootageError("the image '" + files_[static_cast<size_t>(frames_read_)].filename().string() +
+                               "' differs in size or bit depth from the first",
+                           frames_read_);
+    }
+    ++frames_read_;
+    return true;
+  }
+
+ private:
+  void load(size_t i, cv::Mat& out) {
+    cv::Mat m;
+    try {
+      m = cv::imread(files_[i].string(), cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception&) {
+      m.release();
+    }
+    if (m.empty()) throw FootageError("the image '" + files_[i].filename().string() + "' cannot be decoded", frames_read_);
+    if (m.depth() != CV_8U && m.depth() != CV_16U)
+      throw FootageError("the image '" + files_[i].filename().string() + "' is neither 8 nor 16 bit", frames_read_);
+    to_grey(m, out);
+  }
+  std::vector<fs::path> files_;
+  cv::Mat first_;
+};
+
+// ---- Photron .cih + .mraw --------------------------------------------------------------------------
+class PhotronReader : public FootageReader {
+ public:
+  explicit PhotronReader(const fs::path& cih) {
+    std::ifstream hin(cih, std::ios::binary);
+    if (!hin) throw FootageError("cannot be read", 0);
+    std::string text((std::istreambuf_iterator<char>(hin)), std::istreambuf_iterator<char>());
+    try {
+      h_ = parse_cih(text);
+    } catch (const std::invalid_argument& e) {
+      throw FootageError(e.what(), 0);
+    }
+    fs::path mraw = cih;
+    mraw.replace_extension(".mraw");
+    if (!fs::exists(mraw)) {
+      mraw.replace_extension(".MRAW");
+      if (!fs::exists(mraw)) throw FootageError("no .mraw file beside the .cih header", 0);
+    }
+    in_.open(mraw, std::ios::binary);
+    if (!in_) throw FootageError("cannot read " + mraw.filename().string(), 0);
+    std::error_code ec;
+    const auto bytes = fs::file_size(mraw, ec);
+    available_ = ec ? 0 : static_cast<long>(bytes / h_.frame_bytes());
+    info_.format = "Photron MRAW";
+    info_.width = h_.width;
+    info_.height = h_.height;
+    info_.bit_depth = h_.color_bit;
+    info_.frame_count = h_.total_frames;
+    info_.fps = h_.effective_fps();
+    info_.fps_source = "cih Record Rate / Save Step";
+    if (h_.save_step != 1)
+      info_.notes.push_back("the .cih says Record Rate " + fmt_fps(h_.record_rate_fps) + " fps and Save Step " +
+                            std::to_string(h_.save_step) + ": the stored frames are every " + std::to_string(h_.save_step) +
+                            "th of the recording, " + fmt_fps(info_.fps) + " fps");
+    buf_.resize(h_.frame_bytes());
+  }
+  bool read(cv::Mat& frame) override {
+    if (frames_read_ >= h_.total_frames) return false;
+    if (frames_read_ >= available_ || !in_.read(reinterpret_cast<char*>(buf_.data()), static_cast<std::streamsize>(buf_.size())))
+      throw FootageError("the .mraw holds " + std::to_string(available_) + " whole frames, the .cih announces " +
+                             std::to_string(h_.total_frames) + " (truncated)",
+                         frames_read_);
+    unpack_mraw_frame(h_, buf_.data(), frame_);
+    frame = frame_;
+    ++frames_read_;
+    return true;
+  }
+
+ private:
+  PhotronHeader h_;
+  std::ifstream in_;
+  long available_ = 0;
+  std::vector<uint8_t> buf_;
+  cv::Mat frame_;
+};
+
+}  // namespace
+
+void FootageReader::override_fps(double fps) {
+  if (info_.fps > 0.0 && std::abs(info_.fps - fps) > 1e-9 * fps)
+    info_.notes.push_back("--fps " + fmt_fps(fps) + " replaces the " + fmt_fps(info_.fps) + " fps of the " + info_.fps_source);
+  info_.fps = fps;
+  info_.fps_source = "--fps";
+}
+
+std::unique_ptr<FootageReader> open_footage(const std::string& path, const FootageOptions& opt) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw FootageError("no such file or folder", 0);
+  std::unique_ptr<FootageReader> r;
+  const std::string ext = lower(fs::path(path).extension().string());
+  if (fs::is_directory(path, ec)) {
+    r = std::make_unique<ImageFolderReader>(path, opt);
+  } else if (ext == ".cih") {
+    r = std::make_unique<PhotronReader>(path);
+  } else if (ext == ".mraw") {
+    fs::path cih = path;
+    cih.replace_extension(".cih");
+    if (!fs::exists(cih)) throw FootageError("no .cih header beside the .mraw file", 0);
+    r = std::make_unique<PhotronReader>(cih);
+  } else {
+    r = std::make_unique<VideoReader>(path);
+  }
+  if (opt.fps_override > 0.0) r->override_fps(opt.fps_override);
+  return r;
+}
+
+}  // namespace flexid::tracker

@@ -118,3 +118,208 @@ TEST(TargetTracking, SixteenBitFootageKeepsItsPrecision) {
 
 }  // namespace
 }  // namespace flexid::tracker
+
+namespace flexid::tracker {
+namespace {
+
+/// Six frames where a background-coloured card hides the target: quality 0 exactly there, the track
+/// found again right after, and a static bright disk (no ring, larger) and a bright square beside
+/// the path never take the track, not even while the target is hidden next to them.
+TEST(TargetTracking, OcclusionIsReportedAndDistractorsNeverCaptureTheTrack) {
+  DampedPath path;
+  path.centre = {80, 60};
+  path.decay_frames = 1e9;
+  const DiskRing target;
+  const cv::Point2d bolt(133, 60), glint(25, 25);
+  cv::RNG rng(7);
+  const int n = test::frames(400, 120), hide_from = 24;  // frame 24 of a 50-frame period: near the bolt
+  std::optional<TargetTracker> tracker;
+  int lost_outside = 0, found_inside = 0, wrong = 0;
+  for (int i = 0; i < n; ++i) {
+    Scene s(200, 120, target.background);
+    s.dot(bolt, 9.0, 250.0);
+    s.square(glint, 7.0, 250.0);
+    const cv::Point2d truth = path.at(i + 25);
+    s.disk_ring(truth, target);
+    const bool hidden = i >= hide_from && i < hide_from + 6;
+    if (hidden) s.square(truth, target.r2 + 2.0, target.background);
+    const cv::Mat frame = test::expose(s.image(), {}, 2.0, rng);
+    if (!tracker) {
+      const auto d = detect_targets(frame, {});
+      ASSERT_EQ(d.size(), 1u);
+      EXPECT_LT(cv::norm(d[0].centre - truth), 0.1) << "the ringed target, not the brighter distractors";
+      EXPECT_TRUE(d[0].model.ring);
+      tracker.emplace(d[0]);
+    }
+    const TrackPoint p = tracker->track(frame);
+    if (hidden) {
+      if (p.found) ++found_inside;
+      EXPECT_EQ(p.quality, 0.0);
+    } else if (!p.found) {
+      ++lost_outside;
+    }
+    if (p.found && cv::norm(p.uv - truth) > 0.2) ++wrong;
+  }
+  EXPECT_EQ(found_inside, 0);
+  EXPECT_EQ(lost_outside, 0) << "re-acquired at the first visible frame";
+  EXPECT_EQ(wrong, 0) << "no found point away from the target";
+}
+
+/// Issue 4's pixel-locking test: on a slow drift over 3 px the fractional parts of the estimates
+/// are spread evenly over ten bins. chi^2 with 9 degrees of freedom below 27.9 (p = 0.001 for a
+/// uniform sample); the bias per truth-fraction bin is printed and bounded by 0.01 px.
+TEST(TargetTracking, NoPixelLockingOnASlowDrift) {
+  const DiskRing target;
+  cv::RNG rng(3);
+  const int n = test::frames(1000, 200);
+  std::optional<TargetTracker> tracker;
+  std::vector<int> hist(10, 0);
+  std::vector<double> bias(10, 0.0), cnt(10, 0.0);
+  for (int i = 0; i < n; ++i) {
+    const cv::Point2d truth(40.0 + 3.0 * i / n, 30.0 + 0.37 * i / n);
+    Scene s(80, 60, target.background);
+    s.disk_ring(truth, target);
+    const cv::Mat frame = test::expose(s.image(), {}, 0.0, rng);
+    if (!tracker) tracker.emplace(detect_targets(frame, {}).at(0));
+    const TrackPoint p = tracker->track(frame);
+    ASSERT_TRUE(p.found);
+    const double fe = p.uv.x - std::floor(p.uv.x), ft = truth.x - std::floor(truth.x);
+    ++hist[std::min(9, static_cast<int>(fe * 10))];
+    const int b = std::min(9, static_cast<int>(ft * 10));
+    bias[b] += p.uv.x - truth.x, cnt[b] += 1;
+  }
+  double chi2 = 0, worst = 0;
+  const double e = n / 10.0;
+  for (int b = 0; b < 10; ++b) {
+    chi2 += (hist[b] - e) * (hist[b] - e) / e;
+    const double m = bias[b] / std::max(1.0, cnt[b]);
+    worst = std::max(worst, std::abs(m));
+    std::printf("fraction %.1f-%.1f: %4d estimates, mean error %+.4f px\n", b / 10.0, (b + 1) / 10.0, hist[b], m);
+  }
+  std::printf("chi2 %.2f, worst bias %.4f px\n", chi2, worst);
+  EXPECT_LT(chi2, 27.9);
+  EXPECT_LT(worst, 0.01);
+}
+
+/// The other polarity: a dark dot on a light background, found automatically.
+TEST(TargetTracking, DarkDotOnLightBackground) {
+  const DampedPath path;
+  cv::RNG rng(5);
+  const int n = test::frames(300, 60);
+  std::optional<TargetTracker> tracker;
+  double se = 0;
+  for (int i = 0; i < n; ++i) {
+    Scene s(128, 96, 200.0);
+    s.dot(path.at(i), 5.0, 30.0);
+    const cv::Mat frame = test::expose(s.image(), {}, 2.0, rng);
+    if (!tracker) {
+      const auto d = detect_targets(frame, {});
+      ASSERT_EQ(d.size(), 1u);
+      EXPECT_EQ(d[0].model.polarity, Polarity::dark);
+      EXPECT_FALSE(d[0].model.ring);
+      tracker.emplace(d[0]);
+    }
+    const TrackPoint p = tracker->track(frame);
+    ASSERT_TRUE(p.found) << "frame " << i;
+    se += std::pow(cv::norm(p.uv - path.at(i)), 2);
+  }
+  const double rms = std::sqrt(se / n);
+  std::printf("dark dot rms %.4f px\n", rms);
+  EXPECT_LE(rms, 0.05);  // the noise-2 tolerance
+}
+
+/// Two targets along the beam: both found, sorted by u, followed independently.
+TEST(TargetTracking, TwoTargetsAtOnce) {
+  cv::RNG rng(11);
+  const DiskRing target;
+  std::vector<TargetTracker> trackers;
+  const int n = test::frames(200, 40);
+  double worst = 0;
+  for (int i = 0; i < n; ++i) {
+    const cv::Point2d a(50 + 5 * std::sin(i / 9.0), 60 + 3 * std::cos(i / 7.0)), b(150 + 12 * std::sin(i / 9.0), 55 + 8 * std::cos(i / 7.0));
+    Scene s(200, 120, target.background);
+    s.disk_ring(b, target);
+    s.disk_ring(a, target);
+    const cv::Mat frame = test::expose(s.image(), {}, 2.0, rng);
+    if (trackers.empty()) {
+      DetectOptions o;
+      o.count = 2;
+      const auto d = detect_targets(frame, o);
+      ASSERT_EQ(d.size(), 2u);
+      EXPECT_LT(d[0].centre.x, d[1].centre.x);
+      for (const auto& x : d) trackers.emplace_back(x);
+    }
+    const TrackPoint pa = trackers[0].track(frame), pb = trackers[1].track(frame);
+    ASSERT_TRUE(pa.found && pb.found);
+    worst = std::max({worst, cv::norm(pa.uv - a), cv::norm(pb.uv - b)});
+  }
+  EXPECT_LT(worst, 0.1);  // a few noise-2 standard deviations (0.01 px each)
+}
+
+/// A seed picks the target next to it even when another ranks higher elsewhere; a ROI excludes.
+TEST(TargetTracking, SeedAndRoiChooseTheTarget) {
+  const DiskRing target;
+  Scene s(200, 120, target.background);
+  s.disk_ring({50.3, 60.2}, target);
+  s.disk_ring({150.6, 40.1}, target);
+  cv::RNG rng(1);
+  const cv::Mat frame = test::expose(s.image(), {}, 1.0, rng);
+  DetectOptions o;
+  o.seeds = {{148, 42}};
+  auto d = detect_targets(frame, o);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_LT(cv::norm(d[0].centre - cv::Point2d(150.6, 40.1)), 0.05);
+  o.seeds.clear();
+  o.roi = cv::Rect(0, 0, 100, 120);
+  d = detect_targets(frame, o);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_LT(cv::norm(d[0].centre - cv::Point2d(50.3, 60.2)), 0.05);
+}
+
+/// --method template: a texture of plane waves (area-averaged exactly: a wave's pixel average is
+/// the wave times sinc(fx) sinc(fy)) translating on the damped path. The patch tracker follows the
+/// seed point to 0.03 px RMS (bilinear resampling of waves up to 0.12 cycles/px).
+TEST(PatchTracking, FollowsAnUntargetedTextureSubPixel) {
+  struct Wave {
+    double fx, fy, phase, amp;
+  };
+  cv::RNG rng(21);
+  std::vector<Wave> waves;
+  for (int k = 0; k < 24; ++k)
+    waves.push_back({rng.uniform(-0.12, 0.12), rng.uniform(-0.12, 0.12), rng.uniform(0.0, 2 * M_PI), rng.uniform(5.0, 15.0)});
+  auto sinc = [](double x) { return std::abs(x) < 1e-12 ? 1.0 : std::sin(M_PI * x) / (M_PI * x); };
+  DampedPath path;
+  path.amplitude_u = 10, path.amplitude_v = 6;
+  const cv::Point2d seed(60.0, 45.0);
+  const int n = test::frames(500, 80);
+  std::optional<PatchTracker> tracker;
+  double se = 0;
+  for (int i = 0; i < n; ++i) {
+    const cv::Point2d shift = path.at(i) - path.at(0);
+    cv::Mat1f img(96, 128, 120.0f);
+    std::vector<double> cx(img.cols), sx(img.cols);
+    for (const Wave& w : waves) {  // cos(a + b) = cos a cos b - sin a sin b, separably
+      const double a = w.amp * sinc(w.fx) * sinc(w.fy);
+      for (int x = 0; x < img.cols; ++x) {
+        const double ph = 2 * M_PI * w.fx * (x - shift.x);
+        cx[x] = a * std::cos(ph), sx[x] = a * std::sin(ph);
+      }
+      for (int y = 0; y < img.rows; ++y) {
+        const double ph = 2 * M_PI * w.fy * (y - shift.y) + w.phase, cy = std::cos(ph), sy = std::sin(ph);
+        float* row = img[y];
+        for (int x = 0; x < img.cols; ++x) row[x] += static_cast<float>(cx[x] * cy - sx[x] * sy);
+      }
+    }
+    const cv::Mat frame = test::expose(img, {}, 1.0, rng);
+    if (!tracker) tracker.emplace(frame, seed, 21);
+    const TrackPoint p = tracker->track(frame);
+    ASSERT_TRUE(p.found) << "frame " << i;
+    se += std::pow(cv::norm(p.uv - (seed + shift)), 2);
+  }
+  const double rms = std::sqrt(se / n);
+  std::printf("patch tracker rms %.4f px\n", rms);
+  EXPECT_LE(rms, 0.03);
+}
+
+}  // namespace
+}  // namespace flexid::tracker

@@ -1,4 +1,5 @@
 flexid_test(test_tracker SOURCES
   calibration_test.cc
+  footage_test.cc
   tracking_test.cc
   LIBS flexid::tracker)

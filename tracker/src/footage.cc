@@ -47,6 +47,9 @@ void to_grey(const cv::Mat& in, cv::Mat& out) {
 class VideoReader : public FootageReader {
  public:
   explicit VideoReader(const std::string& path) : path_(path) {
+    // FFmpeg's own messages would break the one-line error of a damaged file: keep them to panics
+    // unless the user asked for a level.
+    ::setenv("OPENCV_FFMPEG_LOGLEVEL", "0", 0);
     cap_.open(path, cv::CAP_FFMPEG);
     if (!cap_.isOpened()) throw FootageError("cannot be opened as a video by OpenCV's FFmpeg backend", 0);
     info_.format = "video (FFmpeg)";

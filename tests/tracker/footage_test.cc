@@ -1,0 +1,306 @@
+// Every input format read frame-exact: the frame count and a known frame's pixels, against frames
+// written here (and the real Photron recording in tests/data/photron-sample).
+#include "flexid/tracker/footage.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "flexid/tracker/photron.h"
+
+namespace fs = std::filesystem;
+
+namespace flexid::tracker {
+namespace {
+
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::temp_directory_path() / ("flexid-footage-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+/// Frame i of a test sequence: a smooth gradient plus a bright block whose position encodes i, so
+/// that a dropped or repeated frame is seen even through a lossy codec. `maxv` 255 or 65535.
+cv::Mat frame_of(int i, int w, int h, int type) {
+  cv::Mat1f f(h, w);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) f(y, x) = static_cast<float>(40 + 0.5 * x + 0.3 * y + 0.37 * i);
+  const int bx = 4 + (i * 7) % (w - 20), by = 4 + (i * 3) % (h - 20);
+  f(cv::Rect(bx, by, 12, 12)).setTo(220);
+  cv::Mat out;
+  f.convertTo(out, type, type == CV_16U ? 257.0 : 1.0, type == CV_16U ? 7.0 : 0.0);  // 16 bit: low byte used too
+  return out;
+}
+
+double mean_abs_diff(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat d;
+  cv::absdiff(a, b, d);
+  return cv::mean(d)[0];
+}
+
+/// Reads all frames; checks the count, and that every frame is nearest to its own source frame
+/// (no drop, no repeat), within `tolerance` mean absolute grey levels (0: bit-exact).
+void expect_frame_exact(const std::string& path, int n, int w, int h, int type, double tolerance, double fps = 0) {
+  FootageOptions opt;
+  opt.fps_override = fps;
+  auto r = open_footage(path, opt);
+  EXPECT_EQ(r->info().width, w);
+  EXPECT_EQ(r->info().height, h);
+  cv::Mat f;
+  int i = 0;
+  while (r->read(f)) {
+    ASSERT_LT(i, n);
+    ASSERT_EQ(f.type(), type) << path;
+    const double own = mean_abs_diff(f, frame_of(i, w, h, type));
+    if (tolerance == 0) {
+      ASSERT_EQ(own, 0.0) << path << " frame " << i;
+    } else {
+      ASSERT_LE(own, tolerance) << path << " frame " << i;
+      for (int j : {i - 1, i + 1})
+        if (j >= 0 && j < n) {
+          ASSERT_LT(own, mean_abs_diff(f, frame_of(j, w, h, type))) << path << " frame " << i;
+        }
+    }
+    ++i;
+  }
+  EXPECT_EQ(i, n) << path;
+}
+
+void write_video(const std::string& path, int fourcc, int n, double fps) {
+  cv::VideoWriter wr(path, cv::CAP_FFMPEG, fourcc, fps, cv::Size(96, 64), false);
+  ASSERT_TRUE(wr.isOpened()) << path;
+  for (int i = 0; i < n; ++i) wr.write(frame_of(i, 96, 64, CV_8U));
+}
+
+// Lossy codecs: MJPG and H.264 at their default quality change a smooth frame by about one grey
+// level on average; 3 allows for that and still tells neighbouring frames apart (they differ by the
+// moved 12 x 12 block: about 6 grey levels on average).
+TEST(Footage, AviMjpg) {
+  TempDir d;
+  write_video(d / "a.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 40, 500.0);
+  expect_frame_exact(d / "a.avi", 40, 96, 64, CV_8U, 3.0);
+  EXPECT_DOUBLE_EQ(open_footage(d / "a.avi")->info().fps, 500.0);
+}
+
+TEST(Footage, Mp4H264) {
+  TempDir d;
+  write_video(d / "a.mp4", cv::VideoWriter::fourcc('a', 'v', 'c', '1'), 40, 1000.0);
+  expect_frame_exact(d / "a.mp4", 40, 96, 64, CV_8U, 3.0);
+}
+
+TEST(Footage, MkvFfv1IsLossless) {
+  TempDir d;
+  write_video(d / "a.mkv", cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 40, 250.0);
+  expect_frame_exact(d / "a.mkv", 40, 96, 64, CV_8U, 0.0);
+}
+
+TEST(Footage, FpsOverrideReplacesTheContainersRate) {
+  TempDir d;
+  write_video(d / "a.mkv", cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 5, 30.0);
+  FootageOptions o;
+  o.fps_override = 2000.0;
+  auto r = open_footage(d / "a.mkv", o);
+  EXPECT_DOUBLE_EQ(r->info().fps, 2000.0);
+  EXPECT_EQ(r->info().fps_source, "--fps");
+  EXPECT_EQ(r->info().notes.size(), 1u);
+}
+
+void write_folder(const TempDir& d, const std::string& ext, int type, int n) {
+  fs::create_directories(d.path() / "f");
+  for (int i = 0; i < n; ++i) {
+    char name[64];
+    std::snprintf(name, sizeof name, "f/img_%d.%s", i, ext.c_str());  // unpadded: 10 sorts after 9
+    ASSERT_TRUE(cv::imwrite(d / name, frame_of(i, 96, 64, type)));
+  }
+}
+
+TEST(Footage, PngFolders8And16Bit) {
+  for (int type : {CV_8U, CV_16U}) {
+    TempDir d;
+    write_folder(d, "png", type, 12);
+    expect_frame_exact(d / "f", 12, 96, 64, type, 0.0, 100.0);
+    EXPECT_EQ(open_footage(d / "f", {100.0})->info().bit_depth, type == CV_16U ? 16 : 8);
+  }
+}
+
+TEST(Footage, TiffFolders8And16Bit) {
+  for (int type : {CV_8U, CV_16U}) {
+    TempDir d;
+    write_folder(d, "tif", type, 12);
+    expect_frame_exact(d / "f", 12, 96, 64, type, 0.0, 100.0);
+  }
+}
+
+TEST(Footage, ImageFolderNeedsFpsOrAnFpsFile) {
+  TempDir d;
+  write_folder(d, "png", CV_8U, 3);
+  EXPECT_THROW(open_footage(d / "f"), std::invalid_argument);
+  std::ofstream(d / "f/fps") << "1250\n";
+  auto r = open_footage(d / "f");
+  EXPECT_DOUBLE_EQ(r->info().fps, 1250.0);
+  EXPECT_EQ(r->info().fps_source, "fps file");
+  std::ofstream(d / "f/fps") << "fast\n";
+  EXPECT_THROW(open_footage(d / "f"), std::invalid_argument);
+}
+
+TEST(Footage, CorruptImageStopsWithTheFramesBefore) {
+  TempDir d;
+  write_folder(d, "png", CV_8U, 6);
+  std::ofstream(d / "f/img_4.png", std::ios::trunc) << "not a png";
+  auto r = open_footage(d / "f", {100.0});
+  cv::Mat f;
+  int n = 0;
+  try {
+    while (r->read(f)) ++n;
+    FAIL() << "no error";
+  } catch (const FootageError& e) {
+    EXPECT_EQ(e.frames_read(), 4);
+    EXPECT_NE(std::string(e.what()).find("img_4.png"), std::string::npos);
+  }
+  EXPECT_EQ(n, 4);
+}
+
+std::string cih_text(int w, int h, int bits, long frames, double rate, long step) {
+  return "#Camera Information Header\r\nRecord Rate(fps) : " + std::to_string(static_cast<long>(rate)) +
+         "\r\nTotal Frame : " + std::to_string(frames) + "\r\nSave Step : " + std::to_string(step) +
+         "\r\nImage Width : " + std::to_string(w) + "\r\nImage Height : " + std::to_string(h) +
+         "\r\nColor Type : Mono\r\nColor Bit : " + std::to_string(bits) + "\r\nFile Format : MRaw\r\nEND\r\n";
+}
+
+void write_mraw(const TempDir& d, int bits, int n, long truncate_to = -1) {
+  std::ofstream(d / "rec.cih", std::ios::binary) << cih_text(96, 64, bits, n, 20000, 1);
+  const PhotronHeader h = parse_cih(cih_text(96, 64, bits, n, 20000, 1));
+  std::vector<uint8_t> buf(h.frame_bytes()), all;
+  for (int i = 0; i < n; ++i) {
+    cv::Mat f = frame_of(i, 96, 64, bits == 8 ? CV_8U : CV_16U);
+    if (bits == 12) f.convertTo(f, CV_16U, 1.0 / 16.0);  // 12-bit values
+    pack_mraw_frame(h, f, buf.data());
+    all.insert(all.end(), buf.begin(), buf.end());
+  }
+  if (truncate_to >= 0) all.resize(static_cast<size_t>(truncate_to));
+  std::ofstream(d / "rec.mraw", std::ios::binary).write(reinterpret_cast<const char*>(all.data()), static_cast<std::streamsize>(all.size()));
+}
+
+TEST(Footage, PhotronMraw8_12_16Bit) {
+  for (int bits : {8, 12, 16}) {
+    TempDir d;
+    write_mraw(d, bits, 9);
+    auto r = open_footage(d / "rec.cih");
+    EXPECT_EQ(r->info().bit_depth, bits);
+    EXPECT_EQ(r->info().frame_count, 9);
+    EXPECT_DOUBLE_EQ(r->info().fps, 20000.0);
+    cv::Mat f;
+    int i = 0;
+    while (r->read(f)) {
+      cv::Mat want = frame_of(i, 96, 64, bits == 8 ? CV_8U : CV_16U);
+      if (bits == 12) want.convertTo(want, CV_16U, 1.0 / 16.0);
+      ASSERT_EQ(mean_abs_diff(f, want), 0.0) << bits << " bit, frame " << i;
+      ++i;
+    }
+    EXPECT_EQ(i, 9);
+  }
+}
+
+TEST(Footage, Mraw12BitPackingIsBigEndian) {
+  // Two pixels 0xABC, 0x123 -> bytes AB C1 23 (independent of pack_mraw_frame).
+  PhotronHeader h;
+  h.width = 2, h.height = 1, h.color_bit = 12;
+  const uint8_t bytes[3] = {0xAB, 0xC1, 0x23};
+  cv::Mat f;
+  unpack_mraw_frame(h, bytes, f);
+  EXPECT_EQ(f.at<uint16_t>(0, 0), 0xABC);
+  EXPECT_EQ(f.at<uint16_t>(0, 1), 0x123);
+  h.color_bit = 16;
+  const uint8_t b16[4] = {0x12, 0x34, 0xFE, 0x01};
+  unpack_mraw_frame(h, b16, f);
+  EXPECT_EQ(f.at<uint16_t>(0, 0), 0x1234);
+  EXPECT_EQ(f.at<uint16_t>(0, 1), 0xFE01);
+}
+
+TEST(Footage, TruncatedMrawReportsTheWholeFramesBefore) {
+  TempDir d;
+  const long frame_bytes = 96 * 64 * 12 / 8;
+  write_mraw(d, 12, 9, 5 * frame_bytes + 100);
+  auto r = open_footage(d / "rec.mraw");  // the .mraw path finds its .cih
+  cv::Mat f;
+  int n = 0;
+  try {
+    while (r->read(f)) ++n;
+    FAIL() << "no error";
+  } catch (const FootageError& e) {
+    EXPECT_EQ(e.frames_read(), 5);
+  }
+  EXPECT_EQ(n, 5);
+}
+
+TEST(Footage, TruncatedVideoIsAnError) {
+  TempDir d;
+  write_video(d / "a.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 40, 500.0);
+  fs::resize_file(d / "a.avi", fs::file_size(d / "a.avi") / 2);
+  long frames_before = -1;
+  try {
+    auto r = open_footage(d / "a.avi");
+    cv::Mat f;
+    while (r->read(f)) {
+    }
+  } catch (const FootageError& e) {
+    frames_before = e.frames_read();
+  }
+  EXPECT_GT(frames_before, 5);
+  EXPECT_LT(frames_before, 40);
+}
+
+TEST(Footage, GarbageFileCannotBeOpened) {
+  TempDir d;
+  std::ofstream(d / "x.mp4") << "this is not a video";
+  EXPECT_THROW(open_footage(d / "x.mp4"), FootageError);
+  EXPECT_THROW(open_footage(d / "missing.avi"), FootageError);
+}
+
+// The real recording (tests/data/photron-sample/SOURCE.md): 75 frames of 640 x 40, 8 bit; Record Rate
+// 15000 fps with Save Step 100 is 150 fps, and the reader says so. Frame 37's pixels are compared with
+// the bytes at offset 37 * 640 * 40 of the .mraw, read here directly.
+TEST(Footage, RealPhotronSample) {
+  const std::string dir = std::string(FLEXID_SOURCE_DIR) + "/tests/data/photron-sample/";
+  auto r = open_footage(dir + "data_showcase.cih");
+  EXPECT_EQ(r->info().width, 640);
+  EXPECT_EQ(r->info().height, 40);
+  EXPECT_EQ(r->info().frame_count, 75);
+  EXPECT_EQ(r->info().bit_depth, 8);
+  EXPECT_DOUBLE_EQ(r->info().fps, 150.0);
+  ASSERT_EQ(r->info().notes.size(), 1u);
+  EXPECT_NE(r->info().notes[0].find("Save Step 100"), std::string::npos);
+  std::ifstream raw(dir + "data_showcase.mraw", std::ios::binary);
+  raw.seekg(37L * 640 * 40);
+  std::vector<char> want(640 * 40);
+  raw.read(want.data(), static_cast<std::streamsize>(want.size()));
+  cv::Mat f;
+  int n = 0;
+  while (r->read(f)) {
+    if (n == 37) {
+      for (int k = 0; k < 640 * 40; ++k) ASSERT_EQ(f.data[k], static_cast<uint8_t>(want[static_cast<size_t>(k)])) << k;
+    }
+    ++n;
+  }
+  EXPECT_EQ(n, 75);
+}
+
+}  // namespace
+}  // namespace flexid::tracker

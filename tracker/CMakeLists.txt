@@ -1,6 +1,8 @@
 flexid_library(tracker
   SOURCES
     src/calibration.cc
+    src/camera_model.cc
+    src/checkerboard.cc
     src/footage.cc
     src/photron.cc
     src/target.cc

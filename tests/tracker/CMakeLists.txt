@@ -1,5 +1,6 @@
 flexid_test(test_tracker SOURCES
   calibration_test.cc
+  camera_model_test.cc
   footage_test.cc
   tracking_test.cc
   LIBS flexid::tracker)

@@ -1,8 +1,11 @@
 # The verbs' code as an internal library (tests/apps link it), and the thin flexid executable.
 add_library(flexid_cli STATIC
   atomic_file.cc
+  calibration_yaml.cc
   experiment_yaml.cc
+  verb_calibrate.cc
   verb_simulate.cc
+  verb_track.cc
   yaml_section.cc)
 target_include_directories(flexid_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flexid_cli PUBLIC flexid::ancf flexid::identify flexid::tracker yaml-cpp

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
   std::vector<Verb> verbs = {
       add_simulate(app),
+      add_track(app),
+      add_calibrate(app),
   };
   std::string verb_name = "flexid";
   try {

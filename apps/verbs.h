@@ -13,5 +13,7 @@ struct Verb {
 };
 
 Verb add_simulate(CLI::App& app);
+Verb add_track(CLI::App& app);
+Verb add_calibrate(CLI::App& app);
 
 }  // namespace flexid::app

@@ -1,6 +1,11 @@
 #include "flexid/tracker/footage.h"
 
 #include <algorithm>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -223,7 +228,75 @@ class PhotronReader : public FootageReader {
   cv::Mat frame_;
 };
 
+// ---- prefetching on a second thread ----------------------------------------------------------------
+class PrefetchReader : public FootageReader {
+ public:
+  PrefetchReader(std::unique_ptr<FootageReader> inner, size_t depth) : inner_(std::move(inner)), depth_(std::max<size_t>(depth, 1)) {
+    info_ = inner_->info();
+    worker_ = std::thread([this] { run(); });
+  }
+  ~PrefetchReader() override {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    worker_.join();
+  }
+  bool read(cv::Mat& frame) override {
+    std::unique_lock<std::mutex> l(m_);
+    cv_.wait(l, [this] { return !q_.empty() || done_; });
+    if (q_.empty()) {
+      if (error_) std::rethrow_exception(error_);
+      return false;
+    }
+    frame = std::move(q_.front());
+    q_.pop_front();
+    ++frames_read_;
+    l.unlock();
+    cv_.notify_all();
+    return true;
+  }
+
+ private:
+  void run() {
+    try {
+      cv::Mat f;
+      while (true) {
+        {
+          std::unique_lock<std::mutex> l(m_);
+          cv_.wait(l, [this] { return q_.size() < depth_ || stop_; });
+          if (stop_) break;
+        }
+        if (!inner_->read(f)) break;
+        cv::Mat copy = f.clone();
+        std::lock_guard<std::mutex> l(m_);
+        q_.push_back(std::move(copy));
+        cv_.notify_all();
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> l(m_);
+      error_ = std::current_exception();
+    }
+    std::lock_guard<std::mutex> l(m_);
+    done_ = true;
+    cv_.notify_all();
+  }
+  std::unique_ptr<FootageReader> inner_;
+  size_t depth_;
+  std::thread worker_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::deque<cv::Mat> q_;
+  bool stop_ = false, done_ = false;
+  std::exception_ptr error_;
+};
+
 }  // namespace
+
+std::unique_ptr<FootageReader> prefetch(std::unique_ptr<FootageReader> reader, size_t depth) {
+  return std::make_unique<PrefetchReader>(std::move(reader), depth);
+}
 
 void FootageReader::override_fps(double fps) {
   if (info_.fps > 0.0 && std::abs(info_.fps - fps) > 1e-9 * fps)

@@ -62,4 +62,9 @@ class FootageReader {
 /// when the footage cannot be opened, and std::invalid_argument when an image folder has no frame rate.
 std::unique_ptr<FootageReader> open_footage(const std::string& path, const FootageOptions& options = {});
 
+/// Wraps `reader` so that the next `depth` frames are decoded on a second thread while the caller
+/// works on the current one (each frame is a private copy). Errors are re-thrown in order, after the
+/// frames before them.
+std::unique_ptr<FootageReader> prefetch(std::unique_ptr<FootageReader> reader, size_t depth = 8);
+
 }  // namespace flexid::tracker

@@ -1,0 +1,31 @@
+// flexid track VIDEO [--calibration CAL.yaml] [--fps F] [-o TRACK.csv]: the target's path, one row
+// per frame (interface.md). Exposed so that `flexid run` can call it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace flexid::app {
+
+struct TrackArgs {
+  std::string video;                ///< video file, image folder, or Photron .cih/.mraw
+  std::string calibration;          ///< calibration.yaml; empty: x_m, y_m stay empty
+  double fps = 0.0;                 ///< > 0 overrides the footage's frame rate
+  std::string output;               ///< TRACK.csv; empty: stdout
+  bool partial = false;             ///< on damaged footage, still write the frames before the damage
+  std::string method = "target";    ///< "target" (circular target) or "template" (any textured patch)
+  std::string polarity = "auto";    ///< "auto", "light" (light disk, the paper's target) or "dark" (dark dot)
+  std::vector<std::string> seeds;   ///< "U,V" approximate first-frame centres, one per target
+  std::string roi;                  ///< "X,Y,W,H" where detection looks in the first frame
+  int targets = 1;                  ///< number of targets (column groups)
+  int patch_px = 21;                ///< template patch side for --method template
+  double min_quality = 0.7;         ///< below: the frame is reported lost
+  bool progress = true;             ///< progress bar on stderr (only when stderr is a terminal)
+  bool quiet = false;               ///< no summary on stderr
+};
+
+/// Runs the tracker and writes TRACK.csv atomically. Throws InputError (bad footage, calibration or
+/// options) naming the file.
+void run_track(const TrackArgs& args);
+
+}  // namespace flexid::app

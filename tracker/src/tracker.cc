@@ -43,7 +43,15 @@ TrackPoint TargetTracker::track(const cv::Mat& frame) {
   const double speed = std::hypot(velocity_.x, velocity_.y);
   double search = std::min(opt_.max_search_px, 3.0 + 1.5 * speed);
   if (lost_ > 0) search = std::min(opt_.max_search_px, search + 4.0 * lost_);
-  TrackPoint p = locate(frame, pred, search);
+  TrackPoint p;
+  if (last_found_) {  // fast path: the centroid converges from a good prediction; else search
+    const auto c = refine_centre(frame, pred, model_);
+    if (c && cv::norm(*c - pred) < 2.0) {
+      const double q = model_correlation(frame, *c, model_);
+      if (q >= opt_.min_quality) p = {true, *c, q};
+    }
+  }
+  if (!p.found) p = locate(frame, pred, search);
   if (!p.found && lost_ >= opt_.global_search_after && lost_ % 5 == 0)
     p = locate(frame, {frame.cols / 2.0, frame.rows / 2.0}, std::max(frame.cols, frame.rows));
   if (p.found) {

@@ -21,10 +21,12 @@ struct TrackerOptions {
 };
 
 /// Follows one circular target. Each frame: predict (constant velocity from the last two found
-/// positions), locate the model by normalised correlation in a search window around the prediction
-/// (radius 3 + 1.5 |velocity| px, growing while lost), refine the centre (refine_centre), and accept
-/// it when model_correlation >= min_quality and the refinement stayed within 2 px of the correlation
-/// peak. A lost target is looked for around its last position, then over the whole frame.
+/// positions) and refine the centre from the prediction (refine_centre); that is accepted when it
+/// converged within 2 px of the prediction with model_correlation >= min_quality. Otherwise the model
+/// is located by normalised correlation in a search window around the prediction (radius
+/// 3 + 1.5 |velocity| px, growing by 4 px per lost frame up to max_search_px), refined, and accepted
+/// under the same quality test and within 2 px of the correlation peak. A target lost for
+/// global_search_after frames is looked for over the whole frame every 5th frame.
 class TargetTracker {
  public:
   TargetTracker(const Detection& first, const TrackerOptions& options = {});

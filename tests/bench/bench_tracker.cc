@@ -1,0 +1,118 @@
+// Throughput of the tracker on 640 x 480 8-bit footage (issue 4):
+//  - BM_TrackOnly: tracking alone on frames already decoded (one thread), frames/s;
+//  - BM_DecodeOnly/<codec>: cv::VideoCapture (FFmpeg) reading the file, nothing else: the baseline;
+//  - BM_FlexidTrack/<codec>: the whole `flexid track` (run_track: open, decode, grey, detect, track,
+//    write TRACK.csv) on the same file with the same OpenCV.
+// Decoding and `flexid track` report wall time (items_per_second from it) and the CPU time of the
+// whole process (all threads: `flexid track` decodes on a second thread while it tracks).
+// The videos (600 frames of a disk-and-ring target on a damped path, noise sigma 2) are written once
+// to the temporary folder.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "../tracker/test_scene.h"
+#include "flexid/tracker/target.h"
+#include "flexid/tracker/tracker.h"
+#include "verb_track.h"
+
+namespace {
+
+using namespace flexid::tracker;
+
+constexpr int kW = 640, kH = 480, kFrames = 600;
+
+cv::Mat render_frame(int i, cv::RNG& rng) {
+  test::DampedPath path;
+  path.centre = {320, 240};
+  path.amplitude_u = 150, path.amplitude_v = 40, path.period_frames = 120;
+  test::Scene s(kW, kH, 120.0);
+  s.disk_ring(path.at(i), {}, 4);
+  return test::expose(s.image(), {}, 2.0, rng);
+}
+
+const std::vector<cv::Mat>& frames() {
+  static std::vector<cv::Mat> f = [] {
+    std::vector<cv::Mat> v;
+    cv::RNG rng(1);
+    for (int i = 0; i < kFrames; ++i) v.push_back(render_frame(i, rng));
+    return v;
+  }();
+  return f;
+}
+
+std::string video(const std::string& ext, int fourcc) {
+  const std::string path = (std::filesystem::temp_directory_path() / ("flexid_bench_tracker" + ext)).string();
+  if (!std::filesystem::exists(path)) {
+    cv::VideoWriter w(path, cv::CAP_FFMPEG, fourcc, 500.0, cv::Size(kW, kH), false);
+    for (const cv::Mat& f : frames()) w.write(f);
+  }
+  return path;
+}
+
+void BM_TrackOnly(benchmark::State& state) {
+  const auto& f = frames();
+  const auto d = detect_targets(f[0], {});
+  if (d.empty()) {
+    state.SkipWithError("no target");
+    return;
+  }
+  TargetTracker t(d[0]);
+  size_t i = 0, lost = 0;
+  for (auto _ : state) {
+    const TrackPoint p = t.track(f[i]);
+    lost += !p.found;
+    benchmark::DoNotOptimize(p);
+    if (++i == f.size()) i = 0, t = TargetTracker(d[0]);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["lost"] = static_cast<double>(lost);
+}
+BENCHMARK(BM_TrackOnly)->MinTime(2.0);
+
+void decode_only(benchmark::State& state, const std::string& path) {
+  long n = 0;
+  for (auto _ : state) {
+    cv::VideoCapture cap(path, cv::CAP_FFMPEG);
+    cv::Mat m;
+    while (cap.read(m)) ++n;
+  }
+  state.SetItemsProcessed(n);
+}
+
+void flexid_track(benchmark::State& state, const std::string& path) {
+  flexid::app::TrackArgs a;
+  a.video = path;
+  a.output = (std::filesystem::temp_directory_path() / "flexid_bench_track.csv").string();
+  a.progress = false;
+  a.quiet = true;
+  long n = 0;
+  for (auto _ : state) {
+    flexid::app::run_track(a);
+    n += kFrames;
+  }
+  state.SetItemsProcessed(n);
+}
+
+void BM_DecodeOnly_MJPG(benchmark::State& s) { decode_only(s, video(".avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'))); }
+void BM_FlexidTrack_MJPG(benchmark::State& s) { flexid_track(s, video(".avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'))); }
+void BM_DecodeOnly_FFV1(benchmark::State& s) { decode_only(s, video(".mkv", cv::VideoWriter::fourcc('F', 'F', 'V', '1'))); }
+void BM_FlexidTrack_FFV1(benchmark::State& s) { flexid_track(s, video(".mkv", cv::VideoWriter::fourcc('F', 'F', 'V', '1'))); }
+void BM_DecodeOnly_H264(benchmark::State& s) { decode_only(s, video(".mp4", cv::VideoWriter::fourcc('a', 'v', 'c', '1'))); }
+void BM_FlexidTrack_H264(benchmark::State& s) { flexid_track(s, video(".mp4", cv::VideoWriter::fourcc('a', 'v', 'c', '1'))); }
+BENCHMARK(BM_DecodeOnly_MJPG)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_FlexidTrack_MJPG)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_DecodeOnly_FFV1)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_FlexidTrack_FFV1)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_DecodeOnly_H264)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_FlexidTrack_H264)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

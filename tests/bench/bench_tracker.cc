@@ -5,7 +5,7 @@
 //    write TRACK.csv) on the same file with the same OpenCV.
 // Decoding and `flexid track` report wall time (items_per_second from it) and the CPU time of the
 // whole process (all threads: `flexid track` decodes on a second thread while it tracks).
-// The videos (600 frames of a disk-and-ring target on a damped path, noise sigma 2) are written once
+// The videos (1500 frames of a disk-and-ring target on a damped path, noise sigma 2) are written once
 // to the temporary folder.
 #include <benchmark/benchmark.h>
 
@@ -26,7 +26,7 @@ namespace {
 
 using namespace flexid::tracker;
 
-constexpr int kW = 640, kH = 480, kFrames = 600;
+constexpr int kW = 640, kH = 480, kFrames = 1500;
 
 cv::Mat render_frame(int i, cv::RNG& rng) {
   test::DampedPath path;
@@ -108,8 +108,8 @@ void BM_DecodeOnly_H264(benchmark::State& s) { decode_only(s, video(".mp4", cv::
 void BM_FlexidTrack_H264(benchmark::State& s) { flexid_track(s, video(".mp4", cv::VideoWriter::fourcc('a', 'v', 'c', '1'))); }
 BENCHMARK(BM_DecodeOnly_MJPG)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_FlexidTrack_MJPG)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
-BENCHMARK(BM_DecodeOnly_FFV1)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
-BENCHMARK(BM_FlexidTrack_FFV1)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_DecodeOnly_FFV1)->Unit(benchmark::kMillisecond)->Iterations(1)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_FlexidTrack_FFV1)->Unit(benchmark::kMillisecond)->Iterations(1)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_DecodeOnly_H264)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_FlexidTrack_H264)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 

@@ -213,14 +213,24 @@ struct Candidate {
   bool ok = false;
 };
 
-void candidates_in(const cv::Mat& frame, const cv::Rect& roi, Polarity pol, const DetectOptions& o, double max_r,
-                   std::vector<Detection>& out) {
+/// The difference of Gaussians (sigma 1 minus a wide sigma) over the ROI: blobs of either sign.
+cv::Mat1f band_pass(const cv::Mat& frame, const cv::Rect& roi) {
   cv::Mat1f f, s1, bg;
   roi_float(frame, roi, f);
-  const double sbg = std::max(8.0, std::min(roi.width, roi.height) / 16.0);
   cv::GaussianBlur(f, s1, cv::Size(), 1.0);
-  cv::GaussianBlur(f, bg, cv::Size(), sbg);
-  cv::Mat1f dog = (s1 - bg) * sign_of(pol);
+  const double sbg = std::max(8.0, std::min(roi.width, roi.height) / 16.0);
+  // The wide blur on a copy reduced k times (its detail is not needed), then enlarged back.
+  const int k = std::max(1, static_cast<int>(sbg / 4.0));
+  cv::Mat1f small;
+  cv::resize(f, small, cv::Size((f.cols + k - 1) / k, (f.rows + k - 1) / k), 0, 0, cv::INTER_AREA);
+  cv::GaussianBlur(small, small, cv::Size(), sbg / k);
+  cv::resize(small, bg, f.size(), 0, 0, cv::INTER_LINEAR);
+  return s1 - bg;
+}
+
+void candidates_in(const cv::Mat& frame, const cv::Rect& roi, const cv::Mat1f& band, Polarity pol, const DetectOptions& o,
+                   double max_r, std::vector<Detection>& out) {
+  cv::Mat1f dog = band * sign_of(pol);
   double mx = 0;
   cv::minMaxLoc(dog, nullptr, &mx);
   if (!(mx > 0)) return;
@@ -262,8 +272,9 @@ std::vector<Detection> all_candidates(const cv::Mat& frame, cv::Rect roi, const 
   std::vector<Detection> all;
   if (roi.width < 8 || roi.height < 8) return all;
   const double max_r = o.max_radius_px > 0 ? o.max_radius_px : 0.25 * std::min(frame.cols, frame.rows);
-  if (o.polarity != Polarity::dark) candidates_in(frame, roi, Polarity::light, o, max_r, all);
-  if (o.polarity != Polarity::light) candidates_in(frame, roi, Polarity::dark, o, max_r, all);
+  const cv::Mat1f band = band_pass(frame, roi);
+  if (o.polarity != Polarity::dark) candidates_in(frame, roi, band, Polarity::light, o, max_r, all);
+  if (o.polarity != Polarity::light) candidates_in(frame, roi, band, Polarity::dark, o, max_r, all);
   std::sort(all.begin(), all.end(), [](const Detection& a, const Detection& b) { return a.score > b.score; });
   std::vector<Detection> kept;
   for (const Detection& d : all) {

@@ -9,13 +9,15 @@
 #include <opencv2/imgproc.hpp>
 
 #include "flexid/tracker/checkerboard.h"
+#include "test_board.h"
 #include "test_scene.h"
 
 namespace flexid::tracker {
 namespace {
 
-const cv::Matx33d kTrueK(800, 0, 322, 0, 800, 238, 0, 0, 1);
-const std::vector<double> kTrueDist{-0.18, 0.06, 0.0005, -0.0003, 0.0};
+using test::BoardRenderer;
+using test::kTrueDist;
+using test::kTrueK;
 
 // world -> pixel -> world through distortion: 1e-9 m (undistortion is iterated to 1e-14 px; at
 // 5e-4 m/px that is far below a nanometre, so 1e-9 m leaves room only for rounding).
@@ -42,53 +44,6 @@ TEST(CameraModel, ValidateRefusesBadModels) {
   EXPECT_THROW(l.validate(), std::invalid_argument);
 }
 
-/// Renders a 9 x 6 (inner corners) board of `square` m seen from pose (rvec, tvec) through the true
-/// camera, 3 x 3 supersampled: every sample's footage position is undistorted (once for all views)
-/// and mapped to the board plane by the inverse homography.
-class BoardRenderer {
- public:
-  BoardRenderer(cv::Size size, int ss) : size_(size), ss_(ss) {
-    std::vector<cv::Point2d> px;
-    for (int y = 0; y < size.height; ++y)
-      for (int x = 0; x < size.width; ++x)
-        for (int sy = 0; sy < ss; ++sy)
-          for (int sx = 0; sx < ss; ++sx) px.emplace_back(x - 0.5 + (sx + 0.5) / ss, y - 0.5 + (sy + 0.5) / ss);
-    cv::undistortPoints(px, normalised_, kTrueK, kTrueDist, cv::noArray(), cv::noArray(),
-                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-12));
-  }
-  cv::Mat render(cv::Vec3d rvec, cv::Vec3d tvec, double square) const {
-    cv::Matx33d r;
-    cv::Rodrigues(rvec, r);
-    const cv::Matx33d h(r(0, 0), r(0, 1), tvec[0], r(1, 0), r(1, 1), tvec[1], r(2, 0), r(2, 1), tvec[2]);
-    const cv::Matx33d hi = h.inv();
-    cv::Mat1f img(size_);
-    size_t k = 0;
-    for (int y = 0; y < size_.height; ++y)
-      for (int x = 0; x < size_.width; ++x) {
-        double acc = 0;
-        for (int s = 0; s < ss_ * ss_; ++s, ++k) {
-          const cv::Vec3d b = hi * cv::Vec3d(normalised_[k].x, normalised_[k].y, 1.0);
-          const double bx = b[0] / b[2] / square, by = b[1] / b[2] / square;
-          double v = 110;  // the wall
-          if (bx >= -2 && bx < 10 && by >= -2 && by < 7) v = 230;  // white border
-          if (bx >= -1 && bx < 9 && by >= -1 && by < 6)
-            v = ((static_cast<int>(std::floor(bx)) + static_cast<int>(std::floor(by))) & 1) ? 230 : 25;
-          acc += v;
-        }
-        img(y, x) = static_cast<float>(acc / (ss_ * ss_));
-      }
-    cv::GaussianBlur(img, img, cv::Size(), 0.8);  // the optics' blur (symmetric: corners stay put)
-    cv::Mat out;
-    img.convertTo(out, CV_8U);
-    return out;
-  }
-
- private:
-  cv::Size size_;
-  int ss_;
-  std::vector<cv::Point2d> normalised_;
-};
-
 // Seven views (six tilted, one in the beam's plane, facing the camera at 0.6 m). The plane view's
 // scale is Z / f = 0.6 / 800 m per px exactly (a fronto-parallel plane through a pinhole); the
 // calibration must recover it within 0.1 % (issue 4). The reprojection RMS bound, 0.2 px, is what
@@ -97,14 +52,8 @@ TEST(Checkerboard, SyntheticBoardWithKnownDistortionRecoversTheScale) {
   const cv::Size size(640, 480);
   const double square = 0.025;
   BoardRenderer r(size, test::frames(3, 2));  // fewer samples under the sanitizers
-  const cv::Vec3d centre_board(-4 * square, -2.5 * square, 0);
-  std::vector<std::pair<cv::Vec3d, cv::Vec3d>> poses = {
-      {{0, 0, 0}, {-4 * square, -2.5 * square, 0.6}},  // the plane view
-      {{0.35, 0.1, 0.05}, {-0.12, -0.05, 0.55}},  {{-0.35, 0.2, -0.05}, {-0.08, -0.07, 0.6}},
-      {{0.1, 0.4, 0.1}, {-0.14, -0.04, 0.58}},    {{0.15, -0.4, 0.0}, {-0.05, -0.08, 0.62}},
-      {{0.3, -0.3, 0.3}, {-0.09, -0.02, 0.5}},    {{-0.25, -0.25, -0.2}, {-0.13, -0.09, 0.65}}};
   std::vector<std::vector<cv::Point2f>> views;
-  for (const auto& p : poses) {
+  for (const auto& p : test::board_poses(square)) {
     const cv::Mat img = r.render(p.first, p.second, square);
     auto corners = find_checkerboard(img, {9, 6});
     ASSERT_TRUE(corners) << "board not found in view " << views.size();

@@ -179,6 +179,31 @@ TEST_F(TrackCli, BadOptionsAreOneLineErrors) {
   EXPECT_NE(r.err.find("x_axis_degs"), std::string::npos) << r.err;
 }
 
+// The real Photron recording (tests/data/photron-sample: a beam edge-on, sub-pixel motion) followed
+// by --method template at the right end of the upper strip: every frame found, time at the
+// effective 150 fps, and the motion stays sub-pixel (SOURCE.md: about 0.04 px standard deviation;
+// bound 0.2 px, which a wrong match -- a jump along the strip -- would exceed by far).
+TEST_F(TrackCli, RealPhotronSampleWithTheTemplateMethod) {
+  const std::string cih = std::string(FLEXID_SOURCE_DIR) + "/tests/data/photron-sample/data_showcase.cih";
+  const Outcome r = run("track " + cih + " --method template --seed 620,20 --patch 21 -o " + p("t.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("Save Step 100"), std::string::npos) << r.err;
+  const auto rows = read_csv(p("t.csv"));
+  ASSERT_EQ(rows.size(), 76u);
+  EXPECT_NEAR(std::stod(rows[2][1]), 1.0 / 150.0, 1e-9);
+  double su = 0, sv = 0, suu = 0, svv = 0;
+  for (size_t i = 1; i < rows.size(); ++i) {
+    ASSERT_NE(rows[i][2], "") << "frame " << i - 1 << " lost";
+    EXPECT_GT(std::stod(rows[i][6]), 0.95);
+    const double u = std::stod(rows[i][2]), v = std::stod(rows[i][3]);
+    su += u, sv += v, suu += u * u, svv += v * v;
+  }
+  const double n = 75, sdu = std::sqrt(suu / n - su * su / n / n), sdv = std::sqrt(svv / n - sv * sv / n / n);
+  std::printf("Photron sample: std u %.3f px, v %.3f px\n", sdu, sdv);
+  EXPECT_LT(sdu, 0.2);
+  EXPECT_LT(sdv, 0.2);
+}
+
 // calibrate on seven rendered board views, then track a target in the board's plane through the
 // distorted camera: x_m, y_m within 1.5e-4 m (0.2 px at 7.5e-4 m/px: the corner-finder's ~0.1 px
 // on the origin and axes plus the centre's 0.01 px) of the truth; the same calibration without its

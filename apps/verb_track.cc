@@ -153,6 +153,7 @@ void run_track(const TrackArgs& a) {
   try {
     FootageOptions fo;
     fo.fps_override = a.fps;
+    fo.keep_colour = true;  // the tracker converts only what it looks at
     reader = open_footage(a.video, fo);
   } catch (const FootageError& e) {
     throw InputError(a.video, e.what());

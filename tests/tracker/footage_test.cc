@@ -99,6 +99,19 @@ TEST(Footage, AviMjpg) {
   EXPECT_DOUBLE_EQ(open_footage(d / "a.avi")->info().fps, 500.0);
 }
 
+TEST(Footage, KeepColourDeliversTheDecodedBgrFrames) {
+  TempDir d;
+  write_video(d / "a.mkv", cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 3, 250.0);
+  FootageOptions o;
+  o.keep_colour = true;
+  auto r = open_footage(d / "a.mkv", o);
+  cv::Mat f, g;
+  ASSERT_TRUE(r->read(f));
+  EXPECT_EQ(f.type(), CV_8UC3);
+  cv::cvtColor(f, g, cv::COLOR_BGR2GRAY);
+  EXPECT_EQ(mean_abs_diff(g, frame_of(0, 96, 64, CV_8U)), 0.0);
+}
+
 TEST(Footage, Mp4H264) {
   TempDir d;
   write_video(d / "a.mp4", cv::VideoWriter::fourcc('a', 'v', 'c', '1'), 40, 1000.0);

@@ -323,3 +323,32 @@ TEST(PatchTracking, FollowsAnUntargetedTextureSubPixel) {
 
 }  // namespace
 }  // namespace flexid::tracker
+
+namespace flexid::tracker {
+namespace {
+
+/// Colour frames (as `flexid track` gets video: BGR, converted to grey only where the tracker looks)
+/// track exactly like their grey originals (B = G = R: the float conversion returns the same level).
+TEST(TargetTracking, ColourFramesTrackLikeGrey) {
+  const DampedPath path;
+  cv::RNG rng(9);
+  std::optional<TargetTracker> grey, colour;
+  for (int i = 0; i < 50; ++i) {
+    Scene s(128, 96, 120.0);
+    s.disk_ring(path.at(i), {});
+    const cv::Mat g = test::expose(s.image(), {}, 2.0, rng);
+    cv::Mat bgr;
+    cv::cvtColor(g, bgr, cv::COLOR_GRAY2BGR);
+    if (!grey) {
+      grey.emplace(detect_targets(g, {}).at(0));
+      colour.emplace(detect_targets(bgr, {}).at(0));
+    }
+    const TrackPoint a = grey->track(g), b = colour->track(bgr);
+    ASSERT_TRUE(a.found && b.found);
+    EXPECT_LT(cv::norm(a.uv - b.uv), 1e-4);
+    EXPECT_NEAR(a.quality, b.quality, 1e-4);
+  }
+}
+
+}  // namespace
+}  // namespace flexid::tracker

@@ -10,13 +10,14 @@
 namespace flexid::tracker {
 
 std::optional<std::vector<cv::Point2f>> find_checkerboard(const cv::Mat& frame, cv::Size inner) {
-  cv::Mat g8;
-  if (frame.depth() == CV_16U) {
+  cv::Mat g8, grey = frame;
+  if (frame.channels() != 1) cv::cvtColor(frame, grey, frame.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+  if (grey.depth() == CV_16U) {
     double mn = 0, mx = 0;
-    cv::minMaxLoc(frame, &mn, &mx);
-    frame.convertTo(g8, CV_8U, mx > mn ? 255.0 / (mx - mn) : 1.0, mx > mn ? -mn * 255.0 / (mx - mn) : 0.0);
+    cv::minMaxLoc(grey, &mn, &mx);
+    grey.convertTo(g8, CV_8U, mx > mn ? 255.0 / (mx - mn) : 1.0, mx > mn ? -mn * 255.0 / (mx - mn) : 0.0);
   } else {
-    g8 = frame;
+    g8 = grey;
   }
   std::vector<cv::Point2f> corners;
   if (!cv::findChessboardCorners(g8, inner, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))

@@ -51,7 +51,7 @@ void to_grey(const cv::Mat& in, cv::Mat& out) {
 // ---- video files ------------------------------------------------------------------------------
 class VideoReader : public FootageReader {
  public:
-  explicit VideoReader(const std::string& path) : path_(path) {
+  VideoReader(const std::string& path, bool keep_colour) : path_(path), keep_colour_(keep_colour) {
     // FFmpeg's own messages would break the one-line error of a damaged file: keep them to panics
     // unless the user asked for a level.
     ::setenv("OPENCV_FFMPEG_LOGLEVEL", "0", 0);
@@ -76,8 +76,12 @@ class VideoReader : public FootageReader {
     }
     if (buf_.depth() != CV_8U && buf_.depth() != CV_16U)
       throw FootageError("frame " + std::to_string(frames_read_) + " has an unsupported pixel depth", frames_read_);
-    to_grey(buf_, grey_);
-    frame = grey_;
+    if (keep_colour_ && buf_.depth() == CV_8U) {
+      frame = buf_;
+    } else {
+      to_grey(buf_, grey_);
+      frame = grey_;
+    }
     if (frames_read_ == 0) info_.bit_depth = frame.depth() == CV_16U ? 16 : 8;
     ++frames_read_;
     return true;
@@ -85,6 +89,7 @@ class VideoReader : public FootageReader {
 
  private:
   std::string path_;
+  bool keep_colour_;
   cv::VideoCapture cap_;
   cv::Mat buf_, grey_;
 };
@@ -320,7 +325,7 @@ std::unique_ptr<FootageReader> open_footage(const std::string& path, const Foota
     if (!fs::exists(cih)) throw FootageError("no .cih header beside the .mraw file", 0);
     r = std::make_unique<PhotronReader>(cih);
   } else {
-    r = std::make_unique<VideoReader>(path);
+    r = std::make_unique<VideoReader>(path, opt.keep_colour);
   }
   if (opt.fps_override > 0.0) r->override_fps(opt.fps_override);
   return r;

@@ -5,6 +5,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "grey.h"
+
 namespace flexid::tracker {
 
 namespace {
@@ -12,7 +14,7 @@ namespace {
 double sign_of(Polarity p) { return p == Polarity::dark ? -1.0 : 1.0; }
 
 /// The float copy of frame(r), r inside the frame.
-void roi_float(const cv::Mat& frame, const cv::Rect& r, cv::Mat1f& out) { frame(r).convertTo(out, CV_32F); }
+void roi_float(const cv::Mat& frame, const cv::Rect& r, cv::Mat1f& out) { grey_float(frame(r), out); }
 
 bool inside(const cv::Mat& frame, const cv::Rect& r) {
   return r.x >= 0 && r.y >= 0 && r.x + r.width <= frame.cols && r.y + r.height <= frame.rows;
@@ -289,7 +291,7 @@ std::vector<Detection> all_candidates(const cv::Mat& frame, cv::Rect roi, const 
 }  // namespace
 
 std::vector<Detection> detect_targets(const cv::Mat& frame, const DetectOptions& o) {
-  CV_Assert(frame.channels() == 1);
+  CV_Assert(frame.channels() == 1 || frame.channels() == 3 || frame.channels() == 4);
   std::vector<Detection> result;
   if (!o.seeds.empty()) {
     for (const cv::Point2d& s : o.seeds) {

@@ -6,6 +6,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "grey.h"
+
 namespace flexid::tracker {
 
 namespace {
@@ -24,7 +26,7 @@ TrackPoint TargetTracker::locate(const cv::Mat& frame, cv::Point2d pred, double 
   const int h = model_.model.rows / 2;
   const cv::Rect r = search_rect(pred, search, h, frame);
   if (r.width < model_.model.cols || r.height < model_.model.rows) return none;
-  frame(r).convertTo(roi_f_, CV_32F);
+  grey_float(frame(r), roi_f_);
   cv::matchTemplate(roi_f_, model_.model, response_, cv::TM_CCOEFF_NORMED);
   double best = 0;
   cv::Point loc;
@@ -92,7 +94,7 @@ PatchTracker::PatchTracker(const cv::Mat& first, cv::Point2d seed, int patch_px,
   if (seed.x - h - 2 < 0 || seed.y - h - 2 < 0 || seed.x + h + 2 > first.cols - 1 || seed.y + h + 2 > first.rows - 1)
     throw std::invalid_argument("the template patch around the seed leaves the frame");
   cv::Mat1f f;
-  first.convertTo(f, CV_32F);
+  grey_float(first, f);
   cv::Mat1f big;
   cv::getRectSubPix(f, cv::Size(patch_ + 2, patch_ + 2), seed, big, CV_32F);
   tmpl_ = big(cv::Rect(1, 1, patch_, patch_)).clone();
@@ -126,7 +128,7 @@ TrackPoint PatchTracker::track(const cv::Mat& frame) {
   const cv::Rect r = search_rect(pred, search + 2, h, frame);
   if (r.width >= patch_ + 4 && r.height >= patch_ + 4) {
     cv::Mat1f f, resp;
-    frame(r).convertTo(f, CV_32F);
+    grey_float(frame(r), f);
     cv::matchTemplate(f, tmpl_, resp, cv::TM_CCOEFF_NORMED);
     double best = 0;
     cv::Point loc;

@@ -35,10 +35,14 @@ struct FootageInfo {
 
 struct FootageOptions {
   double fps_override = 0.0;  ///< > 0: replaces the footage's frame rate
+  /// Video frames as decoded (8-bit BGR) instead of grey: the tracker converts only the pixels it
+  /// looks at, which saves a full-frame conversion per frame (`flexid track` uses this).
+  bool keep_colour = false;
 };
 
 /// A sequence of single-channel frames, CV_8U (8-bit sources) or CV_16U (12- and 16-bit sources,
-/// values as stored: 0..4095 for 12 bit). Colour video is converted to grey (BGR -> Y).
+/// values as stored: 0..4095 for 12 bit). Colour video is converted to grey (BGR -> Y) unless
+/// FootageOptions::keep_colour.
 class FootageReader {
  public:
   virtual ~FootageReader() = default;

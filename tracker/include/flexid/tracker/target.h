@@ -13,6 +13,9 @@ namespace flexid::tracker {
 /// ring); dark: a dark dot on a light background. automatic: whichever the footage shows.
 enum class Polarity { automatic, light, dark };
 
+/// Frames everywhere in the tracker: grey CV_8U, CV_16U or CV_32F, or BGR/BGRA colour (converted to
+/// grey, in float, only where the tracker looks).
+
 /// What detection learned about one target, used for every later frame.
 struct TargetModel {
   Polarity polarity = Polarity::light;  ///< light or dark, never automatic

@@ -1,0 +1,60 @@
+// A least-squares fit (Ceres) of a sum of exponentially damped sinusoids plus a line to a signal
+// with gaps: the frequencies and damping ratios of several modes at once, with standard errors.
+#pragma once
+
+#include <vector>
+
+#include "flexid/identify/signal.h"
+
+namespace flexid::identify {
+
+/// The model, tau = t - t_ref:
+///   y(t) = c0 + c1 tau + sum_k exp(-sigma_k tau) (a_k cos(omega_k tau) + b_k sin(omega_k tau))
+/// omega_k [rad/s] the damped circular frequency, sigma_k = zeta_k omega_n,k [1/s] the decay rate,
+/// omega_n,k = sqrt(omega_k^2 + sigma_k^2) the undamped one, zeta_k = sigma_k / omega_n,k exactly,
+/// log decrement delta_k = 2 pi sigma_k / omega_k (so zeta = delta / sqrt(4 pi^2 + delta^2)).
+struct DampedSinusoidStart {
+  double f_hz = 0.0;          ///< damped frequency guess (e.g. a spectral peak)
+  double sigma_per_s = -1.0;  ///< decay-rate guess; < 0: estimated from the two halves of the record
+};
+
+struct DampedSinusoidOptions {
+  /// Samples are averaged over blocks of m consecutive frames, m as large as keeps this many blocks
+  /// per period of the fastest mode (block averaging of e^{st} only multiplies the complex amplitude
+  /// by a known factor, so the model stays exact; the information lost is ~(2 pi / this)^2 / 12).
+  double blocks_per_period = 16.0;
+  int max_iterations = 50;
+};
+
+struct FittedMode {
+  double f_hz = 0.0, f_std_hz = 0.0;                ///< undamped natural frequency omega_n / (2 pi)
+  double f_damped_hz = 0.0;                         ///< omega / (2 pi)
+  double omega_rad_s = 0.0, omega_std_rad_s = 0.0;  ///< omega_n
+  double zeta = 0.0, zeta_std = 0.0;
+  double log_decrement = 0.0, log_decrement_std = 0.0;
+  double sigma_per_s = 0.0, sigma_std_per_s = 0.0;
+  double amplitude = 0.0, amplitude_std = 0.0;      ///< sqrt(a^2 + b^2) at the first sample [signal unit]
+  double a = 0.0, b = 0.0;                          ///< at t_ref
+};
+
+struct DampedSinusoidFit {
+  std::vector<FittedMode> modes;  ///< sorted by frequency
+  double t_ref_s = 0.0;
+  double offset = 0.0, slope_per_s = 0.0;
+  double noise_std = 0.0;    ///< per-sample residual standard deviation (the standard errors rest on it)
+  int block_length = 1;      ///< m
+  int blocks = 0;
+  int iterations = 0;
+  bool converged = false;
+  /// The fitted model at time t (the mode set `only` when >= 0, with neither line nor other modes).
+  double evaluate(double t_s, int only = -1) const;
+};
+
+/// Fits the model to the signal, starting from `start` (one entry per mode). Standard errors from
+/// the Gauss–Newton covariance s^2 (J^T J)^-1 at the solution (white noise assumed; s^2 from the
+/// residuals). Throws std::invalid_argument for an empty start or too few samples.
+DampedSinusoidFit fit_damped_sinusoids(const Signal& signal, const SignalLayout& layout,
+                                       const std::vector<DampedSinusoidStart>& start,
+                                       const DampedSinusoidOptions& options = {});
+
+}  // namespace flexid::identify

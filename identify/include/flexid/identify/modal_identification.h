@@ -1,0 +1,71 @@
+// From a measured signal to its modes: spectrum (start values), damped-sinusoid fit (frequencies,
+// damping ratios, standard errors), peak decrement (per cycle, per amplitude band), warnings.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flexid/identify/damped_sinusoids.h"
+#include "flexid/identify/log_decrement.h"
+#include "flexid/identify/signal.h"
+#include "flexid/identify/spectrum.h"
+
+namespace flexid::identify {
+
+struct IdentifyOptions {
+  SpectrumOptions spectrum;
+  DampedSinusoidOptions fit;
+  /// A fitted mode is kept when its amplitude exceeds this many standard errors.
+  double min_amplitude_snr = 5.0;
+  /// When > 0 (the beam length), a first-mode amplitude above large_amplitude_fraction of it warns.
+  double reference_length_m = 0.0;
+  double large_amplitude_fraction = 0.05;
+};
+
+struct ModeReport {
+  FittedMode fit;                 ///< the headline values (f, zeta, log decrement, standard errors)
+  double spectral_f_hz = 0.0;     ///< the spectrum's sub-bin peak (the fit's start)
+  double spectral_peak_db = 0.0;  ///< its height above the noise floor
+  bool has_decrement = false;     ///< enough clean half-cycle peaks for the peak method
+  DecrementResult decrement;
+};
+
+struct GapReport {
+  long missing_frames = 0;
+  int segments = 0;
+  long spectrum_first_frame = 0;  ///< the gap-free segment the spectrum is taken from
+  size_t spectrum_samples = 0;
+  std::string method;             ///< what was done about the gaps, in words
+};
+
+struct Identification {
+  size_t samples = 0;
+  double sample_rate_hz = 0.0;
+  double duration_s = 0.0;
+  double spectrum_bin_hz = 0.0;
+  GapReport gaps;
+  std::vector<ModeReport> modes;  ///< sorted by frequency
+  DampedSinusoidFit fit;          ///< the joint fit (offset, trend, noise, block length, iterations)
+  std::vector<std::string> warnings;
+};
+
+/// Identification with a reusable FFT plan (prepare() creates it; identify() reuses it for signals
+/// up to that length and re-plans only for longer ones). Not thread-safe.
+class Identifier {
+ public:
+  explicit Identifier(IdentifyOptions options = {});
+  ~Identifier();
+  /// Creates the FFTW plan for signals of up to `samples` samples.
+  void prepare(size_t samples);
+  /// Throws std::invalid_argument for a signal that cannot be identified (fewer than 16 samples,
+  /// non-finite values, no oscillation of at least two cycles above the noise floor).
+  Identification identify(const Signal& signal);
+  const IdentifyOptions& options() const { return options_; }
+
+ private:
+  IdentifyOptions options_;
+  std::unique_ptr<SpectrumAnalyzer> spectrum_;
+};
+
+}  // namespace flexid::identify

@@ -1,0 +1,151 @@
+#include "flexid/identify/modal_identification.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace flexid::identify {
+
+Identifier::Identifier(IdentifyOptions o) : options_(o) {}
+Identifier::~Identifier() = default;
+
+void Identifier::prepare(size_t samples) {
+  if (!spectrum_ || spectrum_->max_samples() < samples)
+    spectrum_ = std::make_unique<SpectrumAnalyzer>(std::max<size_t>(samples, 8), options_.spectrum.zero_padding);
+}
+
+namespace {
+std::string fmt(double v, int prec = 4) {
+  std::ostringstream s;
+  s.precision(prec);
+  s << v;
+  return s.str();
+}
+}  // namespace
+
+Identification Identifier::identify(const Signal& s) {
+  const SignalLayout L = analyse_layout(s);
+  if (s.value.size() < 16) throw std::invalid_argument("signal: at least 16 samples are needed, got " + std::to_string(s.value.size()));
+  Identification R;
+  R.samples = s.value.size();
+  R.sample_rate_hz = 1.0 / L.step_s;
+  R.duration_s = s.t_s.back() - s.t_s.front();
+  const Segment longest = L.segments[L.longest_segment()];
+  R.gaps.missing_frames = L.missing_frames;
+  R.gaps.segments = static_cast<int>(L.segments.size());
+  // The spectrum gives start values only. From the longest gap-free segment when it holds at least
+  // half the samples; otherwise the DFT of the valid samples on the whole frame grid.
+  std::vector<SpectralPeak> peaks;
+  const bool use_segment = 2 * longest.count >= s.value.size();
+  const std::string fit_words = "the damped-sinusoid fit uses every valid sample at its own time across all " +
+                                std::to_string(L.segments.size()) +
+                                " segments; peaks for the decrement are taken within segments, no cycle spans a gap";
+  if (use_segment) {
+    R.gaps.spectrum_first_frame = s.frame[longest.first];
+    R.gaps.spectrum_samples = longest.count;
+    R.gaps.method = L.segments.size() == 1
+                        ? "no gaps"
+                        : "nothing filled: the spectrum (start values only) is taken from the longest gap-free segment (" +
+                              std::to_string(longest.count) + " samples from frame " +
+                              std::to_string(s.frame[longest.first]) + "); " + fit_words;
+    prepare(longest.count);
+    peaks = spectrum_->peaks(s.value.data() + longest.first, longest.count, L.step_s, options_.spectrum);
+  } else {
+    const size_t grid = static_cast<size_t>(s.frame.back() - s.frame.front() + 1);
+    if (grid > 20 * s.value.size())
+      throw std::invalid_argument("signal: " + std::to_string(s.value.size()) + " valid samples spread over " +
+                                  std::to_string(grid) + " frames: too sparse to identify");
+    std::vector<double> y(grid, 0.0);
+    std::vector<unsigned char> valid(grid, 0);
+    for (size_t i = 0; i < s.value.size(); ++i) {
+      const size_t g = static_cast<size_t>(s.frame[i] - s.frame.front());
+      y[g] = s.value[i];
+      valid[g] = 1;
+    }
+    R.gaps.spectrum_first_frame = s.frame.front();
+    R.gaps.spectrum_samples = s.value.size();
+    R.gaps.method = "nothing filled: the spectrum (start values only) is the DFT of the valid samples at their frame "
+                    "times (missing frames contribute nothing); " + fit_words;
+    prepare(grid);
+    peaks = spectrum_->peaks(y.data(), valid.data(), grid, L.step_s, options_.spectrum);
+  }
+  R.spectrum_bin_hz = spectrum_->bin_hz();
+  if (peaks.empty())
+    throw std::invalid_argument("signal: no oscillation of at least two cycles stands " +
+                                fmt(options_.spectrum.peak_to_floor_db) + " dB above the noise floor");
+
+  // Fit all peaks jointly; drop the insignificant modes and refit.
+  DampedSinusoidFit fit;
+  for (int pass = 0; pass < 3; ++pass) {
+    std::vector<DampedSinusoidStart> start;
+    for (const SpectralPeak& p : peaks) start.push_back({p.f_hz, -1.0});
+    fit = fit_damped_sinusoids(s, L, start, options_.fit);
+    std::vector<SpectralPeak> kept;
+    for (size_t k = 0; k < fit.modes.size(); ++k) {
+      const FittedMode& m = fit.modes[k];
+      const bool ok = std::isfinite(m.f_hz) && m.f_hz > 0 && m.f_hz < 0.5 * R.sample_rate_hz &&
+                      m.amplitude > options_.min_amplitude_snr * m.amplitude_std &&
+                      std::abs(m.f_damped_hz - peaks[k].f_hz) < 4 * R.spectrum_bin_hz * 4;
+      if (ok) kept.push_back(peaks[k]);
+    }
+    if (kept.size() == peaks.size()) break;
+    if (kept.empty())
+      throw std::invalid_argument("signal: the damped-sinusoid fit found no significant mode");
+    peaks = kept;
+  }
+  R.fit = fit;
+  if (!fit.converged) R.warnings.push_back("the damped-sinusoid fit did not converge in " + std::to_string(fit.iterations) + " iterations");
+
+  // Per mode: the signal with the line and the other modes removed, its half-cycle peaks, decrement.
+  std::vector<double> model_all(s.value.size());
+  for (size_t i = 0; i < s.value.size(); ++i) model_all[i] = fit.evaluate(s.t_s[i]);
+  for (size_t k = 0; k < fit.modes.size(); ++k) {
+    ModeReport mr;
+    mr.fit = fit.modes[k];
+    mr.spectral_f_hz = peaks[k].f_hz;
+    mr.spectral_peak_db = peaks[k].floor_ratio_db;
+    std::vector<double> y(s.value.size());
+    for (size_t i = 0; i < y.size(); ++i) y[i] = s.value[i] - model_all[i] + fit.evaluate(s.t_s[i], static_cast<int>(k));
+    const std::vector<Peak> pk = find_half_cycle_peaks(s, L, y, mr.fit.f_damped_hz, 3.0 * fit.noise_std);
+    if (pk.size() >= 4) {
+      try {
+        mr.decrement = log_decrement_from_peaks(pk, mr.fit.f_damped_hz, mr.fit.omega_rad_s);
+        mr.has_decrement = true;
+      } catch (const std::invalid_argument&) {
+      }
+    }
+    R.modes.push_back(std::move(mr));
+  }
+
+  // Warnings.
+  if (!R.modes.empty()) {
+    const ModeReport& m1 = R.modes.front();
+    for (size_t k = 1; k < R.modes.size(); ++k) {
+      const double ratio = R.modes[k].fit.f_hz / m1.fit.f_hz, n = std::round(ratio);
+      if (n >= 2 && std::abs(ratio - n) < 0.005 * n)
+        R.warnings.push_back("mode at " + fmt(R.modes[k].fit.f_hz) + " Hz is within 0.5 % of " + fmt(n, 2) +
+                             " x mode 1: possibly a harmonic of a nonlinear oscillation, not a mode");
+    }
+    if (options_.reference_length_m > 0 && m1.fit.amplitude > options_.large_amplitude_fraction * options_.reference_length_m)
+      R.warnings.push_back("large amplitude: mode 1 starts at " + fmt(m1.fit.amplitude) + " (" +
+                           fmt(100 * m1.fit.amplitude / options_.reference_length_m, 3) +
+                           " % of the beam length): every linear estimate (frequency, damping, E) is biased there; "
+                           "fit the nonlinear model instead (flexid fit)");
+    if (m1.has_decrement && m1.decrement.bands.size() >= 2) {
+      const AmplitudeBand &lo = m1.decrement.bands.front(), &hi = m1.decrement.bands.back();
+      const double dz = hi.zeta - lo.zeta, sz = std::hypot(hi.zeta_std, lo.zeta_std);
+      if (std::abs(dz) > 3 * sz && std::abs(dz) > 0.1 * std::abs(lo.zeta))
+        R.warnings.push_back("amplitude-dependent damping: mode 1 zeta is " + fmt(hi.zeta) + " at amplitudes " +
+                             fmt(hi.amplitude_min) + "-" + fmt(hi.amplitude_max) + " and " + fmt(lo.zeta) + " at " +
+                             fmt(lo.amplitude_min) + "-" + fmt(lo.amplitude_max));
+      const double df = hi.f_hz - lo.f_hz, sf = std::hypot(hi.f_std_hz, lo.f_std_hz);
+      if (lo.f_hz > 0 && hi.f_hz > 0 && std::abs(df) > 3 * sf && std::abs(df) > 1e-3 * lo.f_hz)
+        R.warnings.push_back("amplitude-dependent frequency: mode 1 has " + fmt(hi.f_hz, 6) + " Hz at large and " +
+                             fmt(lo.f_hz, 6) + " Hz at small amplitude");
+    }
+  }
+  return R;
+}
+
+}  // namespace flexid::identify

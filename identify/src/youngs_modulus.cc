@@ -63,7 +63,7 @@ GravityAwareModulus youngs_modulus_gravity_aware(const ancf::CantileverSpec& spe
     const double g1 = std::log(first_frequency(spec, std::exp(x1), &sag)) - lf;
     ++r.evaluations;
     if (x1 != x0 && g1 != g0) slope = (g1 - g0) / (x1 - x0);
-    if (std::abs(g1) < 1e-11) {
+    if (std::abs(g1) < 1e-8) {  // the static solve (tolerance 1e-11) leaves ~1e-9 of noise in ln f
       r.youngs_modulus_pa = std::exp(x1);
       r.log_slope = slope;
       r.tip_sag_m = sag;

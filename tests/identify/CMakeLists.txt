@@ -2,4 +2,6 @@ flexid_test(test_identify SOURCES
   cantilever_frequency_test.cc
   material_test.cc
   modal_identification_test.cc
+  log_decrement_test.cc
+  youngs_modulus_test.cc
   LIBS flexid::identify)

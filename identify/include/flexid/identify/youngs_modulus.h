@@ -29,7 +29,7 @@ struct GravityAwareModulus {
 };
 
 /// Solves first_frequency_gravity_aware(spec, E) = f1_hz for E by the secant method in ln E from
-/// e_start (e.g. the tip-body formula), to a relative frequency mismatch below 1e-11.
+/// e_start (e.g. the tip-body formula), to a relative frequency mismatch below 1e-8 (E to ~3e-8).
 /// Throws std::runtime_error when it does not converge in 40 evaluations.
 GravityAwareModulus youngs_modulus_gravity_aware(const ancf::CantileverSpec& spec, double f1_hz, double e_start_pa);
 

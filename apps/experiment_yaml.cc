@@ -17,9 +17,12 @@ ancf::CantileverExperiment read_experiment(const std::string& file) {
   ancf::CantileverSpec& b = ex.beam;
 
   const YamlSection beam = top.section("beam", {"length_m", "cross_section", "density_kg_m3", "youngs_modulus_pa",
-                                                "elements", "clamp_angle_deg"});
+                                                "elements", "clamp_angle_deg",
+                                                "length_tolerance_m", "density_tolerance_kg_m3"});
   b.length_m = beam.number("length_m");
-  const YamlSection cs = beam.section("cross_section", {"shape", "diameter_m", "width_m", "thickness_m"});
+  const YamlSection cs = beam.section("cross_section", {"shape", "diameter_m", "width_m", "thickness_m",
+                                                        "diameter_tolerance_m", "width_tolerance_m",
+                                                        "thickness_tolerance_m"});
   const std::string shape = cs.text("shape");
   if (shape == "circle") {
     b.section = ancf::CrossSection::circle(cs.number("diameter_m"));
@@ -33,7 +36,8 @@ ancf::CantileverExperiment read_experiment(const std::string& file) {
   b.elements = beam.integer_or("elements", 8);
   b.clamp_angle_rad = beam.number_or("clamp_angle_deg", 0.0) * M_PI / 180.0;
 
-  if (auto tip = top.optional_section("tip_body", {"mass_kg", "com_offset_m", "inertia_kg_m2"})) {
+  if (auto tip = top.optional_section("tip_body", {"mass_kg", "com_offset_m", "inertia_kg_m2",
+                                                   "mass_tolerance_kg"})) {
     ancf::TipBodySpec t;
     t.mass_kg = tip->number("mass_kg");
     t.com_offset_m = tip->vector2_or("com_offset_m", Eigen::Vector2d::Zero());

@@ -15,5 +15,6 @@ struct Verb {
 };
 
 Verb add_simulate(CLI::App& app);
+Verb add_identify(CLI::App& app);
 
 }  // namespace flexid::app

@@ -25,22 +25,20 @@ struct Blocks {
   double step = 0.0;
 };
 
-Blocks make_blocks(const Signal& s, const SignalLayout& L, int M, double f_ref) {
+/// Blocks of m(t) consecutive frames (m chosen at each block's first frame), never across a gap.
+template <typename BlockLength>
+Blocks make_blocks(const Signal& s, const SignalLayout& L, double f_ref, int M_max, const BlockLength& m_at) {
   Blocks b;
-  b.M = M;
+  b.M = M_max;
   b.step = L.step_s;
-  size_t nb = 0;
-  for (const Segment& g : L.segments) nb += (g.count + static_cast<size_t>(M) - 1) / static_cast<size_t>(M);
-  b.tau.reserve(nb);
-  b.mean.reserve(nb);
-  b.sqrtm.reserve(nb);
-  b.m.reserve(nb);
-  b.cont.reserve(nb);
+  b.tau.reserve(s.value.size() / static_cast<size_t>(M_max) + L.segments.size() + 1);
   double prev_centre = -1e300;
-  int prev_m = 0;
+  int prev_m = 0, run = 0;
   for (const Segment& g : L.segments) {
-    for (size_t i = 0; i < g.count; i += static_cast<size_t>(M)) {
-      const size_t k = std::min(static_cast<size_t>(M), g.count - i);
+    size_t i = 0;
+    while (i < g.count) {
+      const int want = std::clamp(m_at(s.t_s[g.first + i]), 1, M_max);
+      const size_t k = std::min(static_cast<size_t>(want), g.count - i);
       double sum = 0;
       for (size_t j = 0; j < k; ++j) sum += s.value[g.first + i + j];
       const double centre = static_cast<double>(s.frame[g.first + i]) + 0.5 * static_cast<double>(k - 1);
@@ -49,10 +47,13 @@ Blocks make_blocks(const Signal& s, const SignalLayout& L, int M, double f_ref) 
       b.mean.push_back(sum / static_cast<double>(k));
       b.sqrtm.push_back(std::sqrt(static_cast<double>(k)));
       b.m.push_back(mi);
-      const bool c = mi == M && prev_m == M && centre - prev_centre == static_cast<double>(M) && (b.m.size() % 512) != 0;
+      // Rotation from the previous block is exact when it is the same length and directly before;
+      // re-anchored every 512 blocks against round-off.
+      const bool c = mi == prev_m && centre - prev_centre == static_cast<double>(mi) && ++run % 512 != 0;
       b.cont.push_back(c ? 1 : 0);
       prev_centre = centre;
       prev_m = mi;
+      i += k;
     }
   }
   return b;
@@ -65,46 +66,35 @@ class Model {
   int num_params() const { return P_; }
   int num_residuals() const { return static_cast<int>(b_.tau.size()); }
 
-  /// r_i = sqrt(m_i) (model_i - mean_i); J row-major (n x P) when not null.
-  void evaluate(const double* p, double* r, double* J) const {
-    const size_t n = b_.tau.size();
+  /// r_i = sqrt(m_i) (model_i - mean_i) for blocks [lo, hi); J row-major ((hi - lo) x P) when not null.
+  void evaluate(const double* p, size_t lo, size_t hi, double* r, double* J) const {
+    prepare(p);
     const int P = P_;
-    for (size_t i = 0; i < n; ++i) {
+    for (size_t i = lo; i < hi; ++i) {
       const double w = b_.sqrtm[i];
-      r[i] = w * (p[0] + p[1] * b_.tau[i] - b_.mean[i]);
+      r[i - lo] = w * (p[0] + p[1] * b_.tau[i] - b_.mean[i]);
       if (J) {
-        double* row = J + i * static_cast<size_t>(P);
+        double* row = J + (i - lo) * static_cast<size_t>(P);
         row[0] = w;
         row[1] = w * b_.tau[i];
       }
     }
-    std::vector<cd> H(static_cast<size_t>(b_.M) + 1), Hp(static_cast<size_t>(b_.M) + 1);
+    const size_t nm = static_cast<size_t>(b_.M) + 1;
     for (int k = 0; k < K_; ++k) {
-      const double om = p[2 + 4 * k], sg = p[3 + 4 * k], a = p[4 + 4 * k], bb = p[5 + 4 * k];
-      const cd s(-sg, om), C(a, -bb);
-      // H_m(s) = mean over j of e^{s (j - (m-1)/2) h}, and its s-derivative.
-      for (int m = 1; m <= b_.M; ++m) {
-        cd h(0, 0), hp(0, 0);
-        for (int j = 0; j < m; ++j) {
-          const double d = (j - 0.5 * (m - 1)) * b_.step;
-          const cd e = std::exp(s * d);
-          h += e;
-          hp += d * e;
-        }
-        H[static_cast<size_t>(m)] = h / static_cast<double>(m);
-        Hp[static_cast<size_t>(m)] = hp / static_cast<double>(m);
-      }
-      const cd stepf = std::exp(s * (b_.M * b_.step));
+      const cd s(-p[3 + 4 * k], p[2 + 4 * k]), C(p[4 + 4 * k], -p[5 + 4 * k]);
+      const cd* H = &H_[static_cast<size_t>(k) * nm];
+      const cd* Hp = &Hp_[static_cast<size_t>(k) * nm];
+      const cd* stepm = &step_[static_cast<size_t>(k) * nm];
       cd z(1, 0);
-      for (size_t i = 0; i < n; ++i) {
+      for (size_t i = lo; i < hi; ++i) {
         const double tau = b_.tau[i];
-        z = b_.cont[i] ? z * stepf : std::exp(s * tau);
         const size_t m = static_cast<size_t>(b_.m[i]);
+        z = (b_.cont[i] && i > lo) ? z * stepm[m] : std::exp(s * tau);
         const cd E = H[m] * z;
         const double w = b_.sqrtm[i];
-        r[i] += w * (C * E).real();
+        r[i - lo] += w * (C * E).real();
         if (J) {
-          double* row = J + i * static_cast<size_t>(P) + 2 + 4 * k;
+          double* row = J + (i - lo) * static_cast<size_t>(P) + 2 + 4 * k;
           const cd D = C * (Hp[m] + tau * H[m]) * z;
           row[0] = -w * D.imag();
           row[1] = -w * D.real();
@@ -116,18 +106,47 @@ class Model {
   }
 
  private:
+  /// H_m(s) = mean over j of e^{s (j - (m-1)/2) h} and its s-derivative for m = 1..M, per mode;
+  /// recomputed only when the parameters change (Ceres evaluates the chunks with the same ones).
+  void prepare(const double* p) const {
+    if (!last_.empty() && std::equal(last_.begin(), last_.end(), p)) return;
+    last_.assign(p, p + P_);
+    const size_t nm = static_cast<size_t>(b_.M) + 1;
+    H_.assign(static_cast<size_t>(K_) * nm, cd(0, 0));
+    Hp_.assign(static_cast<size_t>(K_) * nm, cd(0, 0));
+    step_.assign(static_cast<size_t>(K_) * nm, cd(0, 0));
+    for (int k = 0; k < K_; ++k) {
+      const cd s(-p[3 + 4 * k], p[2 + 4 * k]);
+      for (int m = 1; m <= b_.M; ++m) {
+        cd h(0, 0), hp(0, 0);
+        for (int j = 0; j < m; ++j) {
+          const double d = (j - 0.5 * (m - 1)) * b_.step;
+          const cd e = std::exp(s * d);
+          h += e;
+          hp += d * e;
+        }
+        H_[static_cast<size_t>(k) * nm + static_cast<size_t>(m)] = h / static_cast<double>(m);
+        Hp_[static_cast<size_t>(k) * nm + static_cast<size_t>(m)] = hp / static_cast<double>(m);
+        step_[static_cast<size_t>(k) * nm + static_cast<size_t>(m)] = std::exp(s * (m * b_.step));
+      }
+    }
+  }
+
   const Blocks& b_;
   int K_, P_;
+  mutable std::vector<double> last_;
+  mutable std::vector<cd> H_, Hp_, step_;
 };
 
+/// One chunk of blocks as a Ceres residual block (small chunks keep Ceres' scratch small).
 class ModelCost : public ceres::CostFunction {
  public:
-  explicit ModelCost(const Model& m) : m_(m) {
-    set_num_residuals(m.num_residuals());
+  ModelCost(const Model& m, size_t lo, size_t hi) : m_(m), lo_(lo), hi_(hi) {
+    set_num_residuals(static_cast<int>(hi - lo));
     mutable_parameter_block_sizes()->push_back(m.num_params());
   }
   bool Evaluate(double const* const* p, double* r, double** J) const override {
-    m_.evaluate(p[0], r, J ? J[0] : nullptr);
+    m_.evaluate(p[0], lo_, hi_, r, J ? J[0] : nullptr);
     for (int i = 0; i < num_residuals(); ++i)
       if (!std::isfinite(r[i])) return false;
     return true;
@@ -135,27 +154,55 @@ class ModelCost : public ceres::CostFunction {
 
  private:
   const Model& m_;
+  size_t lo_, hi_;
 };
 
-/// Linear least squares for (c0, c1, a_k, b_k) with fixed (omega_k, sigma_k) on blocks [lo, hi).
-Eigen::VectorXd linear_amplitudes(const Blocks& b, size_t lo, size_t hi, const std::vector<double>& om,
-                                  const std::vector<double>& sg) {
-  const int K = static_cast<int>(om.size());
-  Eigen::MatrixXd A(static_cast<Eigen::Index>(hi - lo), 2 + 2 * K);
-  Eigen::VectorXd y(static_cast<Eigen::Index>(hi - lo));
-  for (size_t i = lo; i < hi; ++i) {
-    const Eigen::Index r = static_cast<Eigen::Index>(i - lo);
-    const double w = b.sqrtm[i], t = b.tau[i];
-    A(r, 0) = w;
-    A(r, 1) = w * t;
-    for (int k = 0; k < K; ++k) {
-      const double e = std::exp(-sg[static_cast<size_t>(k)] * t);
-      A(r, 2 + 2 * k) = w * e * std::cos(om[static_cast<size_t>(k)] * t);
-      A(r, 3 + 2 * k) = w * e * std::sin(om[static_cast<size_t>(k)] * t);
-    }
-    y[r] = w * b.mean[i];
+struct LinearFit {
+  Eigen::VectorXd x;     ///< c0, c1, then a_k, b_k
+  double rss = 0;        ///< sum of m (model - mean)^2: per-sample units
+  double samples = 0;    ///< sum of m
+};
+
+/// Linear least squares for (c0, c1, a_k, b_k) with fixed (omega_k, sigma_k) on blocks [lo, hi)
+/// (the block factors H ~ 1 are ignored: start values only).
+LinearFit linear_amplitudes(const Blocks& b, size_t lo, size_t hi, const std::vector<double>& om,
+                            const std::vector<double>& sg) {
+  // Normal equations accumulated row by row (P <= 2 + 2K columns; no n x P matrix), each mode's
+  // e^{s tau} by rotation from block to block.
+  const int K = static_cast<int>(om.size()), Q = 2 + 2 * K;
+  const size_t nm = static_cast<size_t>(b.M) + 1;
+  std::vector<cd> sk(static_cast<size_t>(K)), stepm(static_cast<size_t>(K) * nm), z(static_cast<size_t>(K));
+  for (int k = 0; k < K; ++k) {
+    sk[static_cast<size_t>(k)] = cd(-sg[static_cast<size_t>(k)], om[static_cast<size_t>(k)]);
+    for (size_t m = 1; m < nm; ++m)
+      stepm[static_cast<size_t>(k) * nm + m] = std::exp(sk[static_cast<size_t>(k)] * (static_cast<double>(m) * b.step));
   }
-  return A.colPivHouseholderQr().solve(y);
+  Eigen::MatrixXd AtA = Eigen::MatrixXd::Zero(Q, Q);
+  Eigen::VectorXd Aty = Eigen::VectorXd::Zero(Q), row(Q);
+  double yty = 0;
+  LinearFit f;
+  for (size_t i = lo; i < hi; ++i) {
+    const double w = b.sqrtm[i];
+    row[0] = w;
+    row[1] = w * b.tau[i];
+    for (int k = 0; k < K; ++k) {
+      const size_t ku = static_cast<size_t>(k);
+      z[ku] = (b.cont[i] && i > lo) ? z[ku] * stepm[ku * nm + static_cast<size_t>(b.m[i])] : std::exp(sk[ku] * b.tau[i]);
+      row[2 + 2 * k] = w * z[ku].real();
+      row[3 + 2 * k] = w * z[ku].imag();
+    }
+    const double y = w * b.mean[i];
+    AtA.selfadjointView<Eigen::Lower>().rankUpdate(row);
+    Aty += y * row;
+    yty += y * y;
+    f.samples += b.m[i];
+  }
+  AtA = AtA.selfadjointView<Eigen::Lower>();
+  const Eigen::VectorXd d = AtA.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd S = d.asDiagonal() * AtA * d.asDiagonal();
+  f.x = d.asDiagonal() * S.ldlt().solve(d.asDiagonal() * Aty);
+  f.rss = std::max(0.0, yty - 2 * f.x.dot(Aty) + f.x.dot(AtA * f.x));
+  return f;
 }
 
 }  // namespace
@@ -172,6 +219,21 @@ double DampedSinusoidFit::evaluate(double t, int only) const {
   return y;
 }
 
+void DampedSinusoidFit::mode_values(const Signal& s, double step_s, int k, std::vector<double>* out) const {
+  const FittedMode& m = modes.at(static_cast<size_t>(k));
+  const cd sp(-m.sigma_per_s, 2 * M_PI * m.f_damped_hz), C(m.a, -m.b), step = std::exp(sp * step_s);
+  out->resize(s.value.size());
+  cd z;
+  for (size_t i = 0; i < s.value.size(); ++i) {
+    // Rotate from the previous frame; re-anchor after a gap and every 1024 frames (round-off).
+    if (i > 0 && s.frame[i] == s.frame[i - 1] + 1 && (i & 1023) != 0)
+      z *= step;
+    else
+      z = std::exp(sp * (s.t_s[i] - t_ref_s));
+    (*out)[i] = (C * z).real();
+  }
+}
+
 DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
                                        const std::vector<DampedSinusoidStart>& start,
                                        const DampedSinusoidOptions& o) {
@@ -184,58 +246,109 @@ DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
   }
   const double dt = L.step_s;
   const int M = std::max(1, static_cast<int>(std::floor(1.0 / (fmax * dt * o.blocks_per_period))));
-  const double f_ref = 0.5 * static_cast<double>(s.frame.front() + s.frame.back());
-  const Blocks b = make_blocks(s, L, M, f_ref);
+  // The reference time: the first sample (where a decaying mode's amplitude is best defined).
+  const double f_ref = static_cast<double>(s.frame.front());
+  const Blocks fine = make_blocks(s, L, f_ref, M, [M](double) { return M; });
   const int P = 2 + 4 * K;
-  if (static_cast<int>(b.tau.size()) < 2 * P)
+  if (static_cast<int>(fine.tau.size()) < 2 * P)
     throw std::invalid_argument("damped sinusoid fit: too few samples for " + std::to_string(K) + " modes");
 
-  // Start: sigma from the amplitudes of the two halves, then the linear parameters.
+  // Start: sigma from the decay of the amplitudes in up to 8 consecutive windows (each a linear fit
+  // with sigma = 0; windows where a mode is below 3 standard errors are left out), then the linear
+  // parameters for those sigmas.
   std::vector<double> om(static_cast<size_t>(K)), sg(static_cast<size_t>(K), 0.0);
   for (int k = 0; k < K; ++k) om[static_cast<size_t>(k)] = 2 * M_PI * start[static_cast<size_t>(k)].f_hz;
-  const size_t half = static_cast<size_t>(std::lower_bound(b.tau.begin(), b.tau.end(), 0.0) - b.tau.begin());
-  const bool halves_ok = half >= static_cast<size_t>(2 * P) && b.tau.size() - half >= static_cast<size_t>(2 * P);
-  Eigen::VectorXd x1, x2;
-  double t1 = 0, t2 = 0;
-  if (halves_ok) {
-    x1 = linear_amplitudes(b, 0, half, om, sg);
-    x2 = linear_amplitudes(b, half, b.tau.size(), om, sg);
-    for (size_t i = 0; i < half; ++i) t1 += b.tau[i];
-    for (size_t i = half; i < b.tau.size(); ++i) t2 += b.tau[i];
-    t1 /= static_cast<double>(half);
-    t2 /= static_cast<double>(b.tau.size() - half);
+  const Blocks& b0 = fine;
+  const size_t nbk = b0.tau.size();
+  const int W = std::clamp(static_cast<int>(nbk / static_cast<size_t>(4 * P)), 1, 8);
+  std::vector<std::vector<double>> wt(static_cast<size_t>(K)), wl(static_cast<size_t>(K)), ww(static_cast<size_t>(K));
+  if (W >= 2) {
+    const std::vector<double> zero(static_cast<size_t>(K), 0.0);
+    for (int w = 0; w < W; ++w) {
+      const size_t lo = nbk * static_cast<size_t>(w) / static_cast<size_t>(W), hi = nbk * static_cast<size_t>(w + 1) / static_cast<size_t>(W);
+      const LinearFit lf = linear_amplitudes(b0, lo, hi, om, zero);
+      double tc = 0;
+      for (size_t i = lo; i < hi; ++i) tc += b0.tau[i];
+      tc /= static_cast<double>(hi - lo);
+      const double se = std::sqrt(2.0 * lf.rss / std::max(1.0, static_cast<double>(hi - lo) - P) / lf.samples);
+      for (int k = 0; k < K; ++k) {
+        const double A = std::hypot(lf.x[2 + 2 * k], lf.x[3 + 2 * k]);
+        if (A > 3 * se) {
+          wt[static_cast<size_t>(k)].push_back(tc);
+          wl[static_cast<size_t>(k)].push_back(std::log(A));
+          ww[static_cast<size_t>(k)].push_back(A * A);
+        }
+      }
+    }
   }
   for (int k = 0; k < K; ++k) {
     const size_t ku = static_cast<size_t>(k);
     double sgk = start[ku].sigma_per_s;
     if (sgk < 0) {
       sgk = 0;
-      if (halves_ok) {
-        const double A1 = std::hypot(x1[2 + 2 * k], x1[3 + 2 * k]), A2 = std::hypot(x2[2 + 2 * k], x2[3 + 2 * k]);
-        const double est = std::log(A1 / A2) / (t2 - t1);
+      if (wt[ku].size() >= 2) {
+        double Wsum = 0, X = 0, Y = 0, Sxx = 0, Sxy = 0;
+        for (size_t i = 0; i < wt[ku].size(); ++i) { Wsum += ww[ku][i]; X += ww[ku][i] * wt[ku][i]; Y += ww[ku][i] * wl[ku][i]; }
+        X /= Wsum;
+        Y /= Wsum;
+        for (size_t i = 0; i < wt[ku].size(); ++i) {
+          Sxx += ww[ku][i] * (wt[ku][i] - X) * (wt[ku][i] - X);
+          Sxy += ww[ku][i] * (wt[ku][i] - X) * (wl[ku][i] - Y);
+        }
+        const double est = Sxx > 0 ? -Sxy / Sxx : 0.0;
         if (std::isfinite(est)) sgk = std::clamp(est, 0.0, 0.3 * om[ku]);
       }
     }
     sg[ku] = sgk;
   }
-  const Eigen::VectorXd lin = linear_amplitudes(b, 0, b.tau.size(), om, sg);
+  // Where a mode has decayed below 3 % of the noise (with its decay rate taken 30 % slower, to be
+  // safe), the data hold < 0.1 % of its information: the blocks there may be as long as the
+  // fastest mode still present allows (the model stays exact; only that mode's remainder is lost).
+  LinearFit lin = linear_amplitudes(fine, 0, fine.tau.size(), om, sg);
+  const double noise = std::sqrt(lin.rss / std::max(1.0, static_cast<double>(fine.tau.size()) - P) / (lin.samples / static_cast<double>(fine.tau.size())));
+  std::vector<double> t_end(static_cast<size_t>(K), 1e300);
+  double fmin = fmax;
+  bool adaptive = false;
+  for (int k = 0; k < K; ++k) {
+    const size_t ku = static_cast<size_t>(k);
+    fmin = std::min(fmin, start[ku].f_hz);
+    const double A = std::hypot(lin.x[2 + 2 * k], lin.x[3 + 2 * k]);
+    if (sg[ku] > 0 && A > 0.03 * noise && noise > 0) {
+      t_end[ku] = std::log(A / (0.03 * noise)) / (0.7 * sg[ku]);
+      adaptive = adaptive || t_end[ku] < fine.tau.back();
+    }
+  }
+  Blocks adapted;
+  if (adaptive) {
+    adapted = make_blocks(s, L, f_ref, std::max(1, static_cast<int>(std::floor(1.0 / (fmin * dt * o.blocks_per_period)))),
+                          [&](double t) {
+                            double f = fmin;
+                            for (int k = 0; k < K; ++k)
+                              if (t - s.t_s.front() < t_end[static_cast<size_t>(k)]) f = std::max(f, start[static_cast<size_t>(k)].f_hz);
+                            return std::max(1, static_cast<int>(std::floor(1.0 / (f * dt * o.blocks_per_period))));
+                          });
+    lin = linear_amplitudes(adapted, 0, adapted.tau.size(), om, sg);
+  }
+  const Blocks& b = adaptive ? adapted : fine;
   std::vector<double> p(static_cast<size_t>(P));
-  p[0] = lin[0];
-  p[1] = lin[1];
+  p[0] = lin.x[0];
+  p[1] = lin.x[1];
   for (int k = 0; k < K; ++k) {
     p[static_cast<size_t>(2 + 4 * k)] = om[static_cast<size_t>(k)];
     p[static_cast<size_t>(3 + 4 * k)] = sg[static_cast<size_t>(k)];
-    p[static_cast<size_t>(4 + 4 * k)] = lin[2 + 2 * k];
-    p[static_cast<size_t>(5 + 4 * k)] = lin[3 + 2 * k];
+    p[static_cast<size_t>(4 + 4 * k)] = lin.x[2 + 2 * k];
+    p[static_cast<size_t>(5 + 4 * k)] = lin.x[3 + 2 * k];
   }
 
   const Model model(b, K);
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(po);
-  problem.AddResidualBlock(new ModelCost(model), nullptr, p.data());
+  constexpr size_t kChunk = 512;
+  for (size_t lo = 0; lo < b.tau.size(); lo += kChunk)
+    problem.AddResidualBlock(new ModelCost(model, lo, std::min(b.tau.size(), lo + kChunk)), nullptr, p.data());
   ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   so.max_num_iterations = o.max_iterations;
   so.function_tolerance = 1e-14;
   so.parameter_tolerance = 1e-12;
@@ -248,7 +361,7 @@ DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
   // Covariance s^2 (J^T J)^-1 at the solution.
   const size_t n = b.tau.size();
   std::vector<double> r(n), Jv(n * static_cast<size_t>(P));
-  model.evaluate(p.data(), r.data(), Jv.data());
+  model.evaluate(p.data(), 0, n, r.data(), Jv.data());
   const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(
       Jv.data(), static_cast<Eigen::Index>(n), P);
   const Eigen::Map<const Eigen::VectorXd> rv(r.data(), static_cast<Eigen::Index>(n));

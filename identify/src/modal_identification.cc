@@ -11,8 +11,38 @@ Identifier::Identifier(IdentifyOptions o) : options_(o) {}
 Identifier::~Identifier() = default;
 
 void Identifier::prepare(size_t samples) {
-  if (!spectrum_ || spectrum_->max_samples() < samples)
-    spectrum_ = std::make_unique<SpectrumAnalyzer>(std::max<size_t>(samples, 8), options_.spectrum.zero_padding);
+  if (spectra_[0] && spectra_[0]->max_samples() >= samples) return;
+  for (int level = 0; level < 3; ++level)
+    spectra_[level] =
+        std::make_unique<SpectrumAnalyzer>(std::max<size_t>(samples >> (2 * level), 8), options_.spectrum.zero_padding);
+}
+
+std::vector<Identifier::StartPeak> Identifier::spectral_peaks(const double* y, const unsigned char* valid, size_t n,
+                                                              double dt, double* bin_hz) {
+  prepare(n);
+  std::vector<StartPeak> all;
+  for (int level = 0; level < 3; ++level) {
+    const size_t len = n >> (2 * level);
+    if (level > 0 && len < 64) break;
+    SpectrumAnalyzer& a = *spectra_[level];
+    std::vector<SpectralPeak> pk;
+    try {
+      pk = valid ? a.peaks(y, valid, len, dt, options_.spectrum) : a.peaks(y, len, dt, options_.spectrum);
+    } catch (const std::invalid_argument&) {
+      if (level == 0) throw;
+      continue;  // too few valid samples in the prefix
+    }
+    if (level == 0) *bin_hz = a.bin_hz();
+    const double lobe_hz = 2.0 / (static_cast<double>(len) * dt);  // Hann: +-2 bins of the unpadded length
+    for (const SpectralPeak& p : pk) {
+      bool known = false;
+      for (const StartPeak& q : all) known = known || std::abs(p.f_hz - q.peak.f_hz) < std::max(lobe_hz, q.lobe_hz);
+      if (!known) all.push_back({p, lobe_hz});
+    }
+  }
+  if (all.size() > static_cast<size_t>(options_.spectrum.max_peaks)) all.resize(static_cast<size_t>(options_.spectrum.max_peaks));
+  std::sort(all.begin(), all.end(), [](const StartPeak& a, const StartPeak& b) { return a.peak.f_hz < b.peak.f_hz; });
+  return all;
 }
 
 namespace {
@@ -36,7 +66,7 @@ Identification Identifier::identify(const Signal& s) {
   R.gaps.segments = static_cast<int>(L.segments.size());
   // The spectrum gives start values only. From the longest gap-free segment when it holds at least
   // half the samples; otherwise the DFT of the valid samples on the whole frame grid.
-  std::vector<SpectralPeak> peaks;
+  std::vector<StartPeak> peaks;
   const bool use_segment = 2 * longest.count >= s.value.size();
   const std::string fit_words = "the damped-sinusoid fit uses every valid sample at its own time across all " +
                                 std::to_string(L.segments.size()) +
@@ -49,8 +79,7 @@ Identification Identifier::identify(const Signal& s) {
                         : "nothing filled: the spectrum (start values only) is taken from the longest gap-free segment (" +
                               std::to_string(longest.count) + " samples from frame " +
                               std::to_string(s.frame[longest.first]) + "); " + fit_words;
-    prepare(longest.count);
-    peaks = spectrum_->peaks(s.value.data() + longest.first, longest.count, L.step_s, options_.spectrum);
+    peaks = spectral_peaks(s.value.data() + longest.first, nullptr, longest.count, L.step_s, &R.spectrum_bin_hz);
   } else {
     const size_t grid = static_cast<size_t>(s.frame.back() - s.frame.front() + 1);
     if (grid > 20 * s.value.size())
@@ -67,10 +96,8 @@ Identification Identifier::identify(const Signal& s) {
     R.gaps.spectrum_samples = s.value.size();
     R.gaps.method = "nothing filled: the spectrum (start values only) is the DFT of the valid samples at their frame "
                     "times (missing frames contribute nothing); " + fit_words;
-    prepare(grid);
-    peaks = spectrum_->peaks(y.data(), valid.data(), grid, L.step_s, options_.spectrum);
+    peaks = spectral_peaks(y.data(), valid.data(), grid, L.step_s, &R.spectrum_bin_hz);
   }
-  R.spectrum_bin_hz = spectrum_->bin_hz();
   if (peaks.empty())
     throw std::invalid_argument("signal: no oscillation of at least two cycles stands " +
                                 fmt(options_.spectrum.peak_to_floor_db) + " dB above the noise floor");
@@ -79,14 +106,14 @@ Identification Identifier::identify(const Signal& s) {
   DampedSinusoidFit fit;
   for (int pass = 0; pass < 3; ++pass) {
     std::vector<DampedSinusoidStart> start;
-    for (const SpectralPeak& p : peaks) start.push_back({p.f_hz, -1.0});
+    for (const StartPeak& p : peaks) start.push_back({p.peak.f_hz, -1.0});
     fit = fit_damped_sinusoids(s, L, start, options_.fit);
-    std::vector<SpectralPeak> kept;
+    std::vector<StartPeak> kept;
     for (size_t k = 0; k < fit.modes.size(); ++k) {
       const FittedMode& m = fit.modes[k];
       const bool ok = std::isfinite(m.f_hz) && m.f_hz > 0 && m.f_hz < 0.5 * R.sample_rate_hz &&
                       m.amplitude > options_.min_amplitude_snr * m.amplitude_std &&
-                      std::abs(m.f_damped_hz - peaks[k].f_hz) < 4 * R.spectrum_bin_hz * 4;
+                      std::abs(m.f_damped_hz - peaks[k].peak.f_hz) < 2 * peaks[k].lobe_hz;
       if (ok) kept.push_back(peaks[k]);
     }
     if (kept.size() == peaks.size()) break;
@@ -98,16 +125,25 @@ Identification Identifier::identify(const Signal& s) {
   if (!fit.converged) R.warnings.push_back("the damped-sinusoid fit did not converge in " + std::to_string(fit.iterations) + " iterations");
 
   // Per mode: the signal with the line and the other modes removed, its half-cycle peaks, decrement.
-  std::vector<double> model_all(s.value.size());
-  for (size_t i = 0; i < s.value.size(); ++i) model_all[i] = fit.evaluate(s.t_s[i]);
+  std::vector<std::vector<double>> per_mode(fit.modes.size());
+  std::vector<double> rest(s.value.size());
+  for (size_t i = 0; i < rest.size(); ++i) rest[i] = s.value[i] - (fit.offset + fit.slope_per_s * (s.t_s[i] - fit.t_ref_s));
+  for (size_t k = 0; k < fit.modes.size(); ++k) {
+    fit.mode_values(s, L.step_s, static_cast<int>(k), &per_mode[k]);
+    for (size_t i = 0; i < rest.size(); ++i) rest[i] -= per_mode[k][i];
+  }
   for (size_t k = 0; k < fit.modes.size(); ++k) {
     ModeReport mr;
     mr.fit = fit.modes[k];
-    mr.spectral_f_hz = peaks[k].f_hz;
-    mr.spectral_peak_db = peaks[k].floor_ratio_db;
-    std::vector<double> y(s.value.size());
-    for (size_t i = 0; i < y.size(); ++i) y[i] = s.value[i] - model_all[i] + fit.evaluate(s.t_s[i], static_cast<int>(k));
-    const std::vector<Peak> pk = find_half_cycle_peaks(s, L, y, mr.fit.f_damped_hz, 3.0 * fit.noise_std);
+    mr.spectral_f_hz = peaks[k].peak.f_hz;
+    mr.spectral_peak_db = peaks[k].peak.floor_ratio_db;
+    std::vector<double>& y = per_mode[k];
+    for (size_t i = 0; i < y.size(); ++i) y[i] += rest[i];  // this mode plus the residual noise
+    // Crossings with a 3-sigma hysteresis; only peaks above 10 sigma enter the decrement (below, the
+    // noise lifts |A| on average and flattens the decay).
+    std::vector<Peak> pk = find_half_cycle_peaks(s, L, y, mr.fit.f_damped_hz, 3.0 * fit.noise_std);
+    pk.erase(std::remove_if(pk.begin(), pk.end(), [&](const Peak& p) { return std::abs(p.value) < 10.0 * fit.noise_std; }),
+             pk.end());
     if (pk.size() >= 4) {
       try {
         mr.decrement = log_decrement_from_peaks(pk, mr.fit.f_damped_hz, mr.fit.omega_rad_s);

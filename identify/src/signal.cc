@@ -33,6 +33,10 @@ SignalLayout analyse_layout(const Signal& s) {
   SignalLayout L;
   std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
   L.step_s = steps[steps.size() / 2];
+  // On a uniform clock (t = frame / fps) the span gives the step to round-off, the median only to the
+  // precision the times were written with.
+  const double span = (s.t_s.back() - s.t_s.front()) / static_cast<double>(s.frame.back() - s.frame.front());
+  if (std::abs(span / L.step_s - 1.0) < 1e-3) L.step_s = span;
   Segment cur{0, 1};
   for (size_t i = 1; i < n; ++i) {
     if (s.frame[i] == s.frame[i - 1] + 1) {

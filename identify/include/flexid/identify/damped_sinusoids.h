@@ -34,12 +34,12 @@ struct FittedMode {
   double log_decrement = 0.0, log_decrement_std = 0.0;
   double sigma_per_s = 0.0, sigma_std_per_s = 0.0;
   double amplitude = 0.0, amplitude_std = 0.0;      ///< sqrt(a^2 + b^2) at the first sample [signal unit]
-  double a = 0.0, b = 0.0;                          ///< at t_ref
+  double a = 0.0, b = 0.0;                          ///< cosine and sine amplitudes at t_ref
 };
 
 struct DampedSinusoidFit {
   std::vector<FittedMode> modes;  ///< sorted by frequency
-  double t_ref_s = 0.0;
+  double t_ref_s = 0.0;      ///< the first sample's time
   double offset = 0.0, slope_per_s = 0.0;
   double noise_std = 0.0;    ///< per-sample residual standard deviation (the standard errors rest on it)
   int block_length = 1;      ///< m
@@ -48,6 +48,8 @@ struct DampedSinusoidFit {
   bool converged = false;
   /// The fitted model at time t (the mode set `only` when >= 0, with neither line nor other modes).
   double evaluate(double t_s, int only = -1) const;
+  /// Mode k's values at every sample of `signal` (sampled every step_s), by rotation from frame to frame.
+  void mode_values(const Signal& signal, double step_s, int k, std::vector<double>* out) const;
 };
 
 /// Fits the model to the signal, starting from `start` (one entry per mode). Standard errors from

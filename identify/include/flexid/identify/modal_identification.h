@@ -50,13 +50,16 @@ struct Identification {
   std::vector<std::string> warnings;
 };
 
-/// Identification with a reusable FFT plan (prepare() creates it; identify() reuses it for signals
+/// Identification with reusable FFT plans (prepare() creates them; identify() reuses them for signals
 /// up to that length and re-plans only for longer ones). Not thread-safe.
+/// The start values come from three spectra: of the whole record and of its first quarter and
+/// sixteenth (a fast-decaying higher mode is gone long before the Hann window of the whole record
+/// opens up); a peak of a shorter spectrum is added when no longer one has a peak within its main lobe.
 class Identifier {
  public:
   explicit Identifier(IdentifyOptions options = {});
   ~Identifier();
-  /// Creates the FFTW plan for signals of up to `samples` samples.
+  /// Creates the FFTW plans for signals of up to `samples` samples.
   void prepare(size_t samples);
   /// Throws std::invalid_argument for a signal that cannot be identified (fewer than 16 samples,
   /// non-finite values, no oscillation of at least two cycles above the noise floor).
@@ -65,7 +68,13 @@ class Identifier {
 
  private:
   IdentifyOptions options_;
-  std::unique_ptr<SpectrumAnalyzer> spectrum_;
+  struct StartPeak {
+    SpectralPeak peak;
+    double lobe_hz;  ///< the main-lobe half-width of the spectrum it came from
+  };
+  std::vector<StartPeak> spectral_peaks(const double* y, const unsigned char* valid, size_t n, double step_s,
+                                        double* bin_hz);
+  std::unique_ptr<SpectrumAnalyzer> spectra_[3];
 };
 
 }  // namespace flexid::identify

@@ -192,8 +192,11 @@ LinearFit linear_amplitudes(const Blocks& b, size_t lo, size_t hi, const std::ve
       row[3 + 2 * k] = w * z[ku].imag();
     }
     const double y = w * b.mean[i];
-    AtA.selfadjointView<Eigen::Lower>().rankUpdate(row);
-    Aty += y * row;
+    for (int c = 0; c < Q; ++c) {
+      const double rc = row[c];
+      for (int r = c; r < Q; ++r) AtA(r, c) += row[r] * rc;
+      Aty[c] += y * rc;
+    }
     yty += y * y;
     f.samples += b.m[i];
   }
@@ -258,14 +261,19 @@ DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
   // parameters for those sigmas.
   std::vector<double> om(static_cast<size_t>(K)), sg(static_cast<size_t>(K), 0.0);
   for (int k = 0; k < K; ++k) om[static_cast<size_t>(k)] = 2 * M_PI * start[static_cast<size_t>(k)].f_hz;
+  // A mode seen in fewer than 3 windows (it decays within the first) is looked at again in 8
+  // windows over the first window's span, down to 3 levels.
   const Blocks& b0 = fine;
-  const size_t nbk = b0.tau.size();
-  const int W = std::clamp(static_cast<int>(nbk / static_cast<size_t>(4 * P)), 1, 8);
   std::vector<std::vector<double>> wt(static_cast<size_t>(K)), wl(static_cast<size_t>(K)), ww(static_cast<size_t>(K));
-  if (W >= 2) {
-    const std::vector<double> zero(static_cast<size_t>(K), 0.0);
+  std::vector<char> need(static_cast<size_t>(K), 1);
+  size_t span = b0.tau.size();
+  const std::vector<double> zero(static_cast<size_t>(K), 0.0);
+  for (int level = 0; level < 3; ++level) {
+    const int W = std::clamp(static_cast<int>(span / static_cast<size_t>(4 * P)), 1, 8);
+    if (W < 2) break;
+    std::vector<std::vector<double>> lt(static_cast<size_t>(K)), ll(static_cast<size_t>(K)), lw(static_cast<size_t>(K));
     for (int w = 0; w < W; ++w) {
-      const size_t lo = nbk * static_cast<size_t>(w) / static_cast<size_t>(W), hi = nbk * static_cast<size_t>(w + 1) / static_cast<size_t>(W);
+      const size_t lo = span * static_cast<size_t>(w) / static_cast<size_t>(W), hi = span * static_cast<size_t>(w + 1) / static_cast<size_t>(W);
       const LinearFit lf = linear_amplitudes(b0, lo, hi, om, zero);
       double tc = 0;
       for (size_t i = lo; i < hi; ++i) tc += b0.tau[i];
@@ -274,12 +282,25 @@ DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
       for (int k = 0; k < K; ++k) {
         const double A = std::hypot(lf.x[2 + 2 * k], lf.x[3 + 2 * k]);
         if (A > 3 * se) {
-          wt[static_cast<size_t>(k)].push_back(tc);
-          wl[static_cast<size_t>(k)].push_back(std::log(A));
-          ww[static_cast<size_t>(k)].push_back(A * A);
+          lt[static_cast<size_t>(k)].push_back(tc);
+          ll[static_cast<size_t>(k)].push_back(std::log(A));
+          lw[static_cast<size_t>(k)].push_back(A * A);
         }
       }
     }
+    bool again = false;
+    for (size_t k = 0; k < static_cast<size_t>(K); ++k) {
+      if (!need[k]) continue;
+      if (lt[k].size() >= wt[k].size()) {
+        wt[k] = lt[k];
+        wl[k] = ll[k];
+        ww[k] = lw[k];
+      }
+      if (wt[k].size() >= 3) need[k] = 0;
+      again = again || need[k];
+    }
+    if (!again) break;
+    span /= static_cast<size_t>(W);
   }
   for (int k = 0; k < K; ++k) {
     const size_t ku = static_cast<size_t>(k);
@@ -360,16 +381,21 @@ DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
 
   // Covariance s^2 (J^T J)^-1 at the solution.
   const size_t n = b.tau.size();
-  std::vector<double> r(n), Jv(n * static_cast<size_t>(P));
-  model.evaluate(p.data(), 0, n, r.data(), Jv.data());
-  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(
-      Jv.data(), static_cast<Eigen::Index>(n), P);
-  const Eigen::Map<const Eigen::VectorXd> rv(r.data(), static_cast<Eigen::Index>(n));
-  const double dof = static_cast<double>(n) - P;
-  const double s2 = rv.squaredNorm() / dof;
+  // J^T J and r^T r accumulated chunk by chunk (no n x P matrix).
+  constexpr size_t kCov = 256;
+  std::vector<double> r(kCov), Jv(kCov * static_cast<size_t>(P));
   Eigen::MatrixXd JtJ = Eigen::MatrixXd::Zero(P, P);
-  JtJ.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose());
-  JtJ = JtJ.selfadjointView<Eigen::Lower>();
+  double rtr = 0;
+  for (size_t lo = 0; lo < n; lo += kCov) {
+    const size_t hi = std::min(n, lo + kCov);
+    model.evaluate(p.data(), lo, hi, r.data(), Jv.data());
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(
+        Jv.data(), static_cast<Eigen::Index>(hi - lo), P);
+    JtJ.noalias() += J.transpose() * J;
+    for (size_t i = 0; i < hi - lo; ++i) rtr += r[i] * r[i];
+  }
+  const double dof = static_cast<double>(n) - P;
+  const double s2 = rtr / dof;
   // Scale to unit diagonal before inverting (columns differ by orders of magnitude).
   const Eigen::VectorXd d = JtJ.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
   const Eigen::MatrixXd Sn = d.asDiagonal() * JtJ * d.asDiagonal();

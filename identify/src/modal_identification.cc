@@ -125,8 +125,10 @@ Identification Identifier::identify(const Signal& s) {
   if (!fit.converged) R.warnings.push_back("the damped-sinusoid fit did not converge in " + std::to_string(fit.iterations) + " iterations");
 
   // Per mode: the signal with the line and the other modes removed, its half-cycle peaks, decrement.
-  std::vector<std::vector<double>> per_mode(fit.modes.size());
-  std::vector<double> rest(s.value.size());
+  std::vector<std::vector<double>>& per_mode = work_modes_;  // reused between calls: no fresh pages
+  per_mode.resize(fit.modes.size());
+  std::vector<double>& rest = work_rest_;
+  rest.resize(s.value.size());
   for (size_t i = 0; i < rest.size(); ++i) rest[i] = s.value[i] - (fit.offset + fit.slope_per_s * (s.t_s[i] - fit.t_ref_s));
   for (size_t k = 0; k < fit.modes.size(); ++k) {
     fit.mode_values(s, L.step_s, static_cast<int>(k), &per_mode[k]);

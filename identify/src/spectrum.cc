@@ -58,14 +58,18 @@ std::vector<SpectralPeak> SpectrumAnalyzer::peaks(const double* y, const unsigne
   if (s0 < 8) throw std::invalid_argument("spectrum: at least 8 valid samples are needed");
   const double det = s0 * sxx - sx * sx;
   const double b = (s0 * sxy - sx * sy) / det, a = (sy - b * sx) / s0;
+  if (window_.size() != n) {
+    window_.resize(n);
+    const double w0 = 2.0 * M_PI / static_cast<double>(n);
+    for (size_t i = 0; i < n; ++i) window_[i] = 0.5 - 0.5 * std::cos(w0 * (static_cast<double>(i) + 0.5));
+  }
   double wsum = 0;
-  const double w0 = 2.0 * M_PI / static_cast<double>(n);
   for (size_t i = 0; i < n; ++i) {
     if (valid && !valid[i]) {
       in_[i] = 0.0;
       continue;
     }
-    const double w = 0.5 - 0.5 * std::cos(w0 * (static_cast<double>(i) + 0.5));
+    const double w = window_[i];
     wsum += w;
     in_[i] = w * (y[i] - a - b * (static_cast<double>(i) - c));
   }
@@ -73,11 +77,13 @@ std::vector<SpectralPeak> SpectrumAnalyzer::peaks(const double* y, const unsigne
   fftw_execute_dft_r2c(static_cast<fftw_plan>(plan_), in_, static_cast<fftw_complex*>(out_));
   const fftw_complex* X = static_cast<const fftw_complex*>(out_);
   const size_t nb = nfft_ / 2 + 1;
-  for (size_t k = 0; k < nb; ++k) mag_[k] = std::hypot(X[k][0], X[k][1]) / wsum;
+  const double inv = 1.0 / wsum;
+  for (size_t k = 0; k < nb; ++k) mag_[k] = std::sqrt(X[k][0] * X[k][0] + X[k][1] * X[k][1]) * inv;
   bin_hz_ = 1.0 / (static_cast<double>(nfft_) * step_s);
 
-  // Noise floor: the median magnitude (robust: the peaks occupy few bins).
-  scratch_.assign(mag_.begin() + 1, mag_.end());
+  // Noise floor: the median magnitude (robust: the peaks occupy few bins), over every 4th bin.
+  scratch_.clear();
+  for (size_t k = 1; k < nb; k += 4) scratch_.push_back(mag_[k]);
   std::nth_element(scratch_.begin(), scratch_.begin() + scratch_.size() / 2, scratch_.end());
   floor_ = scratch_[scratch_.size() / 2];
 

@@ -1,5 +1,6 @@
 // Benchmarks of identification: a 100 000-sample track (100 s at 1000 fps, the paper's beam: 4.315 Hz
-// and a second mode at 27 Hz, 30 dB of white noise), plans created outside the timed loop; and the
+// and a second mode at 27.3 Hz, 1/5 of its amplitude, both zeta = 0.002 as in the paper; white noise
+// 33 dB below the first mode), plans created outside the timed loop; and the
 // plan creation itself, separately.
 #include <benchmark/benchmark.h>
 
@@ -21,7 +22,7 @@ Signal track(size_t n, int modes) {
   for (size_t i = 0; i < n; ++i) {
     const double t = static_cast<double>(i) / fs;
     double y = -0.1 + 0.01 * std::exp(-0.002 * w1 * t) * std::cos(w1 * t + 0.3);
-    if (modes > 1) y += 0.002 * std::exp(-0.001 * w2 * t) * std::cos(w2 * t + 1.0);
+    if (modes > 1) y += 0.002 * std::exp(-0.002 * w2 * t) * std::cos(w2 * t + 1.0);  // zeta2 = 0.002 (the paper)
     s.t_s.push_back(t);
     s.frame.push_back(static_cast<long>(i));
     s.value.push_back(y + 2.2e-4 * g(rng));  // ~30 dB below the first mode's mean power

@@ -75,6 +75,8 @@ class Identifier {
   std::vector<StartPeak> spectral_peaks(const double* y, const unsigned char* valid, size_t n, double step_s,
                                         double* bin_hz);
   std::unique_ptr<SpectrumAnalyzer> spectra_[3];
+  std::vector<std::vector<double>> work_modes_;
+  std::vector<double> work_rest_;
 };
 
 }  // namespace flexid::identify

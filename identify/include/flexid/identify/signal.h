@@ -23,7 +23,7 @@ struct Segment {
 /// The structure of a signal's clock: the sampling step and its gap-free segments.
 struct SignalLayout {
   double step_s = 0.0;                 ///< sampling interval: t span / frame span (the median of
-                                       ///< t diff / frame diff when they differ by > 0.1 %)
+                                       ///< t diff / frame diff when one departs from it by > 1 %)
   std::vector<Segment> segments;       ///< maximal runs of consecutive frames, in order
   long missing_frames = 0;             ///< frames absent between the first and the last sample
   size_t longest_segment() const;      ///< index into segments of the longest one

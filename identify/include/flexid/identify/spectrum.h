@@ -55,7 +55,7 @@ class SpectrumAnalyzer {
   double* in_ = nullptr;
   void* out_ = nullptr;  // fftw_complex*
   void* plan_ = nullptr; // fftw_plan
-  std::vector<double> mag_, scratch_;
+  std::vector<double> mag_, scratch_, window_;  // window_: the Hann window of the last length
   double bin_hz_ = 0.0, floor_ = 0.0;
 };
 

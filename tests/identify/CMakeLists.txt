@@ -4,4 +4,6 @@ flexid_test(test_identify SOURCES
   modal_identification_test.cc
   log_decrement_test.cc
   youngs_modulus_test.cc
+  identify_cli_test.cc
   LIBS flexid::identify)
+target_link_libraries(test_identify PRIVATE nlohmann_json::nlohmann_json)

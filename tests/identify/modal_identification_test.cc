@@ -183,3 +183,31 @@ TEST(ModalIdentification, RejectsSignalsWithoutAnOscillation) {
 
 }  // namespace
 }  // namespace flexid::identify
+
+namespace flexid::identify {
+namespace {
+
+TEST(ModalIdentification, WarnsAboutLargeAmplitudesAndHarmonics) {
+  // A 0.4 m beam swinging 50 mm (12.5 % of its length, above the 5 % threshold), with a small
+  // component at exactly 2 f1 (what a nonlinear oscillation adds): both warned about.
+  const std::vector<testing::TrueMode> modes = {{1.2, 0.01, 0.05, 0.0}, {2.4, 0.01, 0.002, 0.0}};
+  const Signal s = testing::make_signal(modes, 200.0, 4000, 40.0, 5);
+  IdentifyOptions o;
+  o.reference_length_m = 0.4;
+  Identifier id(o);
+  const Identification r = id.identify(s);
+  bool large = false, harmonic = false;
+  for (const std::string& w : r.warnings) {
+    large = large || w.find("large amplitude") != std::string::npos;
+    harmonic = harmonic || w.find("harmonic") != std::string::npos;
+  }
+  EXPECT_TRUE(large);
+  EXPECT_TRUE(harmonic);
+  // The same trace on a 2 m beam (2.5 %): no large-amplitude warning.
+  o.reference_length_m = 2.0;
+  Identifier id2(o);
+  for (const std::string& w : id2.identify(s).warnings) EXPECT_EQ(w.find("large amplitude"), std::string::npos) << w;
+}
+
+}  // namespace
+}  // namespace flexid::identify

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
       add_simulate(app),
       add_track(app),
       add_calibrate(app),
+      add_identify(app),
   };
   std::string verb_name = "flexid";
   if (argc > 1 && argv[1][0] != '-') {

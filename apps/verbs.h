@@ -17,5 +17,6 @@ struct Verb {
 Verb add_simulate(CLI::App& app);
 Verb add_track(CLI::App& app);
 Verb add_calibrate(CLI::App& app);
+Verb add_identify(CLI::App& app);
 
 }  // namespace flexid::app

@@ -1,4 +1,9 @@
 flexid_test(test_identify SOURCES
   cantilever_frequency_test.cc
   material_test.cc
+  modal_identification_test.cc
+  log_decrement_test.cc
+  youngs_modulus_test.cc
+  identify_cli_test.cc
   LIBS flexid::identify)
+target_link_libraries(test_identify PRIVATE nlohmann_json::nlohmann_json)

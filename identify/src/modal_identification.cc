@@ -111,7 +111,8 @@ Identification Identifier::identify(const Signal& s) {
     std::vector<StartPeak> kept;
     for (size_t k = 0; k < fit.modes.size(); ++k) {
       const FittedMode& m = fit.modes[k];
-      const bool ok = std::isfinite(m.f_hz) && m.f_hz > 0 && m.f_hz < 0.5 * R.sample_rate_hz &&
+      const bool ok = std::isfinite(m.f_hz) && std::isfinite(m.f_std_hz) && std::isfinite(m.zeta) &&
+                      std::isfinite(m.zeta_std) && m.f_hz > 0 && m.f_hz < 0.5 * R.sample_rate_hz &&
                       m.amplitude > options_.min_amplitude_snr * m.amplitude_std &&
                       std::abs(m.f_damped_hz - peaks[k].peak.f_hz) < 2 * peaks[k].lobe_hz;
       if (ok) kept.push_back(peaks[k]);

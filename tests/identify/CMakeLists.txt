@@ -5,5 +5,6 @@ flexid_test(test_identify SOURCES
   log_decrement_test.cc
   youngs_modulus_test.cc
   identify_cli_test.cc
+  spectrum_test.cc
   LIBS flexid::identify)
 target_link_libraries(test_identify PRIVATE nlohmann_json::nlohmann_json)

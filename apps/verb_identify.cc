@@ -54,7 +54,11 @@ json decrement_json(const identify::DecrementResult& d) {
 }
 
 /// Rayleigh constants with standard errors propagated (central differences) from the modes'.
-json rayleigh_json(const std::vector<identify::ModeReport>& modes) {
+json rayleigh_json(const std::vector<identify::ModeReport>& all) {
+  // Modes flagged as possible harmonics of mode 1 are not structural modes: left out.
+  std::vector<identify::ModeReport> modes;
+  for (const auto& m : all)
+    if (!m.possible_harmonic) modes.push_back(m);
   json j;
   if (modes.size() >= 2) {
     const auto &a = modes[0].fit, &b = modes[1].fit;
@@ -73,7 +77,9 @@ json rayleigh_json(const std::vector<identify::ModeReport>& modes) {
       vb += std::pow(0.5 * (rp.beta_s - rm.beta_s), 2);
     }
     j = {{"alpha_per_s", r.alpha_per_s}, {"beta_s", r.beta_s}, {"alpha_std_per_s", std::sqrt(va)},
-         {"beta_std_s", std::sqrt(vb)}, {"method", "eq. (4) from modes 1 and 2 (omega_n, zeta of the fit)"}};
+         {"beta_std_s", std::sqrt(vb)},
+         {"method", "eq. (4) from the two lowest modes that are not possible harmonics (omega_n, zeta of the fit)"},
+         {"f_hz", {a.f_hz, b.f_hz}}};
   } else if (modes.size() == 1) {
     const auto& a = modes[0].fit;
     const identify::Rayleigh r = identify::rayleigh_from_one_mode(a.omega_rad_s, a.zeta);
@@ -122,7 +128,8 @@ void run_identify(const IdentifyArgs& a) {
                {"log_decrement_std", f.log_decrement_std}, {"f_damped_hz", f.f_damped_hz},
                {"decay_rate_per_s", f.sigma_per_s}, {"decay_rate_std_per_s", f.sigma_std_per_s},
                {"amplitude", f.amplitude}, {"amplitude_std", f.amplitude_std},
-               {"spectral_peak_hz", m.spectral_f_hz}, {"spectral_peak_above_floor_db", m.spectral_peak_db}};
+               {"spectral_peak_hz", m.spectral_f_hz}, {"spectral_peak_above_floor_db", m.spectral_peak_db},
+               {"possible_harmonic", m.possible_harmonic}};
     if (m.has_decrement) mj["peak_decrement"] = decrement_json(m.decrement);
     modes.push_back(mj);
   }

@@ -162,9 +162,11 @@ Identification Identifier::identify(const Signal& s) {
     const ModeReport& m1 = R.modes.front();
     for (size_t k = 1; k < R.modes.size(); ++k) {
       const double ratio = R.modes[k].fit.f_hz / m1.fit.f_hz, n = std::round(ratio);
-      if (n >= 2 && std::abs(ratio - n) < 0.005 * n)
+      if (n >= 2 && std::abs(ratio - n) < 0.005 * n) {
+        R.modes[k].possible_harmonic = true;
         R.warnings.push_back("mode at " + fmt(R.modes[k].fit.f_hz) + " Hz is within 0.5 % of " + fmt(n, 2) +
                              " x mode 1: possibly a harmonic of a nonlinear oscillation, not a mode");
+      }
     }
     if (options_.reference_length_m > 0 && m1.fit.amplitude > options_.large_amplitude_fraction * options_.reference_length_m)
       R.warnings.push_back("large amplitude: mode 1 starts at " + fmt(m1.fit.amplitude) + " (" +

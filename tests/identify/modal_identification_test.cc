@@ -203,6 +203,9 @@ TEST(ModalIdentification, WarnsAboutLargeAmplitudesAndHarmonics) {
   }
   EXPECT_TRUE(large);
   EXPECT_TRUE(harmonic);
+  ASSERT_EQ(r.modes.size(), 2u);
+  EXPECT_FALSE(r.modes[0].possible_harmonic);
+  EXPECT_TRUE(r.modes[1].possible_harmonic);
   // The same trace on a 2 m beam (2.5 %): no large-amplitude warning.
   o.reference_length_m = 2.0;
   Identifier id2(o);

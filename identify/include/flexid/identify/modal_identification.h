@@ -27,6 +27,7 @@ struct ModeReport {
   FittedMode fit;                 ///< the headline values (f, zeta, log decrement, standard errors)
   double spectral_f_hz = 0.0;     ///< the spectrum's sub-bin peak (the fit's start)
   double spectral_peak_db = 0.0;  ///< its height above the noise floor
+  bool possible_harmonic = false; ///< within 0.5 % of an integer multiple (>= 2) of mode 1
   bool has_decrement = false;     ///< enough clean half-cycle peaks for the peak method
   DecrementResult decrement;
 };

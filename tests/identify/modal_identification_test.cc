@@ -214,3 +214,30 @@ TEST(ModalIdentification, WarnsAboutLargeAmplitudesAndHarmonics) {
 
 }  // namespace
 }  // namespace flexid::identify
+
+namespace flexid::identify {
+namespace {
+
+TEST(DampedSinusoids, TinySolverAndCeresProblemAgree) {
+  // The two Levenberg–Marquardt implementations reach the same least-squares minimum: f and zeta
+  // agree to 1e-3 of their standard errors on a noisy two-mode trace.
+  const std::vector<testing::TrueMode> modes = {{4.315, 0.002, 0.01, 0.3}, {27.3, 0.005, 0.004, 1.1}};
+  const Signal s = testing::make_signal(modes, 500.0, 4000, 20.0, 77);
+  const SignalLayout L = analyse_layout(s);
+  DampedSinusoidOptions a, b;
+  b.solver = DampedSinusoidOptions::Solver::kCeresProblem;
+  const std::vector<DampedSinusoidStart> start = {{4.31, -1.0}, {27.32, -1.0}};
+  const DampedSinusoidFit fa = fit_damped_sinusoids(s, L, start, a), fb = fit_damped_sinusoids(s, L, start, b);
+  ASSERT_EQ(fa.modes.size(), 2u);
+  ASSERT_EQ(fb.modes.size(), 2u);
+  EXPECT_TRUE(fa.converged);
+  EXPECT_TRUE(fb.converged);
+  for (size_t k = 0; k < 2; ++k) {
+    EXPECT_NEAR(fa.modes[k].f_hz, fb.modes[k].f_hz, 1e-3 * fa.modes[k].f_std_hz);
+    EXPECT_NEAR(fa.modes[k].zeta, fb.modes[k].zeta, 1e-3 * fa.modes[k].zeta_std);
+    EXPECT_NEAR(fa.modes[k].zeta_std, fb.modes[k].zeta_std, 1e-3 * fa.modes[k].zeta_std);
+  }
+}
+
+}  // namespace
+}  // namespace flexid::identify

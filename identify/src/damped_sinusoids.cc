@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 #include <ceres/ceres.h>
+#include <ceres/tiny_solver.h>
 
 namespace flexid::identify {
 
@@ -157,6 +158,33 @@ class ModelCost : public ceres::CostFunction {
   size_t lo_, hi_;
 };
 
+/// The model as a TinySolver function: the column-major n x P Jacobian filled from row-major chunks.
+class TinyModel {
+ public:
+  using Scalar = double;
+  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = Eigen::Dynamic };
+  explicit TinyModel(const Model& m) : m_(m), chunk_(256 * static_cast<size_t>(m.num_params())) {}
+  int NumResiduals() const { return m_.num_residuals(); }
+  int NumParameters() const { return m_.num_params(); }
+  bool operator()(const double* p, double* r, double* J) const {
+    const size_t n = static_cast<size_t>(m_.num_residuals()), P = static_cast<size_t>(m_.num_params());
+    for (size_t lo = 0; lo < n; lo += 256) {
+      const size_t hi = std::min(n, lo + 256);
+      m_.evaluate(p, lo, hi, r + lo, J ? chunk_.data() : nullptr);
+      if (J)
+        for (size_t i = lo; i < hi; ++i)
+          for (size_t c = 0; c < P; ++c) J[c * n + i] = chunk_[(i - lo) * P + c];
+    }
+    for (size_t i = 0; i < n; ++i)
+      if (!std::isfinite(r[i])) return false;
+    return true;
+  }
+
+ private:
+  const Model& m_;
+  mutable std::vector<double> chunk_;
+};
+
 struct LinearFit {
   Eigen::VectorXd x;     ///< c0, c1, then a_k, b_k
   double rss = 0;        ///< sum of m (model - mean)^2: per-sample units
@@ -210,6 +238,12 @@ LinearFit linear_amplitudes(const Blocks& b, size_t lo, size_t hi, const std::ve
 
 }  // namespace
 
+struct DampedSinusoidWorkspace::Impl {
+  ceres::TinySolver<TinyModel> tiny;
+};
+DampedSinusoidWorkspace::DampedSinusoidWorkspace() : impl_(std::make_unique<Impl>()) {}
+DampedSinusoidWorkspace::~DampedSinusoidWorkspace() = default;
+
 double DampedSinusoidFit::evaluate(double t, int only) const {
   const double tau = t - t_ref_s;
   double y = only < 0 ? offset + slope_per_s * tau : 0.0;
@@ -239,7 +273,7 @@ void DampedSinusoidFit::mode_values(const Signal& s, double step_s, int k, std::
 
 DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
                                        const std::vector<DampedSinusoidStart>& start,
-                                       const DampedSinusoidOptions& o) {
+                                       const DampedSinusoidOptions& o, DampedSinusoidWorkspace* workspace) {
   if (start.empty()) throw std::invalid_argument("damped sinusoid fit: no starting frequency");
   const int K = static_cast<int>(start.size());
   double fmax = 0;
@@ -267,6 +301,10 @@ DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
   std::vector<std::vector<double>> wt(static_cast<size_t>(K)), wl(static_cast<size_t>(K)), ww(static_cast<size_t>(K));
   std::vector<char> need(static_cast<size_t>(K), 1);
   size_t span = b0.tau.size();
+  // The noise: the smallest per-window residual variance (windows where the modes decay fast
+  // carry model error too).
+  double min_var = 1e300;
+  std::vector<double> a0(static_cast<size_t>(K), 0.0);  // amplitude at the first sample
   const std::vector<double> zero(static_cast<size_t>(K), 0.0);
   for (int level = 0; level < 3; ++level) {
     const int W = std::clamp(static_cast<int>(span / static_cast<size_t>(4 * P)), 1, 8);
@@ -278,7 +316,9 @@ DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
       double tc = 0;
       for (size_t i = lo; i < hi; ++i) tc += b0.tau[i];
       tc /= static_cast<double>(hi - lo);
-      const double se = std::sqrt(2.0 * lf.rss / std::max(1.0, static_cast<double>(hi - lo) - P) / lf.samples);
+      const double var = lf.rss / std::max(1.0, static_cast<double>(hi - lo) - P);  // per-sample noise^2
+      if (level == 0) min_var = std::min(min_var, var);
+      const double se = std::sqrt(2.0 * var / lf.samples);
       for (int k = 0; k < K; ++k) {
         const double A = std::hypot(lf.x[2 + 2 * k], lf.x[3 + 2 * k]);
         if (A > 3 * se) {
@@ -318,6 +358,7 @@ DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
         }
         const double est = Sxx > 0 ? -Sxy / Sxx : 0.0;
         if (std::isfinite(est)) sgk = std::clamp(est, 0.0, 0.3 * om[ku]);
+        a0[ku] = std::exp(Y + sgk * X);
       }
     }
     sg[ku] = sgk;
@@ -325,15 +366,14 @@ DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
   // Where a mode has decayed below 3 % of the noise (with its decay rate taken 30 % slower, to be
   // safe), the data hold < 0.1 % of its information: the blocks there may be as long as the
   // fastest mode still present allows (the model stays exact; only that mode's remainder is lost).
-  LinearFit lin = linear_amplitudes(fine, 0, fine.tau.size(), om, sg);
-  const double noise = std::sqrt(lin.rss / std::max(1.0, static_cast<double>(fine.tau.size()) - P) / (lin.samples / static_cast<double>(fine.tau.size())));
+  const double noise = min_var < 1e300 ? std::sqrt(min_var) : 0.0;
   std::vector<double> t_end(static_cast<size_t>(K), 1e300);
   double fmin = fmax;
   bool adaptive = false;
   for (int k = 0; k < K; ++k) {
     const size_t ku = static_cast<size_t>(k);
     fmin = std::min(fmin, start[ku].f_hz);
-    const double A = std::hypot(lin.x[2 + 2 * k], lin.x[3 + 2 * k]);
+    const double A = a0[ku];
     if (sg[ku] > 0 && A > 0.03 * noise && noise > 0) {
       t_end[ku] = std::log(A / (0.03 * noise)) / (0.7 * sg[ku]);
       adaptive = adaptive || t_end[ku] < fine.tau.back();
@@ -348,9 +388,9 @@ DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
                               if (t - s.t_s.front() < t_end[static_cast<size_t>(k)]) f = std::max(f, start[static_cast<size_t>(k)].f_hz);
                             return std::max(1, static_cast<int>(std::floor(1.0 / (f * dt * o.blocks_per_period))));
                           });
-    lin = linear_amplitudes(adapted, 0, adapted.tau.size(), om, sg);
   }
   const Blocks& b = adaptive ? adapted : fine;
+  const LinearFit lin = linear_amplitudes(b, 0, b.tau.size(), om, sg);
   std::vector<double> p(static_cast<size_t>(P));
   p[0] = lin.x[0];
   p[1] = lin.x[1];
@@ -362,22 +402,47 @@ DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
   }
 
   const Model model(b, K);
-  ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  constexpr size_t kChunk = 512;
-  for (size_t lo = 0; lo < b.tau.size(); lo += kChunk)
-    problem.AddResidualBlock(new ModelCost(model, lo, std::min(b.tau.size(), lo + kChunk)), nullptr, p.data());
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-  so.max_num_iterations = o.max_iterations;
-  so.function_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-12;
-  so.gradient_tolerance = 1e-16;
-  so.logging_type = ceres::SILENT;
-  so.num_threads = 1;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  int iterations = 0;
+  bool converged = false;
+  if (o.solver == DampedSinusoidOptions::Solver::kTinySolver) {
+    DampedSinusoidWorkspace local;
+    DampedSinusoidWorkspace& ws = workspace ? *workspace : local;
+    ceres::TinySolver<TinyModel>& solver = ws.impl().tiny;
+    const TinyModel fn(model);
+    std::vector<double> r0(b.tau.size());
+    fn(p.data(), r0.data(), nullptr);
+    double cost0 = 0;
+    for (double v : r0) cost0 += 0.5 * v * v;
+    solver.options.max_num_iterations = o.max_iterations;
+    solver.options.function_tolerance = 1e-14 * cost0;  // absolute in TinySolver: relative to the start
+    solver.options.parameter_tolerance = 1e-12;
+    solver.options.gradient_tolerance = 0.0;
+    solver.options.cost_threshold = 0.0;  // a clean trace is fitted to round-off
+    Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(p.data(), P);
+    const auto& sum = solver.Solve(fn, &x);
+    for (int i = 0; i < P; ++i) p[static_cast<size_t>(i)] = x[i];
+    iterations = sum.iterations;
+    converged = sum.status != ceres::TinySolver<TinyModel>::HIT_MAX_ITERATIONS && std::isfinite(sum.final_cost);
+  } else {
+    ceres::Problem::Options po;
+    po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    constexpr size_t kChunk = 512;
+    for (size_t lo = 0; lo < b.tau.size(); lo += kChunk)
+      problem.AddResidualBlock(new ModelCost(model, lo, std::min(b.tau.size(), lo + kChunk)), nullptr, p.data());
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+    so.max_num_iterations = o.max_iterations;
+    so.function_tolerance = 1e-14;
+    so.parameter_tolerance = 1e-12;
+    so.gradient_tolerance = 1e-16;
+    so.logging_type = ceres::SILENT;
+    so.num_threads = 1;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    iterations = static_cast<int>(summary.iterations.size());
+    converged = summary.termination_type == ceres::CONVERGENCE;
+  }
 
   // Covariance s^2 (J^T J)^-1 at the solution.
   const size_t n = b.tau.size();
@@ -408,8 +473,8 @@ DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
   f.noise_std = std::sqrt(s2);
   f.block_length = M;
   f.blocks = static_cast<int>(n);
-  f.iterations = static_cast<int>(summary.iterations.size());
-  f.converged = summary.termination_type == ceres::CONVERGENCE;
+  f.iterations = iterations;
+  f.converged = converged;
   const double t_first = s.t_s.front() - f.t_ref_s;
   for (int k = 0; k < K; ++k) {
     const int io = 2 + 4 * k, is = io + 1, ia = io + 2, ib = io + 3;

@@ -107,7 +107,8 @@ Identification Identifier::identify(const Signal& s) {
   for (int pass = 0; pass < 3; ++pass) {
     std::vector<DampedSinusoidStart> start;
     for (const StartPeak& p : peaks) start.push_back({p.peak.f_hz, -1.0});
-    fit = fit_damped_sinusoids(s, L, start, options_.fit);
+    if (!fit_workspace_) fit_workspace_ = std::make_unique<DampedSinusoidWorkspace>();
+    fit = fit_damped_sinusoids(s, L, start, options_.fit, fit_workspace_.get());
     std::vector<StartPeak> kept;
     for (size_t k = 0; k < fit.modes.size(); ++k) {
       const FittedMode& m = fit.modes[k];

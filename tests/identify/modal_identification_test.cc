@@ -142,6 +142,23 @@ TEST(ModalIdentification, StandardErrorsCover95Percent) {
   }
 }
 
+TEST(ModalIdentification, LongerBlocksAfterAModeDecayedKeepItsBound) {
+  // 40 s at 500 fps: mode 2 (27.3 Hz, zeta 0.005) is below the noise after ~10 s, so the fit
+  // switches to blocks sized for mode 1 there (fewer than half the blocks). Mode 2's RMS errors
+  // stay within 1.5x its Cramér–Rao bound (30 trials; the information given up is < 0.1 %).
+  const std::vector<TrueMode> modes = {{4.315, 0.002, 0.01, 0.3}, {27.3, 0.005, 0.004, 1.1}};
+  const int n = testing::sanitized() ? 5 : 30;
+  std::pair<double, double> crb;
+  const Stats st = trials(modes, 500.0, 20000, 30.0, n, 5000, 1, &crb);
+  std::printf("adaptive blocks, mode 2: rms f error / CRB %.2f, zeta %.2f, coverage f %.2f zeta %.2f\n",
+              st.rms_f / crb.first, st.rms_zeta / crb.second, double(st.covered_f) / st.n, double(st.covered_zeta) / st.n);
+  EXPECT_LT(st.rms_f, 1.5 * crb.first);
+  EXPECT_LT(st.rms_zeta, 1.5 * crb.second);
+  Identifier id;
+  const Identification r = id.identify(testing::make_signal(modes, 500.0, 20000, 30.0, 5000));
+  EXPECT_LT(r.fit.blocks, 20000 / r.fit.block_length / 2);
+}
+
 TEST(ModalIdentification, GapsAreNotFilledAndDoNotBias) {
   // Remove 5 runs of 200 frames (and every 97th frame): the fit uses the remaining samples at their
   // times; on a clean trace the result stays exact, and the report says what was done.

@@ -2,6 +2,7 @@
 // with gaps: the frequencies and damping ratios of several modes at once, with standard errors.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "flexid/identify/signal.h"
@@ -24,6 +25,25 @@ struct DampedSinusoidOptions {
   /// by a known factor, so the model stays exact; the information lost is ~(2 pi / this)^2 / 12).
   double blocks_per_period = 16.0;
   int max_iterations = 50;
+  /// The Levenberg–Marquardt implementation: Ceres' TinySolver (dense normal equations, its memory
+  /// reused through a workspace) or a full ceres::Problem (chunked residual blocks, DENSE_NORMAL_CHOLESKY).
+  enum class Solver { kTinySolver, kCeresProblem };
+  Solver solver = Solver::kTinySolver;
+};
+
+/// Memory reused between fits (the Jacobian and the solver's storage): allocating it afresh for
+/// every 100 000-sample track costs as much as the fit on a virtual machine.
+class DampedSinusoidWorkspace {
+ public:
+  DampedSinusoidWorkspace();
+  ~DampedSinusoidWorkspace();
+  DampedSinusoidWorkspace(const DampedSinusoidWorkspace&) = delete;
+  DampedSinusoidWorkspace& operator=(const DampedSinusoidWorkspace&) = delete;
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
 };
 
 struct FittedMode {
@@ -57,6 +77,7 @@ struct DampedSinusoidFit {
 /// residuals). Throws std::invalid_argument for an empty start or too few samples.
 DampedSinusoidFit fit_damped_sinusoids(const Signal& signal, const SignalLayout& layout,
                                        const std::vector<DampedSinusoidStart>& start,
-                                       const DampedSinusoidOptions& options = {});
+                                       const DampedSinusoidOptions& options = {},
+                                       DampedSinusoidWorkspace* workspace = nullptr);
 
 }  // namespace flexid::identify

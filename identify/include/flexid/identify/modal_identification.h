@@ -78,6 +78,7 @@ class Identifier {
   std::unique_ptr<SpectrumAnalyzer> spectra_[3];
   std::vector<std::vector<double>> work_modes_;
   std::vector<double> work_rest_;
+  std::unique_ptr<DampedSinusoidWorkspace> fit_workspace_;
 };
 
 }  // namespace flexid::identify

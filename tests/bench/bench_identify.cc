@@ -32,7 +32,9 @@ Signal track(size_t n, int modes) {
 
 void BM_Identify100k(benchmark::State& state) {
   const Signal s = track(100000, static_cast<int>(state.range(0)));
-  Identifier id;
+  IdentifyOptions o;
+  o.fit.blocks_per_period = static_cast<double>(state.range(1));  // 16: the default
+  Identifier id(o);
   id.prepare(s.value.size());  // plan creation: not timed (BM_PlanCreation)
   Identification r;
   for (auto _ : state) {
@@ -44,7 +46,7 @@ void BM_Identify100k(benchmark::State& state) {
   state.counters["block_length"] = r.fit.block_length;
   state.counters["blocks"] = r.fit.blocks;
 }
-BENCHMARK(BM_Identify100k)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Identify100k)->Args({1, 16})->Args({2, 16})->Args({2, 12})->Unit(benchmark::kMillisecond);
 
 void BM_PlanCreation100k(benchmark::State& state) {
   for (auto _ : state) {

@@ -147,7 +147,7 @@ TEST(ModalIdentification, LongerBlocksAfterAModeDecayedKeepItsBound) {
   // switches to blocks sized for mode 1 there (fewer than half the blocks). Mode 2's RMS errors
   // stay within 1.5x its Cramér–Rao bound (30 trials; the information given up is < 0.1 %).
   const std::vector<TrueMode> modes = {{4.315, 0.002, 0.01, 0.3}, {27.3, 0.005, 0.004, 1.1}};
-  const int n = testing::sanitized() ? 5 : 30;
+  const int n = testing::sanitized() ? 10 : 30;
   std::pair<double, double> crb;
   const Stats st = trials(modes, 500.0, 20000, 30.0, n, 5000, 1, &crb);
   std::printf("adaptive blocks, mode 2: rms f error / CRB %.2f, zeta %.2f, coverage f %.2f zeta %.2f\n",

@@ -107,11 +107,13 @@ Identification Identifier::identify(const Signal& s) {
   for (int pass = 0; pass < 3; ++pass) {
     std::vector<DampedSinusoidStart> start;
     for (const StartPeak& p : peaks) start.push_back({p.peak.f_hz, -1.0});
-    fit = fit_damped_sinusoids(s, L, start, options_.fit);
+    if (!fit_workspace_) fit_workspace_ = std::make_unique<DampedSinusoidWorkspace>();
+    fit = fit_damped_sinusoids(s, L, start, options_.fit, fit_workspace_.get());
     std::vector<StartPeak> kept;
     for (size_t k = 0; k < fit.modes.size(); ++k) {
       const FittedMode& m = fit.modes[k];
-      const bool ok = std::isfinite(m.f_hz) && m.f_hz > 0 && m.f_hz < 0.5 * R.sample_rate_hz &&
+      const bool ok = std::isfinite(m.f_hz) && std::isfinite(m.f_std_hz) && std::isfinite(m.zeta) &&
+                      std::isfinite(m.zeta_std) && m.f_hz > 0 && m.f_hz < 0.5 * R.sample_rate_hz &&
                       m.amplitude > options_.min_amplitude_snr * m.amplitude_std &&
                       std::abs(m.f_damped_hz - peaks[k].peak.f_hz) < 2 * peaks[k].lobe_hz;
       if (ok) kept.push_back(peaks[k]);
@@ -161,9 +163,11 @@ Identification Identifier::identify(const Signal& s) {
     const ModeReport& m1 = R.modes.front();
     for (size_t k = 1; k < R.modes.size(); ++k) {
       const double ratio = R.modes[k].fit.f_hz / m1.fit.f_hz, n = std::round(ratio);
-      if (n >= 2 && std::abs(ratio - n) < 0.005 * n)
+      if (n >= 2 && std::abs(ratio - n) < 0.005 * n) {
+        R.modes[k].possible_harmonic = true;
         R.warnings.push_back("mode at " + fmt(R.modes[k].fit.f_hz) + " Hz is within 0.5 % of " + fmt(n, 2) +
                              " x mode 1: possibly a harmonic of a nonlinear oscillation, not a mode");
+      }
     }
     if (options_.reference_length_m > 0 && m1.fit.amplitude > options_.large_amplitude_fraction * options_.reference_length_m)
       R.warnings.push_back("large amplitude: mode 1 starts at " + fmt(m1.fit.amplitude) + " (" +

@@ -67,6 +67,7 @@ class VideoReader : public FootageReader {
     info_.fps_source = "container";
   }
   bool read(cv::Mat& frame) override {
+    if (keep_colour_) buf_ = cv::Mat();  // a buffer of its own for every frame: no copy downstream
     if (!cap_.read(buf_) || buf_.empty()) {
       if (info_.frame_count > 0 && frames_read_ < info_.frame_count)
         throw FootageError("the video ends after " + std::to_string(frames_read_) + " of the " +
@@ -86,6 +87,7 @@ class VideoReader : public FootageReader {
     ++frames_read_;
     return true;
   }
+  bool fresh_frames() const override { return keep_colour_ && (buf_.empty() || buf_.depth() == CV_8U); }
 
  private:
   std::string path_;
@@ -274,7 +276,8 @@ class PrefetchReader : public FootageReader {
           if (stop_) break;
         }
         if (!inner_->read(f)) break;
-        cv::Mat copy = f.clone();
+        cv::Mat copy = inner_->fresh_frames() ? f : f.clone();
+        f = cv::Mat();
         std::lock_guard<std::mutex> l(m_);
         q_.push_back(std::move(copy));
         cv_.notify_all();

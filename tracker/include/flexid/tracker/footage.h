@@ -18,6 +18,9 @@ class FootageError : public std::runtime_error {
   long frames_read() const { return frames_read_; }
   /// Replaces the frame rate (the `--fps` override); notes the change when the footage claimed another.
   void override_fps(double fps);
+  /// True when every read() returns a buffer of its own (not reused by the next read), so a consumer
+  /// may keep it without a copy.
+  virtual bool fresh_frames() const { return false; }
 
  private:
   long frames_read_;
@@ -54,6 +57,9 @@ class FootageReader {
   long frames_read() const { return frames_read_; }
   /// Replaces the frame rate (the `--fps` override); notes the change when the footage claimed another.
   void override_fps(double fps);
+  /// True when every read() returns a buffer of its own (not reused by the next read), so a consumer
+  /// may keep it without a copy.
+  virtual bool fresh_frames() const { return false; }
 
  protected:
   FootageInfo info_;

@@ -352,3 +352,42 @@ TEST(TargetTracking, ColourFramesTrackLikeGrey) {
 
 }  // namespace
 }  // namespace flexid::tracker
+
+namespace flexid::tracker {
+namespace {
+
+/// The target swings out of the image and back: lost (quality 0) while its disk is cut by the edge,
+/// never a point elsewhere, and found again within 5 frames of being whole in the image again (the
+/// whole-frame search runs every 5th lost frame).
+TEST(TargetTracking, LeavesTheImageAndIsReacquired) {
+  DampedPath path;
+  path.centre = {70, 48};  // u from 10 to 130 in a 128-px-wide image: out on the right, cut on the left
+  path.amplitude_u = 60;
+  path.amplitude_v = 5;
+  path.period_frames = 80;
+  path.decay_frames = 1e9;
+  const DiskRing target;
+  cv::RNG rng(13);
+  std::optional<TargetTracker> tracker;
+  int inside_since = 0, late = 0, wrong = 0, lost_cut = 0, cut = 0;
+  for (int i = 0; i < test::frames(320, 160); ++i) {
+    const cv::Point2d truth = path.at(i + 20);
+    Scene s(128, 96, target.background);
+    s.disk_ring(truth, target);
+    const cv::Mat frame = test::expose(s.image(), {}, 2.0, rng);
+    if (!tracker) tracker.emplace(detect_targets(frame, {}).at(0));
+    const TrackPoint p = tracker->track(frame);
+    const bool whole = truth.x - target.r2 - 3 > 0 && truth.x + target.r2 + 3 < 127;
+    inside_since = whole ? inside_since + 1 : 0;
+    if (truth.x + target.r1 > 127.5) ++cut, lost_cut += !p.found;  // the disk itself leaves on the right
+    if (inside_since > 5 && !p.found) ++late;
+    if (p.found && cv::norm(p.uv - truth) > 0.1) ++wrong;
+  }
+  EXPECT_GT(cut, 20);
+  EXPECT_EQ(lost_cut, cut);
+  EXPECT_EQ(late, 0);
+  EXPECT_EQ(wrong, 0);
+}
+
+}  // namespace
+}  // namespace flexid::tracker

@@ -258,7 +258,8 @@ Verb add_track(CLI::App& app) {
   cmd->add_flag("--partial", a->partial, "on damaged footage, still write the frames read before the damage");
   cmd->add_option("--method", a->method, "target (a circular target, found automatically) or template (a patch at --seed)");
   cmd->add_option("--polarity", a->polarity, "auto, light (light disk, e.g. in a dark ring) or dark (dark dot on light)");
-  cmd->add_option("--seed", a->seeds, "U,V: approximate first-frame position of a target (repeat for several)");
+  cmd->add_option("--seed", a->seeds, "U,V: approximate first-frame position of a target (repeat for several)")
+      ->allow_extra_args(false);  // one U,V per --seed: never swallow the video path
   cmd->add_option("--roi", a->roi, "X,Y,W,H: look for targets only in this first-frame rectangle");
   cmd->add_option("--targets", a->targets, "number of targets to follow (one column group each, sorted by u)");
   cmd->add_option("--patch", a->patch_px, "template patch side in pixels for --method template (odd; default 21)");

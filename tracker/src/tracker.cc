@@ -113,7 +113,7 @@ PatchTracker::PatchTracker(const cv::Mat& first, cv::Point2d seed, int patch_px,
       hxx += gx_(y, x) * gx_(y, x), hxy += gx_(y, x) * gy_(y, x), hyy += gy_(y, x) * gy_(y, x);
     }
   const double det = hxx * hyy - hxy * hxy;
-  if (!(det > 1e-9 * (hxx + hyy) * (hxx + hyy)))
+  if (!(det > 2e-3 * (hxx + hyy) * (hxx + hyy)))  // lambda_min / lambda_max below ~0.002
     throw std::invalid_argument("the template patch around the seed has texture in one direction only");
   hessian_inv_ = cv::Matx22d(hyy, -hxy, -hxy, hxx) * (1.0 / det);
 }

@@ -29,7 +29,7 @@ struct Conditions {
 };
 
 struct Result {
-  double rms = 0, max_err = 0;
+  double rms = 0, max_err = 0, qmin = 1;
   int found = 0, n = 0;
 };
 
@@ -71,12 +71,13 @@ Result run(const Conditions& c, int n, unsigned seed = 1) {
     const TrackPoint p = tracker->track(frame);
     if (!p.found) continue;
     ++r.found;
+    r.qmin = std::min(r.qmin, p.quality);
     const double e = cv::norm(p.uv - truth);
     se += e * e;
     r.max_err = std::max(r.max_err, e);
   }
   r.rms = std::sqrt(se / std::max(1, r.found));
-  std::printf("rms %.4f px, max %.4f px, %d/%d frames found\n", r.rms, r.max_err, r.found, r.n);
+  std::printf("rms %.4f px, max %.4f px, %d/%d frames found, lowest quality %.3f\n", r.rms, r.max_err, r.found, r.n, r.qmin);
   return r;
 }
 

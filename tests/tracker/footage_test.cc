@@ -317,3 +317,27 @@ TEST(Footage, RealPhotronSample) {
 
 }  // namespace
 }  // namespace flexid::tracker
+
+namespace flexid::tracker {
+namespace {
+
+TEST(Footage, CihWithBadNumbersIsRefusedNamingTheKey) {
+  const std::string good = "Record Rate(fps) : 1000\nTotal Frame : 3\nImage Width : 8\nImage Height : 4\nColor Type : Mono\nColor Bit : 8\n";
+  EXPECT_NO_THROW(parse_cih(good));
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"Total Frame : 3", "Total Frame : 1e30"}, {"Image Width : 8", "Image Width : 8.5"},
+           {"Color Bit : 8", "Color Bit : 10"}, {"Color Type : Mono", "Color Type : Color"}, {"Image Height : 4\n", ""}}) {
+    std::string bad = good;
+    bad.replace(bad.find(from), from.size(), to);
+    try {
+      parse_cih(bad);
+      ADD_FAILURE() << bad;
+    } catch (const std::invalid_argument& e) {
+      const std::string key = from.substr(0, from.find(" :"));
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace flexid::tracker

@@ -112,6 +112,8 @@ class ImageFolderReader : public FootageReader {
         throw FootageError("the image '" + e.path().filename().string() + "' has no frame number in its name", 0);
       size_t begin = end;
       while (begin > 0 && std::isdigit(static_cast<unsigned char>(stem[begin - 1]))) --begin;
+      if (end - begin >= 18)
+        throw FootageError("the frame number in '" + e.path().filename().string() + "' has too many digits", 0);
       files.emplace_back(std::stoll(stem.substr(begin, end - begin + 1)), e.path());
     }
     if (ec) throw FootageError("cannot list the folder: " + ec.message(), 0);

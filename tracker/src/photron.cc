@@ -27,6 +27,13 @@ double number(const PhotronHeader& h, const std::string& key) {
   if (end == v.c_str() || trim(end) != "") throw std::invalid_argument("the .cih key '" + key + "' is not a number: '" + v + "'");
   return x;
 }
+long whole(const PhotronHeader& h, const std::string& key, double lo, double hi) {
+  const double x = number(h, key);
+  if (!(x >= lo && x <= hi) || x != static_cast<double>(static_cast<long>(x)))
+    throw std::invalid_argument("the .cih key '" + key + "' must be a whole number from " + std::to_string(static_cast<long>(lo)) +
+                                " to " + std::to_string(static_cast<long>(hi)));
+  return static_cast<long>(x);
+}
 }  // namespace
 
 PhotronHeader parse_cih(const std::string& text) {
@@ -42,12 +49,12 @@ PhotronHeader parse_cih(const std::string& text) {
     const std::string key = trim(line.substr(0, colon));
     if (!h.fields.count(key)) h.fields[key] = trim(line.substr(colon + 1));  // the first occurrence wins
   }
-  h.width = static_cast<int>(number(h, "Image Width"));
-  h.height = static_cast<int>(number(h, "Image Height"));
-  h.color_bit = static_cast<int>(number(h, "Color Bit"));
-  h.total_frames = static_cast<long>(number(h, "Total Frame"));
+  h.width = static_cast<int>(whole(h, "Image Width", 1, 65536));
+  h.height = static_cast<int>(whole(h, "Image Height", 1, 65536));
+  h.color_bit = static_cast<int>(whole(h, "Color Bit", 1, 64));
+  h.total_frames = whole(h, "Total Frame", 0, 1e12);
   h.record_rate_fps = number(h, "Record Rate(fps)");
-  h.save_step = h.fields.count("Save Step") ? static_cast<long>(number(h, "Save Step")) : 1;
+  h.save_step = h.fields.count("Save Step") ? whole(h, "Save Step", 1, 1e12) : 1;
   h.color_type = field(h, "Color Type");
   h.file_format = h.fields.count("File Format") ? h.fields["File Format"] : "MRaw";
   if (h.width <= 0 || h.height <= 0) throw std::invalid_argument("the .cih image size is not positive");

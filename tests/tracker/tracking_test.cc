@@ -392,3 +392,38 @@ TEST(TargetTracking, LeavesTheImageAndIsReacquired) {
 
 }  // namespace
 }  // namespace flexid::tracker
+
+namespace flexid::tracker {
+namespace {
+
+/// Continuity: a second, identical but static target far from the path is never taken while the
+/// real one is hidden for 30 frames (long enough for the whole-frame search); the real one is
+/// found again when it reappears.
+TEST(TargetTracking, StaticLookAlikeFarAwayNeverTakesTheTrack) {
+  const DiskRing target;
+  cv::RNG rng(17);
+  std::optional<TargetTracker> tracker;
+  const cv::Point2d twin(170, 25);
+  int wrong = 0, found_after = 0;
+  for (int i = 0; i < 80; ++i) {
+    const cv::Point2d truth(50 + 8 * std::sin(i / 6.0), 60 + 3 * std::cos(i / 6.0));
+    Scene s(200, 100, target.background);
+    s.disk_ring(truth, target);
+    s.disk_ring(twin, target);
+    if (i >= 20 && i < 50) s.square(truth, target.r2 + 2, target.background);
+    const cv::Mat frame = test::expose(s.image(), {}, 2.0, rng);
+    if (!tracker) {
+      DetectOptions o;
+      o.seeds = {{50, 63}};
+      tracker.emplace(detect_targets(frame, o).at(0));
+    }
+    const TrackPoint p = tracker->track(frame);
+    if (p.found && cv::norm(p.uv - truth) > 0.1) ++wrong;
+    if (i >= 55 && p.found) ++found_after;
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_EQ(found_after, 25);
+}
+
+}  // namespace
+}  // namespace flexid::tracker

@@ -54,12 +54,16 @@ TrackPoint TargetTracker::track(const cv::Mat& frame) {
     }
   }
   if (!p.found) p = locate(frame, pred, search);
-  if (!p.found && lost_ >= opt_.global_search_after && lost_ % 5 == 0)
+  if (!p.found && lost_ >= opt_.global_search_after && lost_ % 5 == 0) {
     p = locate(frame, {frame.cols / 2.0, frame.rows / 2.0}, std::max(frame.cols, frame.rows));
+    // Continuity: only as far from where it was lost as it can have moved since.
+    if (p.found && cv::norm(p.uv - last_) > 10.0 + 1.5 * std::max(2.0, max_speed_) * lost_) p = TrackPoint{};
+  }
   if (p.found) {
     if (last_found_) {
       velocity_ = p.uv - last_;
       have_velocity_ = true;
+      max_speed_ = std::max(max_speed_, cv::norm(velocity_));
     } else {
       velocity_ = {0, 0};
       have_velocity_ = false;

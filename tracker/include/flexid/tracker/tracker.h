@@ -26,7 +26,9 @@ struct TrackerOptions {
 /// is located by normalised correlation in a search window around the prediction (radius
 /// 3 + 1.5 |velocity| px, growing by 4 px per lost frame up to max_search_px), refined, and accepted
 /// under the same quality test and within 2 px of the correlation peak. A target lost for
-/// global_search_after frames is looked for over the whole frame every 5th frame.
+/// global_search_after frames is looked for over the whole frame every 5th frame, and taken only
+/// within 10 + 1.5 max(2, fastest speed seen) x frames lost px of where it was lost (continuity: a
+/// look-alike far away does not take the track).
 class TargetTracker {
  public:
   TargetTracker(const Detection& first, const TrackerOptions& options = {});
@@ -38,6 +40,7 @@ class TargetTracker {
   TargetModel model_;
   TrackerOptions opt_;
   cv::Point2d last_, velocity_{0, 0};
+  double max_speed_ = 0.0;
   bool have_velocity_ = false, last_found_ = true;
   int lost_ = 0;
   cv::Mat1f roi_f_, response_;

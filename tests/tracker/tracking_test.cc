@@ -29,7 +29,7 @@ struct Conditions {
 };
 
 struct Result {
-  double rms = 0, max_err = 0;
+  double rms = 0, max_err = 0, qmin = 1;
   int found = 0, n = 0;
 };
 
@@ -71,12 +71,13 @@ Result run(const Conditions& c, int n, unsigned seed = 1) {
     const TrackPoint p = tracker->track(frame);
     if (!p.found) continue;
     ++r.found;
+    r.qmin = std::min(r.qmin, p.quality);
     const double e = cv::norm(p.uv - truth);
     se += e * e;
     r.max_err = std::max(r.max_err, e);
   }
   r.rms = std::sqrt(se / std::max(1, r.found));
-  std::printf("rms %.4f px, max %.4f px, %d/%d frames found\n", r.rms, r.max_err, r.found, r.n);
+  std::printf("rms %.4f px, max %.4f px, %d/%d frames found, lowest quality %.3f\n", r.rms, r.max_err, r.found, r.n, r.qmin);
   return r;
 }
 
@@ -348,6 +349,80 @@ TEST(TargetTracking, ColourFramesTrackLikeGrey) {
     EXPECT_LT(cv::norm(a.uv - b.uv), 1e-4);
     EXPECT_NEAR(a.quality, b.quality, 1e-4);
   }
+}
+
+}  // namespace
+}  // namespace flexid::tracker
+
+namespace flexid::tracker {
+namespace {
+
+/// The target swings out of the image and back: lost (quality 0) while its disk is cut by the edge,
+/// never a point elsewhere, and found again within 5 frames of being whole in the image again (the
+/// whole-frame search runs every 5th lost frame).
+TEST(TargetTracking, LeavesTheImageAndIsReacquired) {
+  DampedPath path;
+  path.centre = {70, 48};  // u from 10 to 130 in a 128-px-wide image: out on the right, cut on the left
+  path.amplitude_u = 60;
+  path.amplitude_v = 5;
+  path.period_frames = 80;
+  path.decay_frames = 1e9;
+  const DiskRing target;
+  cv::RNG rng(13);
+  std::optional<TargetTracker> tracker;
+  int inside_since = 0, late = 0, wrong = 0, lost_cut = 0, cut = 0;
+  for (int i = 0; i < test::frames(320, 160); ++i) {
+    const cv::Point2d truth = path.at(i + 20);
+    Scene s(128, 96, target.background);
+    s.disk_ring(truth, target);
+    const cv::Mat frame = test::expose(s.image(), {}, 2.0, rng);
+    if (!tracker) tracker.emplace(detect_targets(frame, {}).at(0));
+    const TrackPoint p = tracker->track(frame);
+    const bool whole = truth.x - target.r2 - 3 > 0 && truth.x + target.r2 + 3 < 127;
+    inside_since = whole ? inside_since + 1 : 0;
+    if (truth.x + target.r1 > 127.5) ++cut, lost_cut += !p.found;  // the disk itself leaves on the right
+    if (inside_since > 5 && !p.found) ++late;
+    if (p.found && cv::norm(p.uv - truth) > 0.1) ++wrong;
+  }
+  EXPECT_GT(cut, 20);
+  EXPECT_EQ(lost_cut, cut);
+  EXPECT_EQ(late, 0);
+  EXPECT_EQ(wrong, 0);
+}
+
+}  // namespace
+}  // namespace flexid::tracker
+
+namespace flexid::tracker {
+namespace {
+
+/// Continuity: a second, identical but static target far from the path is never taken while the
+/// real one is hidden for 30 frames (long enough for the whole-frame search); the real one is
+/// found again when it reappears.
+TEST(TargetTracking, StaticLookAlikeFarAwayNeverTakesTheTrack) {
+  const DiskRing target;
+  cv::RNG rng(17);
+  std::optional<TargetTracker> tracker;
+  const cv::Point2d twin(170, 25);
+  int wrong = 0, found_after = 0;
+  for (int i = 0; i < 80; ++i) {
+    const cv::Point2d truth(50 + 8 * std::sin(i / 6.0), 60 + 3 * std::cos(i / 6.0));
+    Scene s(200, 100, target.background);
+    s.disk_ring(truth, target);
+    s.disk_ring(twin, target);
+    if (i >= 20 && i < 50) s.square(truth, target.r2 + 2, target.background);
+    const cv::Mat frame = test::expose(s.image(), {}, 2.0, rng);
+    if (!tracker) {
+      DetectOptions o;
+      o.seeds = {{50, 63}};
+      tracker.emplace(detect_targets(frame, o).at(0));
+    }
+    const TrackPoint p = tracker->track(frame);
+    if (p.found && cv::norm(p.uv - truth) > 0.1) ++wrong;
+    if (i >= 55 && p.found) ++found_after;
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_EQ(found_after, 25);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@ flexid_library(ancf
     src/experiment.cc
     src/generalized_alpha.cc
     src/modal.cc
+    src/plate_modal.cc
+    src/plate_model.cc
     src/statics.cc
   PUBLIC_DEPENDS Eigen3::Eigen
   PRIVATE_DEPENDS PkgConfig::LAPACKE ${LAPACK_LIBRARIES})

@@ -1,0 +1,297 @@
+// The constant model of a cantilever plate (mesh, clamp, element, tip body, mass matrix, gravity) and
+// the stages of its equations of motion, in the form GeneralizedAlpha and solve_static expect.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include "flexid/ancf/cantilever.h"
+#include "flexid/ancf/parameters.h"
+#include "flexid/ancf/plate_element.h"
+#include "flexid/ancf/plate_tip_body.h"
+#include "flexid/ancf/scalar.h"
+
+namespace flexid::ancf {
+
+/// The rigid body on the plate's free edge. Offsets and axes are in the tip frame (t, n, w) at the
+/// attachment point: t along the plate's length (dr/dp1), n its normal (+y when the plate lies flat in
+/// the x-z plane), w across its width (dr/dp2, +z when flat): the beam's (t, n) with w = t x n.
+struct PlateTipBodySpec {
+  double mass_kg = 0.0;
+  double attachment_m = 0.0;  ///< where on the free edge, across the width from its centre (world z) [m]
+  Eigen::Vector3d com_offset_m = Eigen::Vector3d::Zero();        ///< centre of mass (t, n, w) [m]
+  Eigen::Matrix3d inertia_kg_m2 = Eigen::Matrix3d::Zero();       ///< about the centre of mass, (t, n, w) axes
+};
+
+/// A rectangular plate clamped along its edge x = 0 (all of its nodes' coordinates fixed: positions,
+/// both slopes and the twist), lying undeformed in the x-z plane: p1 = x in [0, length] towards the
+/// free edge, p2 = z + width / 2, z in [-width/2, width/2], so the world origin is the centre of the
+/// clamped edge (interface.md: +x along the plate, +y up, +z = x cross y). Meshed with nx x ny equal
+/// elements. SI units throughout.
+struct PlateSpec {
+  double length_m = 0.0;       ///< a: clamp to free edge, along x
+  double width_m = 0.0;        ///< b: along z
+  double thickness_m = 0.0;    ///< h
+  double density_kg_m3 = 0.0;
+  PlateMaterial material;
+  int elements_x = 4;          ///< along the length
+  int elements_y = 2;          ///< across the width
+  std::optional<PlateTipBodySpec> tip_body;
+  double marker_attachment_m = 0.0;                             ///< on the free edge, across from its centre
+  Eigen::Vector3d marker_offset_m = Eigen::Vector3d::Zero();    ///< in the tip frame (t, n, w) there
+  Eigen::Vector3d gravity_m_s2 = Eigen::Vector3d(0.0, -9.81, 0.0);
+  RayleighDamping damping;
+  PlateIntegration integration;
+
+  /// Throws ModelError naming the first field out of its range.
+  void validate() const;
+  double mass_per_area_kg_m2() const { return density_kg_m3 * thickness_m; }
+};
+
+/// A constant load for statics: generalized forces (size num_dofs(), or empty for none) and a moment
+/// about world z on the free edge [N m], shared by its nodes like a uniform line moment. The moment is
+/// conservative (work M theta, theta the angle of dr/dp1 in the x-y plane), so it bends the plate
+/// into the x-y plane and a strip rolls into a circle.
+struct PlateLoad {
+  Eigen::VectorXd force;
+  double edge_moment_nm = 0.0;
+};
+
+/// Sparse LDL^T (Eigen's SimplicialLDLT, AMD ordering) of a symmetric iteration matrix; the pattern is
+/// analysed once and reused (every matrix of a model has the same pattern).
+class PlateSolver {
+ public:
+  bool factorize(const Eigen::SparseMatrix<double>& a);
+  void solve_in_place(Eigen::VectorXd& b) const;
+  void solve_in_place(Eigen::MatrixXd& b) const;
+
+ private:
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
+  bool analysed_ = false;
+};
+
+/// A point of the free edge: its element and the shape-function rows giving y = (r, r_1, r_2) there.
+struct PlateEdgePoint {
+  int element = 0;
+  Eigen::Matrix<double, 3, 16> s;  ///< rows S, S_1, S_2 at the point
+};
+
+/// Generalized coordinates: the free nodes (i, j), i = 1..nx along the length, j = 0..ny across,
+/// numbered (i - 1)(ny + 1) + j, each (r, r_1, r_2, r_12) in R^12: q has 12 nx (ny + 1) entries.
+/// Equations of motion (the paper's eq. 10 with the tip body and Rayleigh damping):
+///   M a + Q_tip,in(q, v, a) + alpha (M v + M_tip v) + beta s K(q) v + s Q^e(q)
+///     = lambda (Q^g + Q^g_tip(q) + F + Q_moment(q))
+/// with s = Parameters::stiffness_factor, lambda a load factor (1 in dynamics), F and the moment from a
+/// PlateLoad.
+class PlateModel {
+ public:
+  using Matrix = Eigen::SparseMatrix<double>;
+  using Solver = PlateSolver;
+  using Load = PlateLoad;
+  /// A state is rejected when a membrane strain exceeds this (a steel plate would have yielded long
+  /// before, so the integration diverged).
+  static constexpr double kMaxMembraneStrain = 0.05;
+
+  explicit PlateModel(const PlateSpec& spec);
+
+  const PlateSpec& spec() const { return spec_; }
+  const PlateElement& element() const { return element_; }
+  int num_elements() const { return nx_ * ny_; }
+  int num_dofs() const { return 12 * nx_ * (ny_ + 1); }
+  const std::optional<PlateTipBody>& tip_body() const { return tip_; }
+  Parameters<double> nominal_parameters() const;
+
+  /// First coordinate of free node (i, j), i = 1..nx, j = 0..ny.
+  int node_dof(int i, int j) const { return 12 * ((i - 1) * (ny_ + 1) + j); }
+  /// The flat, unstrained configuration.
+  Eigen::VectorXd flat_configuration() const { return flat_; }
+  /// Weights of the unit-aware norm: the length for positions, 1 for slopes, 1 / length for twists.
+  const Eigen::VectorXd& coordinate_scale() const { return scale_; }
+
+  /// Nodal coordinates of element k = ei * ny + ej, the clamp's fixed ones included.
+  template <typename T>
+  Vector48<T> element_coordinates(const VectorX<T>& q, int k) const {
+    Vector48<T> e;
+    const std::array<int, 48>& d = dofs_[k];
+    for (int i = 0; i < 48; ++i) e[i] = d[i] >= 0 ? q[d[i]] : T(clamp_[k][i]);
+    return e;
+  }
+
+  /// The point of the free edge `across_m` from its centre (world z of the flat plate).
+  PlateEdgePoint free_edge_point(double across_m) const;
+  /// y = (r, r_1, r_2) at an edge point, and its rate for velocities v.
+  template <typename T>
+  Vector9<T> point_coordinates(const VectorX<T>& q, const PlateEdgePoint& p) const {
+    const Vector48<T> e = element_coordinates(q, p.element);
+    Vector9<T> y = Vector9<T>::Zero();
+    for (int m = 0; m < 16; ++m)
+      for (int k = 0; k < 3; ++k)
+        for (int c = 0; c < 3; ++c) y[3 * k + c] += p.s(k, m) * e[3 * m + c];
+    return y;
+  }
+  template <typename T>
+  Vector9<T> point_rates(const VectorX<T>& v, const PlateEdgePoint& p) const {
+    Vector9<T> y = Vector9<T>::Zero();
+    const std::array<int, 48>& d = dofs_[p.element];
+    for (int m = 0; m < 16; ++m)
+      for (int k = 0; k < 3; ++k)
+        for (int c = 0; c < 3; ++c)
+          if (d[3 * m + c] >= 0) y[3 * k + c] += p.s(k, m) * v[d[3 * m + c]];
+    return y;
+  }
+  /// Adds the generalized forces of f (forces on y = (r, r_1, r_2) at the point) into *r.
+  template <typename T>
+  void add_point_forces(const PlateEdgePoint& p, const Vector9<T>& f, VectorX<T>* r) const {
+    const std::array<int, 48>& d = dofs_[p.element];
+    for (int m = 0; m < 16; ++m)
+      for (int c = 0; c < 3; ++c) {
+        if (d[3 * m + c] < 0) continue;
+        T acc(0.0);
+        for (int k = 0; k < 3; ++k) acc += p.s(k, m) * f[3 * k + c];
+        (*r)[d[3 * m + c]] += acc;
+      }
+  }
+  const PlateEdgePoint& marker_point() const { return marker_; }
+  const PlateEdgePoint& tip_point() const { return tip_point_; }
+
+  /// The marker (spec.marker_offset_m in the tip frame at spec.marker_attachment_m) [m], [m/s].
+  template <typename T>
+  Vec3<T> marker_position(const VectorX<T>& q) const {
+    return PlateTipBody::point<T>(point_coordinates(q, marker_), marker_xi_);
+  }
+  template <typename T>
+  Vec3<T> marker_velocity(const VectorX<T>& q, const VectorX<T>& v) const {
+    return PlateTipBody::point_velocity<T>(point_coordinates(q, marker_), point_rates(v, marker_), marker_xi_);
+  }
+
+  /// Generalized forces of a force F [N] on the edge point `across_m` from the free edge's centre.
+  Eigen::VectorXd point_force(double across_m, const Eigen::Vector3d& F) const;
+  /// Generalized forces of a total force F [N] spread uniformly along the free edge.
+  Eigen::VectorXd edge_force(const Eigen::Vector3d& F) const;
+
+  /// The plate's constant mass matrix (without the tip body) and gravity forces.
+  const Matrix& plate_mass_matrix() const { return mass_; }
+  const Eigen::VectorXd& plate_gravity_forces() const { return gravity_; }
+
+  /// Q^e(q) for the model's material.
+  template <typename T>
+  void elastic_forces(const VectorX<T>& q, VectorX<T>* Q) const;
+
+  template <typename T>
+  void residual(const VectorX<T>& q, const VectorX<T>& v, const VectorX<T>& a, const Parameters<T>& p,
+                double load_factor, const PlateLoad& load, VectorX<T>* r) const;
+  /// The residual of the free motion (load factor 1, no load).
+  template <typename T>
+  void residual(const VectorX<T>& q, const VectorX<T>& v, const VectorX<T>& a, const Parameters<T>& p,
+                VectorX<T>* r) const {
+    residual(q, v, a, p, 1.0, no_load_, r);
+  }
+
+  /// S = c_m (M + M_tip) + c_d (alpha (M + M_tip) + beta s K) + c_k (s K - lambda dQ^g_tip/dq):
+  /// the Newton matrix of the residual (the tip body's velocity tangents are left out, and so is the
+  /// edge moment's stiffness, which add_load_stiffness adds).
+  void iteration_matrix(const Eigen::VectorXd& q, double c_m, double c_d, double c_k, const Parameters<double>& p,
+                        double load_factor, Matrix* S) const;
+  /// S += c (-d/dq of the load's forces) for a configuration-dependent load (the edge moment).
+  void add_load_stiffness(const Eigen::VectorXd& q, const PlateLoad& load, double c, Matrix* S) const;
+  /// A zeroed matrix of the model's sparsity pattern.
+  Matrix make_matrix() const { return pattern_; }
+
+  /// Empty when q is a state the model describes; otherwise what is wrong with it.
+  std::string check_state(const Eigen::VectorXd& q) const;
+  double max_abs_membrane_strain(const Eigen::VectorXd& q) const;
+
+  double kinetic_energy(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const;
+  /// Elastic plus gravitational potential energy [J], gravity relative to the flat configuration.
+  double potential_energy(const Eigen::VectorXd& q, double stiffness_factor = 1.0) const;
+
+ private:
+  template <typename T>
+  void add_edge_moment(const VectorX<T>& q, double scale, VectorX<T>* r) const;
+  void add_element_matrix(int k, const Eigen::MatrixXd& ke, double c, Matrix* S) const;
+
+  PlateSpec spec_;
+  int nx_, ny_;
+  PlateElement element_;
+  std::optional<PlateTipBody> tip_;
+  PlateEdgePoint tip_point_, marker_;
+  Eigen::Vector3d marker_xi_;
+  std::vector<std::array<int, 48>> dofs_;      // global dof of each element coordinate, -1 when clamped
+  std::vector<Vector48<double>> clamp_;        // the clamped values
+  std::vector<std::vector<int>> slots_;        // element (i, j) -> index into the matrix values, -1 if none
+  std::vector<double> edge_weights_;           // share of the edge moment of free-edge node j
+  Matrix pattern_, mass_;
+  Eigen::VectorXd gravity_, scale_, flat_;
+  PlateLoad no_load_;
+};
+
+// ---------------------------------------------------------------------------------------------
+template <typename T>
+void PlateModel::elastic_forces(const VectorX<T>& q, VectorX<T>* Q) const {
+  Q->setZero(num_dofs());
+  Vector48<T> qe;
+  for (int k = 0; k < num_elements(); ++k) {
+    element_.elastic_forces<T>(element_coordinates(q, k), &qe, nullptr);
+    for (int i = 0; i < 48; ++i)
+      if (dofs_[k][i] >= 0) (*Q)[dofs_[k][i]] += qe[i];
+  }
+}
+
+template <typename T>
+void PlateModel::add_edge_moment(const VectorX<T>& q, double scale, VectorX<T>* r) const {
+  // theta = atan2(r_1y, r_1x): d theta / d r_1 = (-r_1y, r_1x, 0) / (r_1x^2 + r_1y^2).
+  for (int j = 0; j <= ny_; ++j) {
+    const int o = node_dof(nx_, j) + 3;
+    const T x = q[o], y = q[o + 1], rr = x * x + y * y;
+    const double m = scale * edge_weights_[j];
+    (*r)[o] += m * (-y / rr);
+    (*r)[o + 1] += m * (x / rr);
+  }
+}
+
+template <typename T>
+void PlateModel::residual(const VectorX<T>& q, const VectorX<T>& v, const VectorX<T>& a, const Parameters<T>& p,
+                          double load_factor, const PlateLoad& load, VectorX<T>* r) const {
+  const int n = num_dofs();
+  r->setZero(n);
+  const bool stiffness_damping = !is_exactly_zero(p.beta_s);
+  Vector48<T> qe;
+  MatrixXT<T> ke;
+  for (int k = 0; k < num_elements(); ++k) {
+    const Vector48<T> e = element_coordinates(q, k);
+    element_.elastic_forces<T>(e, &qe, stiffness_damping ? &ke : nullptr);
+    const std::array<int, 48>& d = dofs_[k];
+    Vector48<T> f = p.stiffness_factor * qe;
+    if (stiffness_damping) {
+      Vector48<T> ve;
+      for (int i = 0; i < 48; ++i) ve[i] = d[i] >= 0 ? v[d[i]] : T(0.0);
+      f += (p.beta_s * p.stiffness_factor) * (ke * ve);
+    }
+    for (int i = 0; i < 48; ++i)
+      if (d[i] >= 0) (*r)[d[i]] += f[i];
+  }
+  // Plate inertia and mass-proportional damping M (a + alpha v), gravity and the load.
+  const VectorX<T> w = a + p.alpha_per_s * v;
+  for (int j = 0; j < mass_.outerSize(); ++j)
+    for (Matrix::InnerIterator it(mass_, j); it; ++it) (*r)[it.row()] += it.value() * w[j];
+  for (int i = 0; i < n; ++i) (*r)[i] -= load_factor * gravity_[i];
+  if (load.force.size() == n)
+    for (int i = 0; i < n; ++i) (*r)[i] -= load_factor * load.force[i];
+  if (load.edge_moment_nm != 0.0) add_edge_moment(q, -load_factor * load.edge_moment_nm, r);
+  if (tip_) {
+    const Vector9<T> y = point_coordinates(q, tip_point_), yv = point_rates(v, tip_point_), ya = point_rates(a, tip_point_);
+    Vector9<T> ft = tip_->inertia_forces<T>(y, yv, ya, p.tip_mass_factor);
+    if (!is_exactly_zero(p.alpha_per_s))
+      ft += p.alpha_per_s * tip_->inertia_forces<T>(y, Vector9<T>::Zero(), yv, p.tip_mass_factor);
+    ft -= load_factor * tip_->gravity_forces<T>(y, spec_.gravity_m_s2, p.tip_mass_factor);
+    add_point_forces(tip_point_, ft, r);
+  }
+}
+
+}  // namespace flexid::ancf

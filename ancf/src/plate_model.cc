@@ -1,0 +1,298 @@
+#include "flexid/ancf/plate_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+
+#include "flexid/ancf/errors.h"
+#include "flexid/ancf/generalized_alpha.h"
+
+namespace flexid::ancf {
+
+namespace {
+void require(bool ok, const std::string& what) {
+  if (!ok) throw ModelError("plate: " + what);
+}
+
+PlateElement make_element(const PlateSpec& s) {
+  s.validate();
+  return PlateElement(s.length_m / s.elements_x, s.width_m / s.elements_y, s.thickness_m, s.density_kg_m3, s.material,
+                      s.integration);
+}
+
+// (t, n, w) tip-frame coordinates to the body coordinates (t, w, n) of PlateTipBody.
+Eigen::Vector3d twn(const Eigen::Vector3d& tnw) { return Eigen::Vector3d(tnw[0], tnw[2], tnw[1]); }
+Eigen::Matrix3d twn(const Eigen::Matrix3d& J) {
+  Eigen::Matrix3d P;
+  P << 1, 0, 0, 0, 0, 1, 0, 1, 0;
+  return P * J * P.transpose();
+}
+}  // namespace
+
+void PlateSpec::validate() const {
+  require(length_m > 0.0 && std::isfinite(length_m), "length_m must be positive");
+  require(width_m > 0.0 && std::isfinite(width_m), "width_m must be positive");
+  require(thickness_m > 0.0 && thickness_m <= 0.1 * std::min(length_m, width_m) * (1 + 1e-12),
+          "thickness_m must be positive and at most a tenth of the plate's length and width (Kirchhoff theory)");
+  require(density_kg_m3 > 0.0, "density_kg_m3 must be positive");
+  try {
+    material.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ModelError(e.what());
+  }
+  require(elements_x >= 1 && elements_x <= 64 && elements_y >= 1 && elements_y <= 64, "mesh must be 1..64 elements each way");
+  for (int n : {integration.membrane_along, integration.membrane_across, integration.shear_points,
+                integration.bending_points})
+    require(n >= 1 && n <= 5, "Gauss points must be 1..5 per direction");
+  require(std::abs(marker_attachment_m) <= 0.5 * width_m * (1 + 1e-12), "the marker must be on the free edge");
+  if (tip_body) {
+    require(tip_body->mass_kg > 0.0, "tip_body mass_kg must be positive");
+    require(std::abs(tip_body->attachment_m) <= 0.5 * width_m * (1 + 1e-12), "the tip body must be on the free edge");
+    const Eigen::Matrix3d& J = tip_body->inertia_kg_m2;
+    require(J.allFinite() && (J - J.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * (1 + J.cwiseAbs().maxCoeff()),
+            "tip_body inertia must be symmetric");
+    // int rho xi xi^T = tr(J)/2 I - J must be positive semidefinite (the triangle inequalities).
+    const Eigen::Matrix3d S = 0.5 * J.trace() * Eigen::Matrix3d::Identity() - J;
+    const double tol = 1e-12 * (1 + J.cwiseAbs().maxCoeff());
+    require(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(S).eigenvalues().minCoeff() >= -tol,
+            "tip_body inertia is not that of a body (its principal moments violate the triangle inequality)");
+  }
+  require(gravity_m_s2.allFinite(), "gravity must be finite");
+  require(damping.alpha_per_s >= 0.0 && damping.beta_s >= 0.0, "damping must not be negative");
+}
+
+bool PlateSolver::factorize(const Eigen::SparseMatrix<double>& a) {
+  if (!analysed_) {
+    ldlt_.analyzePattern(a);
+    analysed_ = true;
+  }
+  ldlt_.factorize(a);
+  return ldlt_.info() == Eigen::Success;
+}
+
+void PlateSolver::solve_in_place(Eigen::VectorXd& b) const { b = ldlt_.solve(b).eval(); }
+void PlateSolver::solve_in_place(Eigen::MatrixXd& b) const { b = ldlt_.solve(b).eval(); }
+
+PlateModel::PlateModel(const PlateSpec& spec)
+    : spec_(spec), nx_(spec.elements_x), ny_(spec.elements_y), element_(make_element(spec)) {
+  const int n = num_dofs();
+  const double a = element_.length(), b = element_.width(), W = spec_.width_m;
+  // Nodal coordinates of the flat plate at node (i, j).
+  auto flat_node = [&](int i, int j) {
+    Eigen::Matrix<double, 12, 1> c;
+    c << i * a, 0.0, j * b - 0.5 * W, 1, 0, 0, 0, 0, 1, 0, 0, 0;
+    return c;
+  };
+  flat_.resize(n);
+  scale_.resize(n);
+  for (int i = 1; i <= nx_; ++i)
+    for (int j = 0; j <= ny_; ++j) {
+      const int o = node_dof(i, j);
+      flat_.segment<12>(o) = flat_node(i, j);
+      scale_.segment<12>(o).head<6>().setConstant(1.0);
+      scale_.segment<12>(o).head<3>().setConstant(spec_.length_m);
+      scale_.segment<12>(o).segment<3>(6).setConstant(1.0);
+      scale_.segment<12>(o).tail<3>().setConstant(1.0 / spec_.length_m);
+    }
+  // Elements k = ei * ny + ej; local node ln = il + 2 jl at mesh node (ei + il, ej + jl).
+  dofs_.resize(num_elements());
+  clamp_.resize(num_elements());
+  for (int ei = 0; ei < nx_; ++ei)
+    for (int ej = 0; ej < ny_; ++ej) {
+      const int k = ei * ny_ + ej;
+      for (int ln = 0; ln < 4; ++ln) {
+        const int i = ei + (ln & 1), j = ej + (ln >> 1);
+        const Eigen::Matrix<double, 12, 1> c = flat_node(i, j);
+        for (int t = 0; t < 12; ++t) {
+          dofs_[k][12 * ln + t] = i == 0 ? -1 : node_dof(i, j) + t;
+          clamp_[k][12 * ln + t] = i == 0 ? c[t] : 0.0;
+        }
+      }
+    }
+  // The sparsity pattern: every pair of coordinates of an element; slots into its value array.
+  std::vector<Eigen::Triplet<double>> trip;
+  for (int k = 0; k < num_elements(); ++k)
+    for (int i : dofs_[k])
+      for (int j : dofs_[k])
+        if (i >= 0 && j >= 0) trip.emplace_back(i, j, 0.0);
+  pattern_.resize(n, n);
+  pattern_.setFromTriplets(trip.begin(), trip.end());
+  pattern_.makeCompressed();
+  slots_.assign(num_elements(), std::vector<int>(48 * 48, -1));
+  for (int k = 0; k < num_elements(); ++k)
+    for (int jl = 0; jl < 48; ++jl) {
+      const int j = dofs_[k][jl];
+      if (j < 0) continue;
+      const int* begin = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[j];
+      const int* end = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[j + 1];
+      for (int il = 0; il < 48; ++il) {
+        const int i = dofs_[k][il];
+        if (i < 0) continue;
+        const int* pos = std::lower_bound(begin, end, i);
+        slots_[k][48 * jl + il] = static_cast<int>(pos - pattern_.innerIndexPtr());
+      }
+    }
+  // Constant mass matrix and gravity forces.
+  mass_ = pattern_;
+  gravity_.setZero(n);
+  const Eigen::MatrixXd me = element_.mass_matrix();
+  const Vector48<double> ge = element_.gravity_forces(spec_.gravity_m_s2);
+  for (int k = 0; k < num_elements(); ++k) {
+    add_element_matrix(k, me, 1.0, &mass_);
+    for (int i = 0; i < 48; ++i)
+      if (dofs_[k][i] >= 0) gravity_[dofs_[k][i]] += ge[i];
+  }
+  // Free-edge points, the tip body, the edge moment's shares (the integrals of the value shape
+  // functions along the edge, normalised to 1).
+  marker_ = free_edge_point(spec_.marker_attachment_m);
+  marker_xi_ = twn(spec_.marker_offset_m);
+  tip_point_ = free_edge_point(spec_.tip_body ? spec_.tip_body->attachment_m : 0.0);
+  if (spec_.tip_body)
+    tip_.emplace(spec_.tip_body->mass_kg, twn(spec_.tip_body->com_offset_m), twn(spec_.tip_body->inertia_kg_m2));
+  edge_weights_.assign(ny_ + 1, 0.0);
+  for (int j = 0; j < ny_; ++j) {
+    edge_weights_[j] += 0.5 / ny_;
+    edge_weights_[j + 1] += 0.5 / ny_;
+  }
+}
+
+Parameters<double> PlateModel::nominal_parameters() const {
+  Parameters<double> p;
+  p.alpha_per_s = spec_.damping.alpha_per_s;
+  p.beta_s = spec_.damping.beta_s;
+  return p;
+}
+
+PlateEdgePoint PlateModel::free_edge_point(double across_m) const {
+  const double b = element_.width();
+  const double p2 = std::clamp(across_m + 0.5 * spec_.width_m, 0.0, spec_.width_m);
+  const int ej = std::min(static_cast<int>(std::floor(p2 / b)), ny_ - 1);
+  PlateEdgePoint p;
+  p.element = (nx_ - 1) * ny_ + ej;
+  p.s = element_.shape(1.0, p2 / b - ej).topRows<3>();
+  return p;
+}
+
+Eigen::VectorXd PlateModel::point_force(double across_m, const Eigen::Vector3d& F) const {
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(num_dofs());
+  Vector9<double> f = Vector9<double>::Zero();
+  f.head<3>() = F;
+  add_point_forces(free_edge_point(across_m), f, &r);
+  return r;
+}
+
+Eigen::VectorXd PlateModel::edge_force(const Eigen::Vector3d& F) const {
+  // A uniform line force F / width on the edge: int s_k dp2 per element, (b/2, b^2/12, b/2, -b^2/12).
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(num_dofs());
+  const double b = element_.width(), f = 1.0 / spec_.width_m;
+  for (int j = 0; j < ny_; ++j) {
+    const int o0 = node_dof(nx_, j), o1 = node_dof(nx_, j + 1);
+    r.segment<3>(o0) += f * (b / 2) * F;
+    r.segment<3>(o0 + 6) += f * (b * b / 12) * F;
+    r.segment<3>(o1) += f * (b / 2) * F;
+    r.segment<3>(o1 + 6) -= f * (b * b / 12) * F;
+  }
+  return r;
+}
+
+void PlateModel::add_element_matrix(int k, const Eigen::MatrixXd& ke, double c, Matrix* S) const {
+  double* val = S->valuePtr();
+  const std::vector<int>& slot = slots_[k];
+  for (int jl = 0; jl < 48; ++jl)
+    for (int il = 0; il < 48; ++il) {
+      const int s = slot[48 * jl + il];
+      if (s >= 0) val[s] += c * ke(il, jl);
+    }
+}
+
+void PlateModel::iteration_matrix(const Eigen::VectorXd& q, double c_m, double c_d, double c_k,
+                                  const Parameters<double>& p, double load_factor, Matrix* S) const {
+  const double cmass = c_m + c_d * p.alpha_per_s;
+  const double cstiff = c_k * p.stiffness_factor + c_d * p.beta_s * p.stiffness_factor;
+  const int nnz = static_cast<int>(pattern_.nonZeros());
+  double* val = S->valuePtr();
+  const double* mval = mass_.valuePtr();
+  for (int i = 0; i < nnz; ++i) val[i] = cmass * mval[i];
+  if (cstiff != 0.0) {
+    Vector48<double> qe;
+    MatrixXT<double> ke;
+    for (int k = 0; k < num_elements(); ++k) {
+      element_.elastic_forces<double>(element_coordinates(q, k), &qe, &ke);
+      add_element_matrix(k, ke, cstiff, S);
+    }
+  }
+  if (tip_) {
+    const Vector9<double> y = point_coordinates(q, tip_point_);
+    const Eigen::Matrix<double, 9, 9> st =
+        cmass * tip_->mass_matrix(y, p.tip_mass_factor) -
+        (c_k * load_factor) * tip_->gravity_stiffness(spec_.gravity_m_s2, p.tip_mass_factor);
+    // Pull back through y = W e: W^T st W on the tip's element.
+    Eigen::Matrix<double, 9, 48> Wm = Eigen::Matrix<double, 9, 48>::Zero();
+    for (int m = 0; m < 16; ++m)
+      for (int k = 0; k < 3; ++k)
+        for (int c = 0; c < 3; ++c) Wm(3 * k + c, 3 * m + c) = tip_point_.s(k, m);
+    const Eigen::MatrixXd ke = Wm.transpose() * st * Wm;
+    add_element_matrix(tip_point_.element, ke, 1.0, S);
+  }
+}
+
+void PlateModel::add_load_stiffness(const Eigen::VectorXd& q, const PlateLoad& load, double c, Matrix* S) const {
+  if (load.edge_moment_nm == 0.0) return;
+  // -d/dr_1 of M_j (-y, x) / (x^2 + y^2): the Hessian of M_j theta, negated.
+  for (int j = 0; j <= ny_; ++j) {
+    const int o = node_dof(nx_, j) + 3;
+    const double x = q[o], y = q[o + 1], rr = x * x + y * y, m = load.edge_moment_nm * edge_weights_[j];
+    const double hxx = 2 * x * y / (rr * rr), hxy = (y * y - x * x) / (rr * rr);
+    S->coeffRef(o, o) -= c * m * hxx;
+    S->coeffRef(o, o + 1) -= c * m * hxy;
+    S->coeffRef(o + 1, o) -= c * m * hxy;
+    S->coeffRef(o + 1, o + 1) += c * m * hxx;
+  }
+}
+
+double PlateModel::max_abs_membrane_strain(const Eigen::VectorXd& q) const {
+  const GaussRule g = GaussRule::points(3);  // the strains at 3 x 3 points of every element
+  double m = 0.0;
+  for (int k = 0; k < num_elements(); ++k) {
+    const Vector48<double> e = element_coordinates(q, k);
+    for (int i = 0; i < g.n; ++i)
+      for (int j = 0; j < g.n; ++j) m = std::max(m, element_.membrane_strains(e, g.xi[i], g.xi[j]).cwiseAbs().maxCoeff());
+  }
+  return m;
+}
+
+std::string PlateModel::check_state(const Eigen::VectorXd& q) const {
+  if (!q.allFinite()) return "coordinates are not finite";
+  const double eps = max_abs_membrane_strain(q);
+  if (!(eps <= kMaxMembraneStrain)) {
+    std::ostringstream s;
+    s << "membrane strain " << eps << " exceeds " << kMaxMembraneStrain << " (the integration diverged)";
+    return s.str();
+  }
+  return {};
+}
+
+double PlateModel::kinetic_energy(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {
+  double e = 0.5 * v.dot(mass_ * v);
+  if (tip_) e += tip_->kinetic_energy(point_coordinates(q, tip_point_), point_rates(v, tip_point_));
+  return e;
+}
+
+double PlateModel::potential_energy(const Eigen::VectorXd& q, double stiffness_factor) const {
+  double u = 0.0;
+  for (int k = 0; k < num_elements(); ++k) u += element_.strain_energy(element_coordinates(q, k));
+  u *= stiffness_factor;
+  u -= gravity_.dot(q - flat_);
+  if (tip_) {
+    const Eigen::VectorXd f = flat_;
+    u += tip_->potential_energy(point_coordinates(q, tip_point_), spec_.gravity_m_s2) -
+         tip_->potential_energy(point_coordinates(f, tip_point_), spec_.gravity_m_s2);
+  }
+  return u;
+}
+
+template class GeneralizedAlpha<PlateModel, double>;
+
+}  // namespace flexid::ancf

@@ -7,6 +7,7 @@ flexid_library(ancf
     src/experiment.cc
     src/generalized_alpha.cc
     src/modal.cc
+    src/plate_experiment.cc
     src/plate_modal.cc
     src/plate_model.cc
     src/statics.cc

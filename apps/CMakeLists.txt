@@ -2,6 +2,7 @@
 add_library(flexid_cli STATIC
   atomic_file.cc
   experiment_yaml.cc
+  plate_yaml.cc
   verb_simulate.cc
   yaml_section.cc)
 target_include_directories(flexid_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

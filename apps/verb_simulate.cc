@@ -9,6 +9,7 @@
 #include "experiment_yaml.h"
 #include "flexid/ancf/errors.h"
 #include "input_error.h"
+#include "plate_yaml.h"
 #include "verbs.h"
 
 namespace flexid::app {
@@ -30,6 +31,7 @@ void write_path(std::ostream& out, const ancf::MarkerPath<double>& path) {
 }
 
 void run_simulate(const SimulateArgs& a) {
+  if (is_plate_experiment(a.experiment)) return simulate_plate_experiment(a.experiment, a.output);
   const ancf::CantileverExperiment ex = read_experiment(a.experiment);
   ancf::IntegratorSummary summary;
   ancf::MarkerPath<double> path;

@@ -12,8 +12,8 @@ namespace flexid::ancf {
 namespace {
 
 // A 100 x 102 mm steel element of the paper's 0.4 mm plate (its 4 x 2 mesh).
-PlateElement steel_element(PlateIntegration integ = {}) {
-  return PlateElement(0.1, 0.102, 0.4e-3, 7850, PlateMaterial::isotropic(2e11, 0.3), integ);
+PlateElement steel_element(PlateIntegration integ = {}, double h = 0.4e-3) {
+  return PlateElement(0.1, 0.102, h, 7850, PlateMaterial::isotropic(2e11, 0.3), integ);
 }
 
 // Nodal coordinates of the element placed flat, then rotated by R and moved by o.
@@ -86,8 +86,11 @@ TEST(PlateElement, CylindricalBendingHasTheArcCurvature) {
 }
 
 TEST(PlateElement, ForcesAreTheGradientOfTheEnergy) {
-  for (const PlateIntegration& integ : {PlateIntegration{}, PlateIntegration::full()}) {
-    const PlateElement el = steel_element(integ);
+  // The thick case (h = a) makes bending and membrane terms comparable, so an error in either shows
+  // against the largest entry (at h = 0.4 mm the membrane terms are 1e5 times the bending ones).
+  for (const PlateIntegration& integ : {PlateIntegration{}, PlateIntegration::full()})
+   for (double h : {0.4e-3, 0.1}) {
+    const PlateElement el = steel_element(integ, h);
     const Vector48<double> e = deformed(el);
     Vector48<double> Q;
     el.elastic_forces<double>(e, &Q, nullptr);
@@ -105,8 +108,11 @@ TEST(PlateElement, ForcesAreTheGradientOfTheEnergy) {
 }
 
 TEST(PlateElement, TangentStiffnessMatchesCentralDifferences) {
-  for (const PlateIntegration& integ : {PlateIntegration{}, PlateIntegration::full()}) {
-    const PlateElement el = steel_element(integ);
+  // The thick case (h = a) makes bending and membrane terms comparable, so an error in either shows
+  // against the largest entry (at h = 0.4 mm the membrane terms are 1e5 times the bending ones).
+  for (const PlateIntegration& integ : {PlateIntegration{}, PlateIntegration::full()})
+   for (double h : {0.4e-3, 0.1}) {
+    const PlateElement el = steel_element(integ, h);
     const Vector48<double> e = deformed(el);
     Vector48<double> Q;
     MatrixXT<double> K;

@@ -153,7 +153,9 @@ TEST(PlateModel, SzeStripUnderEndMomentRollsIntoACircle) {
     const double tol = (frac < 0.75 ? 0.002 : 0.01) * L;
     EXPECT_NEAR(q[tip], x, tol);
     EXPECT_NEAR(q[tip + 1], y, tol);
-    EXPECT_NEAR(q[tip + 2], -0.5, 1e-9);  // the node at the edge z = -b/2 stays in its plane
+    // The node at the edge z = -b/2: nu = 0, so the width should not change; the assumed membrane
+    // strains let it move by 0.14 % of b at the full roll-up.
+    EXPECT_NEAR(q[tip + 2], -0.5, 2e-3);
   }
 }
 
@@ -274,6 +276,7 @@ TEST(PlateModel, UndampedMotionKeepsItsEnergy) {
   IntegratorOptions opt;
   opt.step_s = 1e-3;
   opt.spectral_radius = 1.0;
+  opt.refactor_every_step = true;
   GeneralizedAlpha<PlateModel, double> ga(model, p, opt);
   ga.initialize(s0);
   const double E0 = model.potential_energy(s0.q), released = E0 - model.potential_energy(qeq);

@@ -29,6 +29,9 @@ struct IntegratorOptions {
   bool reuse_factorization = true;
   /// Refactorise when a Newton iteration contracts the correction by less than this.
   double slow_contraction = 0.3;
+  /// Refactorise at the first iteration of every step (and reuse within it). For a thin plate, whose
+  /// membrane stiffness turns with it, a factorisation from an earlier step does not contract.
+  bool refactor_every_step = false;
 
   /// Throws std::invalid_argument naming the first bad option.
   void validate() const;
@@ -101,6 +104,7 @@ class GeneralizedAlpha {
     const VectorX<T> q_base = state_.q + h * state_.v + (h * h * (0.5 - beta_)) * acc_;
     const VectorX<T> v_base = state_.v + (h * (1.0 - gamma_)) * acc_;
     const VectorX<T> acc_base = (af_ * a_ - am_ * acc_) / (1.0 - am_);
+    if (opt_.refactor_every_step) factor_valid_ = false;
     for (int attempt = 0; attempt < 2; ++attempt) {
       const bool fresh_each_iteration = attempt == 1 || !opt_.reuse_factorization;
       VectorX<T> a1 = a_;  // predictor: the last acceleration

@@ -437,6 +437,23 @@ class PlateElement {
   template <typename T, int K>
   static void scatter_stiffness(const Shape& s, int row0, const Eigen::Matrix<T, 3 * K, 3 * K>& H, MatrixXT<T>* out) {
     const Eigen::Matrix<double, K, 16> C = s.template block<K, 16>(row0, 0);
+    if constexpr (kIsPlainScalar<T>) {
+      // Fixed-size products per component pair (c, d), the upper pairs only (H is symmetric).
+      for (int c = 0; c < 3; ++c)
+        for (int d = c; d < 3; ++d) {
+          Eigen::Matrix<double, K, K> Hcd;
+          for (int a = 0; a < K; ++a)
+            for (int b = 0; b < K; ++b) Hcd(a, b) = H(3 * a + c, 3 * b + d);
+          const Eigen::Matrix<double, K, 16> HC = Hcd * C;
+          const Eigen::Matrix<double, 16, 16> Kcd = C.transpose() * HC;
+          for (int n = 0; n < 16; ++n)
+            for (int m = 0; m < 16; ++m) {
+              (*out)(3 * m + c, 3 * n + d) += Kcd(m, n);
+              if (d != c) (*out)(3 * n + d, 3 * m + c) += Kcd(m, n);
+            }
+        }
+      return;
+    }
     for (int c = 0; c < 3; ++c)
       for (int d = 0; d < 3; ++d) {
         Eigen::Matrix<T, K, 16> tmp;  // tmp(a, n) = sum_b H(3a+c, 3b+d) C(b, n)

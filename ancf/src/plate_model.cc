@@ -253,13 +253,11 @@ void PlateModel::add_load_stiffness(const Eigen::VectorXd& q, const PlateLoad& l
 }
 
 double PlateModel::max_abs_membrane_strain(const Eigen::VectorXd& q) const {
-  const GaussRule g = GaussRule::points(3);  // the strains at 3 x 3 points of every element
+  // At the sample points of the assumed strains (between them the bicubic interpolation of a
+  // strongly bent coarse element has spurious strains that the energy does not see).
   double m = 0.0;
-  for (int k = 0; k < num_elements(); ++k) {
-    const Vector48<double> e = element_coordinates(q, k);
-    for (int i = 0; i < g.n; ++i)
-      for (int j = 0; j < g.n; ++j) m = std::max(m, element_.membrane_strains(e, g.xi[i], g.xi[j]).cwiseAbs().maxCoeff());
-  }
+  for (int k = 0; k < num_elements(); ++k)
+    m = std::max(m, element_.membrane_samples<double>(element_coordinates(q, k)).cwiseAbs().maxCoeff());
   return m;
 }
 

@@ -178,5 +178,45 @@ TEST(PlateElement, ShapeFunctionsInterpolateTheNodalCoordinates) {
   }
 }
 
+TEST(PlateElement, MembranePatchTest) {
+  // Four elements around a shared centre node under a uniform stretch and shear,
+  // r(p1, p2) = F (p1, p2, 0)^T with a constant F: every strain is the same everywhere
+  // (eps = (F^T F - I) / 2 on the p1, p2 block), so each element's energy is 1/2 eps^T A eps a b and
+  // the four elements' forces on the centre node cancel (a constant stress is in equilibrium; the
+  // sample grids integrate the virtual strains of bicubic fields exactly). Round-off ~1e-16 A.
+  const PlateElement el = steel_element();
+  Eigen::Matrix3d F;
+  F << 1.001, 0.0003, 0, -0.0002, 0.9996, 0, 0.0004, 0.0001, 1;
+  auto element = [&](int ei, int ej) {
+    Vector48<double> e;
+    for (int n = 0; n < 4; ++n) {
+      const double p1 = (ei + (n & 1)) * el.length(), p2 = (ej + (n >> 1)) * el.width();
+      e.segment<3>(12 * n) = F * Eigen::Vector3d(p1, p2, 0);
+      e.segment<3>(12 * n + 3) = F.col(0);
+      e.segment<3>(12 * n + 6) = F.col(1);
+      e.segment<3>(12 * n + 9).setZero();
+    }
+    return e;
+  };
+  const Eigen::Matrix3d C = F.transpose() * F;
+  const Eigen::Vector3d eps(0.5 * (C(0, 0) - 1), 0.5 * (C(1, 1) - 1), 0.5 * C(0, 1));
+  const Eigen::Matrix3d& A = el.membrane_stiffness();
+  const double U = 0.5 * eps.dot(A * eps) * el.length() * el.width();
+  Eigen::Matrix<double, 12, 1> centre = Eigen::Matrix<double, 12, 1>::Zero();
+  double fmax = 0.0;
+  for (int ei = 0; ei < 2; ++ei)
+    for (int ej = 0; ej < 2; ++ej) {
+      const Vector48<double> e = element(ei, ej);
+      EXPECT_NEAR(el.strain_energy(e), U, 1e-9 * U);
+      Vector48<double> Q;
+      el.elastic_forces<double>(e, &Q, nullptr);
+      fmax = std::max(fmax, Q.cwiseAbs().maxCoeff());
+      const int local = (1 - ei) + 2 * (1 - ej);  // the centre node in this element
+      centre += Q.segment<12>(12 * local);
+    }
+  EXPECT_GT(fmax, 1.0);  // the elements carry forces
+  EXPECT_LT(centre.cwiseAbs().maxCoeff(), 1e-9 * fmax);
+}
+
 }  // namespace
 }  // namespace flexid::ancf

@@ -6,9 +6,11 @@
 #include <cstdlib>
 
 #include <Eigen/Geometry>
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include "flexid/ancf/generalized_alpha.h"
+#include "flexid/ancf/plate_experiment.h"
 #include "flexid/ancf/plate_modal.h"
 #include "flexid/ancf/plate_model.h"
 #include "flexid/ancf/statics.h"
@@ -99,6 +101,7 @@ TEST(PlateModel, SzeStripUnderEndShear) {
   // (1.604, 4.933) at P = 2 and (3.286, 6.698) at P = 4; within 1 % on 16 x 1 with 2 x 2 membrane
   // points. Full (4 x 4) membrane integration locks: the table shows how much stiffer it is.
   for (int full : {0, 1}) {
+    if (full && sanitized()) continue;
     const PlateModel model(sze_strip(10.0, 16, full ? PlateIntegration::full() : PlateIntegration{}));
     const int tip = model.node_dof(16, 0);
     for (double P : {2.0, 4.0}) {
@@ -129,6 +132,7 @@ TEST(PlateModel, SzeStripUnderEndMomentRollsIntoACircle) {
   const Parameters<double> p = model.nominal_parameters();
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.num_dofs());
   for (double frac : {0.25, 0.5, 1.0}) {
+    if (sanitized() && frac != 0.5) continue;
     PlateLoad load;
     load.edge_moment_nm = frac * Mmax;
     Eigen::VectorXd q = model.flat_configuration(), r;
@@ -288,6 +292,66 @@ TEST(PlateModel, UndampedMotionKeepsItsEnergy) {
   std::printf("energy: released %.4e J, largest drift %.3e J (%s)\n", released, worst, ga.summary().brief_report().c_str());
   EXPECT_GT(released, 0.0);
   EXPECT_LT(worst, 0.01 * released);
+}
+
+TEST(PlateModel, AssumedMembraneStrainsRemoveLocking) {
+  // The paper's plate (h = 0.4 mm, elements 100 mm long: l / h = 250) sagging under gravity and
+  // 400 g: slopes of order 1, so the bicubic arc has spurious membrane strains. Reference: the 8 x 4
+  // mesh with the default (assumed-strain) membrane. The default 4 x 2 mesh is within 1 % of it in
+  // sag and f1; full 4 x 4 membrane integration locks the 4 x 2 mesh (stiffer: smaller sag).
+  struct Run {
+    double sag, f1;
+  };
+  auto run = [](int nx, int ny, const PlateIntegration& integ) {
+    PlateSpec s = paper_plate(nx, ny, true);
+    s.integration = integ;
+    const PlateModel m(s);
+    const Eigen::VectorXd q =
+        solve_static<PlateModel, double>(m, m.nominal_parameters(), PlateLoad{}, m.flat_configuration());
+    return Run{-m.marker_position<double>(q).y(), linearized_modes(m, q, m.nominal_parameters(), 1)[0].f_hz};
+  };
+  const Run ref = run(8, 4, PlateIntegration{});
+  const Run def = run(4, 2, PlateIntegration{});
+  const Run full = run(4, 2, PlateIntegration::full());
+  const Run full8 = run(8, 4, PlateIntegration::full());
+  std::printf("locking: sag / f1  8x4 default %.5f m %.4f Hz | 4x2 default %.5f m %.4f Hz | 4x2 full %.5f m %.4f Hz"
+              " | 8x4 full %.5f m %.4f Hz\n",
+              ref.sag, ref.f1, def.sag, def.f1, full.sag, full.f1, full8.sag, full8.f1);
+  EXPECT_NEAR(def.sag, ref.sag, 0.01 * ref.sag);
+  EXPECT_NEAR(def.f1, ref.f1, 0.01 * ref.f1);
+  EXPECT_LT(full.sag, def.sag);  // locking only stiffens
+}
+
+TEST(PlateModel, JetDerivativesOfTheMotionMatchFiniteDifferences) {
+  // What a fit of E and alpha to a 3D track needs: the marker path in ceres::Jet, its derivatives
+  // with respect to the stiffness factor and alpha against central differences of double runs
+  // (h = 1e-4: truncation ~1e-8 relative, the solutions' round-off ~1e-10 m / h -> 1e-4 is safe).
+  using J = ceres::Jet<double, 2>;
+  const PlateModel model(paper_plate(2, 1, true));
+  PlateExperiment ex;
+  ex.plate = model.spec();
+  ex.initial.shape = PlateInitialCondition::Shape::kStaticTipForce;
+  ex.initial.tip_force_n = Eigen::Vector3d(0.0, -0.5, 0.05);
+  ex.simulation.duration_s = sanitized() ? 0.01 : 0.1;
+  Parameters<J> pj;
+  pj.stiffness_factor = J(1.0, 0);
+  pj.alpha_per_s = J(0.5, 1);
+  const PlateMarkerPath<J> path = simulate_plate_marker<J>(model, ex, pj);
+  const Vec3<J> end = path.position_m.back();
+  for (int k = 0; k < 2; ++k) {
+    const double h = 1e-4;
+    Parameters<double> pp, pm;
+    pp.alpha_per_s = pm.alpha_per_s = 0.5;
+    (k == 0 ? pp.stiffness_factor : pp.alpha_per_s) += h;
+    (k == 0 ? pm.stiffness_factor : pm.alpha_per_s) -= h;
+    const Eigen::Vector3d yp = simulate_plate_marker<double>(model, ex, pp).position_m.back();
+    const Eigen::Vector3d ym = simulate_plate_marker<double>(model, ex, pm).position_m.back();
+    const Eigen::Vector3d fd = (yp - ym) / (2 * h);
+    for (int c = 0; c < 2; ++c) {
+      std::printf("d marker[%d] / d p%d: jet %.6e fd %.6e\n", c, k, end[c].v[k], fd[c]);
+      EXPECT_NEAR(end[c].v[k], fd[c], 1e-4 * fd.cwiseAbs().maxCoeff() + 1e-12);
+    }
+  }
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 flexid_test(test_apps SOURCES
   cli_test.cc
+  plate_cli_test.cc
   LIBS flexid_cli)
 add_dependencies(test_apps flexid)

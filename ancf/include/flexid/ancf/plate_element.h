@@ -181,6 +181,15 @@ class PlateElement {
     return Vec3<T>(combine(s, 3, e).dot(n) * inv3, combine(s, 4, e).dot(n) * inv3, combine(s, 5, e).dot(n) * inv3);
   }
 
+  /// The membrane strains the energy sees: eps_11, eps_22, eps_12 at their sample points.
+  template <typename T>
+  VectorX<T> membrane_samples(const Vector48<T>& e) const {
+    VectorX<T> z(static_cast<int>(samples_.size()));
+    for (size_t i = 0; i < samples_.size(); ++i)
+      z[static_cast<int>(i)] = sample_strain(samples_[i].kind, combine(samples_[i].s, 0, e), combine(samples_[i].s, 1, e));
+    return z;
+  }
+
   /// U [J].
   template <typename T>
   T strain_energy(const Vector48<T>& e) const {
@@ -347,13 +356,6 @@ class PlateElement {
   template <typename T>
   static T sample_strain(int kind, const Vec3<T>& r1, const Vec3<T>& r2) {
     return kind == 0 ? 0.5 * (r1.squaredNorm() - 1.0) : (kind == 1 ? 0.5 * (r2.squaredNorm() - 1.0) : 0.5 * r1.dot(r2));
-  }
-  template <typename T>
-  VectorX<T> membrane_samples(const Vector48<T>& e) const {
-    VectorX<T> z(static_cast<int>(samples_.size()));
-    for (size_t i = 0; i < samples_.size(); ++i)
-      z[static_cast<int>(i)] = sample_strain(samples_[i].kind, combine(samples_[i].s, 0, e), combine(samples_[i].s, 1, e));
-    return z;
   }
   template <typename T>
   static Vec3<T> combine(const Eigen::Matrix<double, 2, 16>& s, int row, const Vector48<T>& e) {

@@ -32,7 +32,13 @@ struct PlateExperiment {
   PlateInitialCondition initial;
   SimulationSettings simulation;
   /// A thin plate's membrane stiffness turns with it: refactorise the iteration matrix every step.
-  PlateExperiment() { simulation.integrator.refactor_every_step = true; }
+  /// Statics stop at 1e-8 of the unit-aware norm (4 nm on a 0.4 m plate): the round-off of the
+  /// membrane forces (E h 1e-16 b ~ 1e-9 N) moves the soft bending directions by ~1e-10 m, so the
+  /// default 1e-11 can be out of reach.
+  PlateExperiment() {
+    simulation.integrator.refactor_every_step = true;
+    simulation.statics.tolerance = 1e-8;
+  }
 };
 
 /// Where the tip force of the initial condition acts: across the free edge from its centre [m].

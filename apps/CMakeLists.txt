@@ -5,6 +5,7 @@ add_library(flexid_cli STATIC
   experiment_yaml.cc
   track_csv.cc
   verb_calibrate.cc
+  plate_yaml.cc
   verb_simulate.cc
   verb_track.cc
   verb_identify.cc

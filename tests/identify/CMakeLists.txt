@@ -2,3 +2,6 @@ flexid_test(test_identify SOURCES
   cantilever_frequency_test.cc
   material_test.cc
   LIBS flexid::identify)
+flexid_test(test_fit SOURCES
+  fit_test.cc
+  LIBS flexid::identify)

@@ -83,6 +83,15 @@ class GeneralizedAlpha {
     check_finite(r, "initial forces");
     refactor(values_of(state_.q), 1.0, 0.0, 0.0);
     a_ = -solve(r);
+    if constexpr (!kIsPlainScalar<T>) {
+      // The residual is linear in a with the matrix just factorised, but its T parts (a tip mass
+      // factor in M(q)) are not in that matrix: refine so that the derivative parts of a0 converge.
+      for (int it = 0; it < 3; ++it) {
+        sys_.residual(state_.q, state_.v, a_, p_, &r);
+        ++summary_.residual_evaluations;
+        a_ -= solve(r);
+      }
+    }
     acc_ = a_;
     factor_valid_ = false;  // that was the mass matrix, not the iteration matrix
     valid_ = true;

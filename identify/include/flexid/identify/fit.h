@@ -1,0 +1,144 @@
+// The fit: Young's modulus and Rayleigh damping (and optionally a time shift, a calibration
+// correction, beta and the tip mass) by least squares between a simulated and a measured marker path.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "flexid/ancf/experiment.h"
+
+namespace flexid::identify {
+
+/// A measured marker path: the valid frames only (quality > 0), times increasing [s], world
+/// coordinates of interface.md [m].
+struct MeasuredPath {
+  std::vector<double> t_s;
+  std::vector<double> x_m;
+  std::vector<double> y_m;
+  size_t size() const { return t_s.size(); }
+};
+
+/// What the fit varies and how. Ceres-style: fill in, then validate() (fit_cantilever() calls it).
+///
+/// Unknowns, in this order in FitSummary::names / covariance:
+///   youngs_modulus_pa   always       as the factor s = E / E_start (the model's E): well scaled
+///   alpha_per_s         always       bound >= 0
+///   beta_s              fit_beta     bound >= 0 (internally in ms)
+///   time_shift_s        fit_time_shift: t0, the simulated time of frame time 0 (the camera started
+///                       t0 after the release; before the release the marker rests at its start)
+///   rotation_rad, offset_x_m, offset_y_m   fit_calibration: the simulated point is compared as
+///                       R(rotation) p_sim + offset with the measured one (a small calibration error)
+///   tip_mass_kg         fit_tip_mass (needs a tip body), as a factor on the experiment's mass
+struct FitOptions {
+  bool fit_beta = false;
+  bool fit_time_shift = false;
+  bool fit_calibration = false;
+  bool fit_tip_mass = false;
+
+  /// Starting t0 [s]; with fit_time_shift and estimate_time_shift it is searched first by a
+  /// least-squares lag search ("cross-correlation") over [-max_time_shift_s, max_time_shift_s].
+  double initial_time_shift_s = 0.0;
+  bool estimate_time_shift = true;
+  double max_time_shift_s = 0.5;
+  /// Before the least squares: match the oscillation period of simulation and track by scaling E
+  /// (a few double simulations), which puts a start 20 % off in E inside the basin of convergence.
+  bool estimate_youngs_modulus = true;
+  /// Before the least squares: alpha from the decay of the cycle amplitudes (track against simulation).
+  bool estimate_alpha = true;
+
+  enum class Loss { kSquared, kHuber, kCauchy };
+  Loss loss = Loss::kSquared;
+  double loss_scale_m = 1.0e-3;  ///< the residual size where a robust loss starts to bend
+
+  int max_iterations = 50;
+  double function_tolerance = 1.0e-10;
+  double gradient_tolerance = 1.0e-12;
+  double parameter_tolerance = 1.0e-9;
+  /// The fit counts as rank-deficient (converged false) when the reciprocal condition number of
+  /// J^T J, columns scaled to unit norm, is below this.
+  double min_reciprocal_condition = 1.0e-12;
+  /// ... or when an unknown is not determined by the track: E (and the tip mass) with a relative
+  /// std above max_relative_std, alpha with a std above max_alpha_std_per_s (the paper's alpha is
+  /// 0.02 /s: a std of 0.1 /s says nothing about it).
+  double max_relative_std = 0.5;
+  double max_alpha_std_per_s = 0.1;
+  /// Evaluate trial steps with derivatives too (one Jet simulation per trial instead of a double
+  /// one plus a Jet one when the step is accepted): faster when few steps are rejected.
+  bool derivatives_on_trial_steps = true;
+  bool verbose = false;  ///< Ceres's per-iteration log on stdout
+
+  /// Throws std::invalid_argument naming the first bad option.
+  void validate() const;
+};
+
+/// One unknown of the fit.
+struct FitParameter {
+  std::string name;     ///< e.g. "youngs_modulus_pa"
+  double start = 0.0;   ///< the value given (experiment / options)
+  double initial = 0.0; ///< after the starting-value estimates, where the least squares began
+  double value = 0.0;
+  double std = 0.0;     ///< standard deviation (covariance scaled by the residual variance); NaN if unknown
+};
+
+struct FitSummary {
+  std::vector<FitParameter> parameters;  ///< the unknowns in FitOptions' order
+  Eigen::MatrixXd covariance;            ///< of the unknowns in their SI units (NaN when not available)
+
+  // The interface's keys, for convenience (also in `parameters`).
+  double youngs_modulus_pa = 0.0, youngs_modulus_std_pa = 0.0;
+  double alpha_per_s = 0.0, alpha_std_per_s = 0.0;
+  double time_shift_s = 0.0;  ///< the fitted t0, or the fixed one
+  double correlation_e_alpha = 0.0;
+
+  double rms_residual_m = 0.0;     ///< sqrt(sum r^2 / number of residuals), r = simulated - measured
+  double residual_std_m = 0.0;     ///< sqrt(sum r^2 / (residuals - unknowns)), scales the covariance
+  int residuals = 0;
+  int iterations = 0;              ///< Ceres's successful + unsuccessful steps
+  bool converged = false;          ///< Ceres converged and the covariance is of full rank
+  std::string termination;         ///< Ceres's termination type and message
+  std::string warning;             ///< one line when not converged or rank-deficient; else empty
+  double reciprocal_condition = 0.0;  ///< of the column-scaled J^T J at the solution
+  int double_simulations = 0, jet_simulations = 0, failed_simulations = 0;
+  double seconds_estimates = 0.0, seconds_least_squares = 0.0, seconds_total = 0.0;
+  std::vector<std::string> estimate_log;  ///< what the starting-value estimates did
+
+  /// The fitted path at the measured times (in the measured frame: rotation and offset applied).
+  std::vector<double> x_fit_m, y_fit_m;
+
+  const FitParameter* find(const std::string& name) const;
+  /// A few lines: the unknowns with start, fitted value and std, residual, iterations, time.
+  std::string brief_report() const;
+};
+
+/// Thrown when the fit cannot be carried out: the simulation fails at the start or the solver
+/// cannot evaluate the problem. The message says why.
+class FitError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Fits the experiment's simulation to the measured path. The experiment gives the starting E
+/// (beam.youngs_modulus_pa), the starting / fixed damping and everything that is not fitted; its
+/// simulation duration is replaced by the track's. Throws std::invalid_argument for bad options or
+/// a track with fewer samples than unknowns, FitError when the simulation cannot be run.
+FitSummary fit_cantilever(const ancf::CantileverExperiment& experiment, const MeasuredPath& track,
+                          const FitOptions& options = {});
+
+/// The names of the unknowns for these options, in their order (FitSummary::parameters).
+std::vector<std::string> fit_unknown_names(const FitOptions& options);
+
+/// The fit's residuals at the unknowns u (SI units, fit_unknown_names' order): r has 2 entries per
+/// sample, x then y, the (calibration-corrected) simulated marker minus the measured one [m]. With
+/// J not null also dr/du from one Jet simulation; with J null one double simulation. For tests
+/// and diagnostics; throws what the simulation throws.
+void fit_residuals(const ancf::CantileverExperiment& experiment, const MeasuredPath& track, const FitOptions& options,
+                   const Eigen::VectorXd& unknowns, Eigen::VectorXd* r, Eigen::MatrixXd* J = nullptr);
+
+/// The mean oscillation period [s] of a sampled signal from its upward crossings of the mean (with
+/// hysteresis of 10 % of the standard deviation, linearly interpolated); 0 when fewer than two.
+double mean_crossing_period(const std::vector<double>& t_s, const std::vector<double>& value);
+
+}  // namespace flexid::identify

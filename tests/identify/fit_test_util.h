@@ -1,0 +1,60 @@
+// Synthetic tracks for the fit's tests: the ANCF simulation with known parameters, sampled at frame
+// times on the simulator's output grid (no interpolation), plus seeded Gaussian noise.
+#pragma once
+
+#include <cmath>
+#include <cstdlib>
+#include <random>
+#include <stdexcept>
+
+#include "flexid/ancf/experiment.h"
+#include "flexid/identify/fit.h"
+
+namespace flexid::identify::testing {
+
+/// The paper's beam: L = 0.4 m, d = 1 mm, steel, a 20 g tip mass, released straight, at 1 ms.
+inline ancf::CantileverExperiment paper_case(int elements = 8, double duration_s = 6.0) {
+  ancf::CantileverExperiment ex;
+  ex.beam.length_m = 0.4;
+  ex.beam.section = ancf::CrossSection::circle(1e-3);
+  ex.beam.density_kg_m3 = 7850;
+  ex.beam.youngs_modulus_pa = 2e11;
+  ex.beam.elements = elements;
+  ex.beam.tip_body = ancf::TipBodySpec{0.020, {0, 0}, 0.0};
+  ex.beam.damping.alpha_per_s = 0.02;
+  ex.simulation.duration_s = duration_s;
+  ex.simulation.integrator.step_s = 1e-3;
+  return ex;
+}
+
+/// Frames k / fps for k = 0 .. duration * fps, the marker at simulated time k / fps + t0 (which
+/// must lie on the simulator's step grid), plus N(0, noise^2) on x and y.
+inline MeasuredPath synthetic_track(const ancf::CantileverExperiment& truth, double fps, double duration_s,
+                                    double t0_s, double noise_m, unsigned seed) {
+  ancf::CantileverExperiment ex = truth;
+  const double h = ex.simulation.integrator.step_s;
+  ex.simulation.duration_s = duration_s + std::max(t0_s, 0.0) + 2 * h;
+  const ancf::MarkerPath<double> path = ancf::simulate_marker(ex);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, noise_m);
+  MeasuredPath m;
+  const int frames = static_cast<int>(std::floor(duration_s * fps + 1e-9)) + 1;
+  for (int k = 0; k < frames; ++k) {
+    const double t = k / fps, ts = t + t0_s;
+    const double steps = ts / h;
+    const long i = std::lround(steps);
+    if (std::abs(steps - static_cast<double>(i)) > 1e-6) throw std::logic_error("frame time off the step grid");
+    Eigen::Vector2d p = i <= 0 ? path.position_m[0] : path.position_m[static_cast<size_t>(i)];
+    m.t_s.push_back(t);
+    m.x_m.push_back(p.x() + noise(rng));
+    m.y_m.push_back(p.y() + noise(rng));
+  }
+  return m;
+}
+
+inline bool sanitized() {
+  const char* s = std::getenv("FLEXID_SANITIZED");
+  return s && s[0] == '1';
+}
+
+}  // namespace flexid::identify::testing

@@ -2,7 +2,9 @@
 add_library(flexid_cli STATIC
   atomic_file.cc
   experiment_yaml.cc
+  fit_yaml.cc
   track_csv.cc
+  verb_fit.cc
   verb_simulate.cc
   yaml_section.cc)
 target_include_directories(flexid_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -11,7 +11,7 @@ ancf::CantileverExperiment read_experiment(const std::string& file) {
   const YAML::Node root = load_yaml_file(file);
   const YamlSection top(file, root, "",
                         {"beam", "plate", "tip_body", "marker_offset_m", "gravity_m_s2", "damping", "initial",
-                         "simulation", "description"});
+                         "simulation", "description", "fit"});
   if (top.has("plate")) top.fail("plate", "plate experiments are not supported by this build yet");
   ancf::CantileverExperiment ex;
   ancf::CantileverSpec& b = ex.beam;

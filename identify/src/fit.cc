@@ -375,7 +375,8 @@ void FitOptions::validate() const {
     bad("tolerances must be >= 0");
   if (!(min_reciprocal_condition > 0.0 && min_reciprocal_condition < 1.0))
     bad("min_reciprocal_condition must be in (0, 1)");
-  if (!(max_relative_std > 0.0) || !(max_alpha_std_per_s > 0.0)) bad("max_relative_std and max_alpha_std_per_s must be positive");
+  if (!(max_relative_std > 0.0) || !(alpha_std_floor_per_s > 0.0))
+    bad("max_relative_std and alpha_std_floor_per_s must be positive");
 }
 
 const FitParameter* FitSummary::find(const std::string& name) const {
@@ -717,7 +718,9 @@ FitSummary fit_cantilever(const CantileverExperiment& experiment, const Measured
     for (const FitParameter& p : sum.parameters) {
       const bool relative = p.name == "youngs_modulus_pa" || p.name == "tip_mass_kg";
       if ((relative && !(p.std <= options.max_relative_std * std::abs(p.value))) ||
-          (p.name == "alpha_per_s" && !(p.std <= options.max_alpha_std_per_s)) || !std::isfinite(p.std)) {
+          (p.name == "alpha_per_s" &&
+           !(p.std <= std::max(options.max_relative_std * std::abs(p.value), options.alpha_std_floor_per_s))) ||
+          !std::isfinite(p.std)) {
         undetermined = p.name;
         break;
       }

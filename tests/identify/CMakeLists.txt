@@ -4,4 +4,6 @@ flexid_test(test_identify SOURCES
   LIBS flexid::identify)
 flexid_test(test_fit SOURCES
   fit_test.cc
-  LIBS flexid::identify)
+  fit_cli_test.cc
+  LIBS flexid::identify nlohmann_json::nlohmann_json)
+add_dependencies(test_fit flexid)

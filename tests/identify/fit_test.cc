@@ -231,16 +231,17 @@ TEST(FitRecovery, SmallAmplitudeAgreesWithGravityAwareLinearE) {
   EXPECT_NEAR(s.youngs_modulus_pa, E_linear, 0.005 * E_linear);
 }
 
-// A track too short to see any decay: alpha is not determined; converged false and a warning.
+// A track of 0.1 s (the first part of the fall): alpha is not determined (std ~ its value);
+// converged false and a one-line warning naming it.
 TEST(FitRankDeficiency, AlphaOnAVeryShortTrackIsFlagged) {
-  ancf::CantileverExperiment truth = paper_case(2, 0.05);
-  const MeasuredPath track = synthetic_track(truth, 250, 0.02, 0.0, 1e-4, 1);
+  ancf::CantileverExperiment truth = paper_case(4, 0.3);
+  const MeasuredPath track = synthetic_track(truth, 250, 0.1, 0.0, 1e-4, 1);
   FitOptions o;
   o.estimate_youngs_modulus = o.estimate_alpha = false;
   const FitSummary s = fit_cantilever(truth, track, o);
   std::printf("%s\n", s.brief_report().c_str());
   EXPECT_FALSE(s.converged);
-  EXPECT_FALSE(s.warning.empty());
+  EXPECT_NE(s.warning.find("alpha_per_s"), std::string::npos) << s.warning;
   EXPECT_EQ(s.warning.find('\n'), std::string::npos);
 }
 

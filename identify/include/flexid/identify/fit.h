@@ -60,11 +60,11 @@ struct FitOptions {
   /// The fit counts as rank-deficient (converged false) when the reciprocal condition number of
   /// J^T J, columns scaled to unit norm, is below this.
   double min_reciprocal_condition = 1.0e-12;
-  /// ... or when an unknown is not determined by the track: E (and the tip mass) with a relative
-  /// std above max_relative_std, alpha with a std above max_alpha_std_per_s (the paper's alpha is
-  /// 0.02 /s: a std of 0.1 /s says nothing about it).
+  /// ... or when an unknown is not determined by the track: E (and the tip mass) with a std above
+  /// max_relative_std of its value; alpha with a std above max(max_relative_std |alpha|,
+  /// alpha_std_floor_per_s) (the floor keeps a well-determined alpha near 0 from being flagged).
   double max_relative_std = 0.5;
-  double max_alpha_std_per_s = 0.1;
+  double alpha_std_floor_per_s = 0.01;
   /// Evaluate trial steps with derivatives too (one Jet simulation per trial instead of a double
   /// one plus a Jet one when the step is accepted): faster when few steps are rejected.
   bool derivatives_on_trial_steps = true;

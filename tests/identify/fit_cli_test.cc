@@ -1,0 +1,150 @@
+// flexid fit through the binary: FIT.json's keys (interface.md), the trace, quality-0 frames left
+// out, exit codes (bad input 2 with one line; non-convergence 0 with one warning line).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "fit_test_util.h"
+
+namespace flexid::identify {
+namespace {
+
+struct Result {
+  int code;
+  std::string err;
+};
+
+class FitCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("flexid_fit_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) {
+    std::ofstream(path(name)) << text;
+    return path(name);
+  }
+  Result run(const std::string& args) {
+    const std::string errfile = path("stderr.txt");
+    const std::string cmd = std::string(FLEXID_BINARY) + " " + args + " 2>" + errfile + " >/dev/null";
+    const int status = std::system(cmd.c_str());
+    std::ifstream in(errfile);
+    std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return {WEXITSTATUS(status), err};
+  }
+  // TRACK.csv of interface.md from a synthetic path; every 10th frame lost (quality 0, empty cells).
+  std::string track_csv(const MeasuredPath& m) {
+    std::ostringstream s;
+    s << "frame,t_s,u_px,v_px,x_m,y_m,quality\n";
+    s.precision(12);
+    for (size_t k = 0; k < m.size(); ++k) {
+      if (k % 10 == 5)
+        s << k << "," << m.t_s[k] << ",,,,,0\n";
+      else
+        s << k << "," << m.t_s[k] << ",0,0," << m.x_m[k] << "," << m.y_m[k] << ",0.9\n";
+    }
+    return write("track.csv", s.str());
+  }
+  std::filesystem::path dir_;
+};
+
+const char* kExperiment = R"(beam:
+  length_m: 0.400
+  cross_section: {shape: circle, diameter_m: 0.001}
+  density_kg_m3: 7850
+  youngs_modulus_pa: 2.2e11
+  elements: 2
+tip_body:
+  mass_kg: 0.020
+gravity_m_s2: 9.81
+damping: {alpha_per_s: 0.0}
+simulation: {duration_s: 1.0, step_s: 1.0e-3}
+)";
+
+MeasuredPath truth_track(double duration) {
+  ancf::CantileverExperiment ex = testing::paper_case(2, duration);
+  return testing::synthetic_track(ex, 250, duration, 0.0, 1e-4, 9);
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+TEST_F(FitCli, WritesFitJsonAndTrace) {
+  const double duration = testing::sanitized() ? 0.3 : 1.5;
+  const MeasuredPath m = truth_track(duration);
+  const std::string exp = write("exp.yaml", kExperiment);
+  const std::string trk = track_csv(m);
+  const Result r = run("fit " + exp + " " + trk + " -o " + path("fit.json") + " --trace " + path("trace.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(path("fit.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  for (const char* k : {"youngs_modulus_pa", "youngs_modulus_std_pa", "alpha_per_s", "alpha_std_per_s", "time_shift_s",
+                        "rms_residual_m", "iterations", "converged"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_TRUE(j["converged"].get<bool>()) << j.dump(1);
+  // The same model made the track: E to the noise level (0.1 %, generous), quality-0 frames out.
+  EXPECT_NEAR(j["youngs_modulus_pa"].get<double>(), 2e11, 2e8);
+  const size_t lost = (m.size() + 4) / 10;
+  EXPECT_EQ(j["samples"].get<size_t>(), m.size() - lost);
+  std::ifstream tr(path("trace.csv"));
+  std::string header, line;
+  std::getline(tr, header);
+  EXPECT_EQ(header, "t_s,x_m,y_m,x_fit_m,y_fit_m");
+  size_t rows = 0;
+  while (std::getline(tr, line)) ++rows;
+  EXPECT_EQ(rows, m.size() - lost);
+}
+
+TEST_F(FitCli, NonConvergenceIsExitZeroWithOneWarning) {
+  const MeasuredPath m = truth_track(0.3);
+  const std::string exp = write("exp.yaml", kExperiment);
+  const std::string trk = track_csv(m);
+  const Result r = run("fit " + exp + " " + trk + " --no-estimates --max-iterations 1 -o " + path("fit.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(path("fit.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_FALSE(j["converged"].get<bool>());
+  EXPECT_NE(r.err.find("warning"), std::string::npos) << r.err;
+  EXPECT_EQ(lines(r.err.substr(0, r.err.find("flexid fit: E"))), 1) << r.err;
+}
+
+TEST_F(FitCli, BadInputIsExitTwoWithOneLineAndNoOutput) {
+  const std::string exp = write("exp.yaml", kExperiment);
+  Result r = run("fit " + exp + " " + path("missing.csv") + " -o " + path("fit.json"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("missing.csv"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("fit.json")));
+  const std::string bad = write("bad.yaml", std::string(kExperiment) + "fit: {time_shft: true}\n");
+  const std::string trk = track_csv(truth_track(0.1));
+  r = run("fit " + bad + " " + trk + " -o " + path("fit.json"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("time_shft"), std::string::npos) << r.err;
+  // A simulation that cannot run (the tip struck at 300 m/s): exit 2, one line, no FIT.json.
+  const std::string struck =
+      std::string(kExperiment) + "initial: {shape: tip_velocity, tip_velocity_m_s: [0.0, -300.0]}\n";
+  r = run("fit " + write("struck.yaml", struck) + " " + trk + " -o " + path("fit.json"));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("fit.json")));
+}
+
+}  // namespace
+}  // namespace flexid::identify

@@ -1,0 +1,72 @@
+// Benchmarks of the fit on the paper's case (L = 0.4 m, d = 1 mm, 20 g, released straight, 6 s of
+// track at 250 fps, 8 elements, 1 ms steps): one simulation in double and in Jet (2 and 4
+// derivatives; the fit's evaluation with its Jacobian), and the whole fit from 20 % off in E.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+
+#include <ceres/jet.h>
+
+#include "../identify/fit_test_util.h"
+#include "flexid/identify/fit.h"
+
+namespace {
+
+using namespace flexid;
+
+void BM_Simulation6sDouble(benchmark::State& state) {
+  const ancf::CantileverExperiment ex = identify::testing::paper_case(8, 6.0);
+  const ancf::CantileverModel model(ex.beam);
+  for (auto _ : state) {
+    auto path = ancf::simulate_marker<double>(model, ex, model.nominal_parameters());
+    benchmark::DoNotOptimize(path.position_m.back());
+  }
+  state.counters["simulations_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_Simulation6sDouble)->Unit(benchmark::kMillisecond);
+
+template <int N>
+void BM_Simulation6sJet(benchmark::State& state) {
+  using Jet = ceres::Jet<double, N>;
+  const ancf::CantileverExperiment ex = identify::testing::paper_case(8, 6.0);
+  const ancf::CantileverModel model(ex.beam);
+  ancf::Parameters<Jet> p;
+  // Seeded with 1e-2 as the fit does (identify/src/fit.cc, kSeed): with unit seeds the derivative
+  // parts (metres per unit E factor) can miss the integrator's absolute Newton tolerance.
+  p.stiffness_factor = Jet(1.0);
+  p.stiffness_factor.v[0] = 1e-2;
+  p.alpha_per_s = Jet(0.02);
+  p.alpha_per_s.v[1] = 1e-2;
+  for (auto _ : state) {
+    auto path = ancf::simulate_marker<Jet>(model, ex, p);
+    benchmark::DoNotOptimize(path.position_m.back());
+  }
+  state.counters["simulations_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK_TEMPLATE(BM_Simulation6sJet, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_Simulation6sJet, 4)->Unit(benchmark::kMillisecond);
+
+// The whole fit (E and alpha; estimates, least squares, covariance), 0.1 mm noise, start E +20 %,
+// alpha 0.
+void BM_PaperCaseFit(benchmark::State& state) {
+  const ancf::CantileverExperiment truth = identify::testing::paper_case(8, 6.0);
+  const identify::MeasuredPath track = identify::testing::synthetic_track(truth, 250, 6.0, 0.0, 1e-4, 2026);
+  ancf::CantileverExperiment start = truth;
+  start.beam.youngs_modulus_pa *= 1.2;
+  start.beam.damping.alpha_per_s = 0.0;
+  identify::FitSummary s;
+  for (auto _ : state) {
+    s = identify::fit_cantilever(start, track);
+    benchmark::DoNotOptimize(s.youngs_modulus_pa);
+  }
+  std::fprintf(stderr, "paper-case fit: %s\n", s.brief_report().c_str());
+  state.counters["iterations"] = s.iterations;
+  state.counters["double_sims"] = s.double_simulations;
+  state.counters["jet_sims"] = s.jet_simulations;
+  state.counters["converged"] = s.converged;
+}
+BENCHMARK(BM_PaperCaseFit)->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -483,12 +483,18 @@ FitSummary fit_cantilever(const CantileverExperiment& experiment, const Measured
   std::vector<double> r(m);
 
   // The simulated marker at the frame times (no calibration correction: it starts at zero).
-  auto simulated_signal = [&](const std::vector<double>& xs, bool use_y) {
+  std::string last_failure;
+  auto simulates = [&](const std::vector<double>& xs) {
     try {
       problem.evaluate(xs.data(), r.data(), nullptr, true);
+      return true;
     } catch (const std::exception& e) {
-      throw FitError(std::string("fit: the simulation failed at the starting values: ") + e.what());
+      last_failure = e.what();
+      return false;
     }
+  };
+  auto simulated_signal = [&](const std::vector<double>& xs, bool use_y) {
+    if (!simulates(xs)) throw FitError("fit: the simulation failed at the starting values: " + last_failure);
     std::vector<double> v(track.size());
     for (size_t k = 0; k < track.size(); ++k) v[k] = r[2 * k + (use_y ? 1 : 0)] + (use_y ? track.y_m[k] : track.x_m[k]);
     return v;
@@ -526,11 +532,38 @@ FitSummary fit_cantilever(const CantileverExperiment& experiment, const Measured
       sum.estimate_log.push_back("E: period " + format_number(ps) + " s simulated at E factor " +
                                  format_number(x[L.s]) + " vs " + format_number(period) + " s measured");
       if (std::abs(lp - std::log(period)) < 1.0e-4) break;
-      x[L.s] *= std::exp(step);
+      // A step into parameters the simulator cannot run (a soft beam whipping round) is halved.
+      const double from = x[L.s];
+      double taken = step;
+      x[L.s] = from * std::exp(taken);
+      for (int half = 0; half < 4 && !simulates(x); ++half) {
+        taken *= 0.5;
+        x[L.s] = from * std::exp(taken);
+      }
+      if (!simulates(x)) {
+        x[L.s] = from;
+        sum.estimate_log.push_back("E: the simulation fails beyond E factor " + format_number(from) + ": " +
+                                   last_failure);
+        break;
+      }
     }
   };
-  // Check the start can be simulated at all (a clear error, not a Ceres failure).
-  simulated_signal(x, use_y);
+  // Check the start can be simulated at all (a clear error, not a Ceres failure). When it cannot
+  // and E is to be estimated, a stiffer start is tried (a soft, undamped beam released straight
+  // can whip round beyond what the simulator follows; the period matching then comes back down).
+  if (!simulates(x)) {
+    const std::string why = last_failure;
+    bool ok = false;
+    if (options.estimate_youngs_modulus) {
+      for (int k = 1; k <= 4 && !ok; ++k) {
+        x[L.s] = std::pow(1.25, k);
+        ok = simulates(x);
+      }
+    }
+    if (!ok) throw FitError("fit: the simulation failed at the starting values: " + why);
+    sum.estimate_log.push_back("E: the simulation failed at the experiment's E (" + why + "); starting from E factor " +
+                               format_number(x[L.s]));
+  }
   if (options.estimate_youngs_modulus) match_period();
 
   if (L.t0 >= 0 && options.estimate_time_shift && options.max_time_shift_s > 0.0) {

@@ -119,6 +119,25 @@ TEST(FitRecovery, LeastSquaresAloneFromTwentyPercentOffOnAShortTrack) {
   EXPECT_NEAR(s.alpha_per_s, 0.02, 0.05 * 0.02);
 }
 
+// 20 % low: the undamped paper case at E = 1.6e11 cannot be simulated (the soft beam whips round;
+// ancf's Newton fails at t = 1.894 s), so the fit starts from a stiffer E and the period matching
+// comes back down. 3 s of track, same model as the truth: E to 0.3 %, alpha to 5 %.
+TEST(FitRecovery, TwentyPercentLowStartThatCannotBeSimulated) {
+  if (sanitized()) GTEST_SKIP() << "Release only";
+  ancf::CantileverExperiment truth = paper_case(8, 3.0);
+  const MeasuredPath track = synthetic_track(truth, 250, 3.0, 0.0, 1e-4, 80);
+  ancf::CantileverExperiment start = truth;
+  start.beam.youngs_modulus_pa = 0.8 * 2e11;
+  start.beam.damping.alpha_per_s = 0.0;
+  const FitSummary s = fit_cantilever(start, track);
+  std::printf("%s\n", s.brief_report().c_str());
+  EXPECT_TRUE(s.converged) << s.warning;
+  EXPECT_NEAR(s.youngs_modulus_pa, 2e11, 0.003 * 2e11);
+  EXPECT_NEAR(s.alpha_per_s, 0.02, 0.05 * 0.02);
+  ASSERT_FALSE(s.estimate_log.empty());
+  EXPECT_NE(s.estimate_log[0].find("failed at the experiment's E"), std::string::npos) << s.estimate_log[0];
+}
+
 // Issue 5, check 2: the camera started 37 ms after the release; t0 found within one frame (4 ms).
 TEST(FitRecovery, TimeShiftOf37msWithinOneFrame) {
   const bool light = sanitized();

@@ -54,9 +54,9 @@ struct FitOptions {
   double loss_scale_m = 1.0e-3;  ///< the residual size where a robust loss starts to bend
 
   int max_iterations = 50;
-  double function_tolerance = 1.0e-10;
+  double function_tolerance = 1.0e-8;
   double gradient_tolerance = 1.0e-12;
-  double parameter_tolerance = 1.0e-9;
+  double parameter_tolerance = 1.0e-8;
   /// The fit counts as rank-deficient (converged false) when the reciprocal condition number of
   /// J^T J, columns scaled to unit norm, is below this.
   double min_reciprocal_condition = 1.0e-12;

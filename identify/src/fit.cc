@@ -482,23 +482,6 @@ FitSummary fit_cantilever(const CantileverExperiment& experiment, const Measured
   const int m = problem.num_residuals();
   std::vector<double> r(m);
 
-  // The simulated marker at the frame times (no calibration correction: it starts at zero).
-  std::string last_failure;
-  auto simulates = [&](const std::vector<double>& xs) {
-    try {
-      problem.evaluate(xs.data(), r.data(), nullptr, true);
-      return true;
-    } catch (const std::exception& e) {
-      last_failure = e.what();
-      return false;
-    }
-  };
-  auto simulated_signal = [&](const std::vector<double>& xs, bool use_y) {
-    if (!simulates(xs)) throw FitError("fit: the simulation failed at the starting values: " + last_failure);
-    std::vector<double> v(track.size());
-    for (size_t k = 0; k < track.size(); ++k) v[k] = r[2 * k + (use_y ? 1 : 0)] + (use_y ? track.y_m[k] : track.x_m[k]);
-    return v;
-  };
   auto variance = [](const std::vector<double>& v) {
     double mean = 0, s = 0;
     for (double a : v) mean += a;
@@ -509,9 +492,44 @@ FitSummary fit_cantilever(const CantileverExperiment& experiment, const Measured
   const bool use_y = variance(track.y_m) >= variance(track.x_m);
   const std::vector<double>& measured = use_y ? track.y_m : track.x_m;
   const double period = mean_crossing_period(track.t_s, measured);
+  // The estimates run on the first 4.5 periods of the track (or all of it): shorter simulations,
+  // and the least squares only needs a start inside its basin.
+  MeasuredPath head;
+  const double head_end = period > 0.0 ? track.t_s.front() + 4.5 * period : track.t_s.back();
+  for (size_t k = 0; k < track.size() && track.t_s[k] <= head_end; ++k) {
+    head.t_s.push_back(track.t_s[k]);
+    head.x_m.push_back(track.x_m[k]);
+    head.y_m.push_back(track.y_m[k]);
+  }
+  const bool use_head = head.size() >= 8 && head.size() + track.size() / 5 < track.size();
+  const MeasuredPath& et = use_head ? head : track;
+  const std::vector<double>& measured_et = use_y ? et.y_m : et.x_m;
+  const double period_et = mean_crossing_period(et.t_s, measured_et);
+  FitProblem est(experiment, et, options, L);
+  std::vector<double> re(est.num_residuals());
+  if (use_head)
+    sum.estimate_log.push_back("estimates on the first " + format_number(et.t_s.back() - et.t_s.front()) +
+                               " s of the track");
+  // The simulated marker at the frame times (no calibration correction: it starts at zero).
+  std::string last_failure;
+  auto simulates = [&](const std::vector<double>& xs) {
+    try {
+      est.evaluate(xs.data(), re.data(), nullptr, true);
+      return true;
+    } catch (const std::exception& e) {
+      last_failure = e.what();
+      return false;
+    }
+  };
+  auto simulated_signal = [&](const std::vector<double>& xs, bool use_y) {
+    if (!simulates(xs)) throw FitError("fit: the simulation failed at the starting values: " + last_failure);
+    std::vector<double> v(et.size());
+    for (size_t k = 0; k < et.size(); ++k) v[k] = re[2 * k + (use_y ? 1 : 0)] + (use_y ? et.y_m[k] : et.x_m[k]);
+    return v;
+  };
 
   auto match_period = [&]() {
-    if (!(period > 0.0)) {
+    if (!(period_et > 0.0)) {
       sum.estimate_log.push_back("E: no oscillation period in the track; E starts at the experiment's");
       return;
     }
@@ -519,7 +537,7 @@ FitSummary fit_cantilever(const CantileverExperiment& experiment, const Measured
     // linear beam (period ~ E^-1/2); gravity and large deflection make the true slope smaller.
     double slope = -0.5, last_ls = 0.0, last_lp = 0.0;
     for (int it = 0; it < 5; ++it) {
-      const double ps = mean_crossing_period(track.t_s, simulated_signal(x, use_y));
+      const double ps = mean_crossing_period(et.t_s, simulated_signal(x, use_y));
       if (!(ps > 0.0)) break;
       const double ls = std::log(x[L.s]), lp = std::log(ps);
       if (it > 0 && std::abs(ls - last_ls) > 1e-9) {
@@ -528,10 +546,10 @@ FitSummary fit_cantilever(const CantileverExperiment& experiment, const Measured
       }
       last_ls = ls;
       last_lp = lp;
-      const double step = std::clamp((std::log(period) - lp) / slope, -0.7, 0.7);
+      const double step = std::clamp((std::log(period_et) - lp) / slope, -0.7, 0.7);
       sum.estimate_log.push_back("E: period " + format_number(ps) + " s simulated at E factor " +
-                                 format_number(x[L.s]) + " vs " + format_number(period) + " s measured");
-      if (std::abs(lp - std::log(period)) < 1.0e-4) break;
+                                 format_number(x[L.s]) + " vs " + format_number(period_et) + " s measured");
+      if (std::abs(lp - std::log(period_et)) < 1.0e-4) break;
       // A step into parameters the simulator cannot run (a soft beam whipping round) is halved.
       const double from = x[L.s];
       double taken = step;
@@ -570,22 +588,22 @@ FitSummary fit_cantilever(const CantileverExperiment& experiment, const Measured
     const double h = experiment.simulation.integrator.step_s;
     MarkerPath<double> path;
     try {
-      path = problem.simulate<double>(x.data(), track.t_s.back() + options.max_time_shift_s + 2 * h);
+      path = est.simulate<double>(x.data(), et.t_s.back() + options.max_time_shift_s + 2 * h);
     } catch (const std::exception& e) {
       throw FitError(std::string("fit: the simulation failed at the starting values: ") + e.what());
     }
     // Least-squares lag search over the first two periods (or the whole track).
-    const double window_end = period > 0.0 ? track.t_s.front() + 2.0 * period : track.t_s.back();
+    const double window_end = period > 0.0 ? et.t_s.front() + 2.0 * period : et.t_s.back();
     size_t kend = 0;
-    while (kend < track.size() && track.t_s[kend] <= window_end) ++kend;
-    kend = std::max<size_t>(kend, std::min<size_t>(track.size(), 8));
+    while (kend < et.size() && et.t_s[kend] <= window_end) ++kend;
+    kend = std::max<size_t>(kend, std::min<size_t>(et.size(), 8));
     PathParts parts;
     Eigen::Vector2d dpdt;
     auto ssd = [&](double lag) {
       double s = 0;
       for (size_t k = 0; k < kend; ++k) {
-        sample_path(path, track.t_s[k] + lag, &parts, &dpdt);
-        s += std::pow(parts(0, 0) - track.x_m[k], 2) + std::pow(parts(1, 0) - track.y_m[k], 2);
+        sample_path(path, et.t_s[k] + lag, &parts, &dpdt);
+        s += std::pow(parts(0, 0) - et.x_m[k], 2) + std::pow(parts(1, 0) - et.y_m[k], 2);
       }
       return s;
     };
@@ -610,8 +628,8 @@ FitSummary fit_cantilever(const CantileverExperiment& experiment, const Measured
   }
 
   if (options.estimate_alpha) {
-    const double lm = amplitude_decay_rate(track.t_s, measured);
-    const double ls = amplitude_decay_rate(track.t_s, simulated_signal(x, use_y));
+    const double lm = amplitude_decay_rate(et.t_s, measured_et);
+    const double ls = amplitude_decay_rate(et.t_s, simulated_signal(x, use_y));
     if (std::isfinite(lm) && std::isfinite(ls)) {
       // Mass-proportional damping shrinks the envelope as exp(-alpha t / 2).
       x[L.alpha] = std::max(0.0, x[L.alpha] + 2.0 * (ls - lm));
@@ -779,7 +797,7 @@ FitSummary fit_cantilever(const CantileverExperiment& experiment, const Measured
   if (problem.failed_simulations > 0)
     sum.estimate_log.push_back(std::to_string(problem.failed_simulations) +
                                " trial steps were rejected because the simulation failed: " + problem.first_failure);
-  sum.double_simulations = problem.double_simulations;
+  sum.double_simulations = problem.double_simulations + est.double_simulations;
   sum.jet_simulations = problem.jet_simulations;
   sum.failed_simulations = problem.failed_simulations;
   sum.seconds_least_squares = seconds_since(t_ls);

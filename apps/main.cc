@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
       add_track(app),
       add_calibrate(app),
       add_identify(app),
+      add_fit(app),
   };
   std::string verb_name = "flexid";
   if (argc > 1 && argv[1][0] != '-') {

@@ -18,5 +18,6 @@ Verb add_simulate(CLI::App& app);
 Verb add_track(CLI::App& app);
 Verb add_calibrate(CLI::App& app);
 Verb add_identify(CLI::App& app);
+Verb add_fit(CLI::App& app);
 
 }  // namespace flexid::app

@@ -8,3 +8,8 @@ flexid_test(test_identify SOURCES
   spectrum_test.cc
   LIBS flexid::identify)
 target_link_libraries(test_identify PRIVATE nlohmann_json::nlohmann_json)
+flexid_test(test_fit SOURCES
+  fit_test.cc
+  fit_cli_test.cc
+  LIBS flexid::identify nlohmann_json::nlohmann_json)
+add_dependencies(test_fit flexid)

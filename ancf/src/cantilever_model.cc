@@ -78,12 +78,19 @@ BandedMatrix CantileverModel::mass_matrix(const Eigen::VectorXd& q, double tip_m
 
 void CantileverModel::iteration_matrix(const Eigen::VectorXd& q, double c_m, double c_d, double c_k,
                                        const Parameters<double>& p, double load_factor, BandedMatrix* S) const {
-  Eigen::VectorXd Q;
-  BandedMatrix K = make_matrix();
-  elastic_forces(q, &Q, &K);
-  S->set_zero();
-  S->add_scaled(mass_, c_m + c_d * p.alpha_per_s);
-  S->add_scaled(K, c_k * p.stiffness_factor + c_d * p.beta_s * p.stiffness_factor);
+  S->assign_scaled(mass_, c_m + c_d * p.alpha_per_s);
+  const double ck = c_k * p.stiffness_factor + c_d * p.beta_s * p.stiffness_factor;
+  if (ck != 0.0) {
+    Vector8<double> qe;
+    Matrix8<double> ke;
+    for (int k = 0; k < spec_.elements; ++k) {
+      element_.elastic_forces(element_coordinates<double>(q, k), &qe, &ke);
+      const int first = k == 0 ? 4 : 0;  // the clamp's rows are not unknowns
+      const int offset = 4 * (k - 1);
+      for (int j = first; j < 8; ++j)
+        for (int i = first; i < 8; ++i) (*S)(offset + i, offset + j) += ck * ke(i, j);
+    }
+  }
   if (tip_) {
     const Vector4<double> qt = q.tail<4>();
     const Eigen::Matrix4d mt = tip_->mass_matrix(qt, p.tip_mass_factor);

@@ -25,6 +25,8 @@ class BandedMatrix {
   double& operator()(int i, int j) { return ab_[static_cast<size_t>(j) * ld_ + (kl_ + ku_ + i - j)]; }
   double operator()(int i, int j) const { return ab_[static_cast<size_t>(j) * ld_ + (kl_ + ku_ + i - j)]; }
 
+  /// this = s * other, with the same shape.
+  void assign_scaled(const BandedMatrix& other, double s);
   /// this += s * other, with the same shape.
   void add_scaled(const BandedMatrix& other, double s);
   /// y = this * x.
@@ -44,7 +46,9 @@ class BandedMatrix {
   std::vector<double> ab_;
 };
 
-/// LU factorisation with partial pivoting of a BandedMatrix (LAPACK dgbtrf), kept for many solves.
+/// Factorisation of a BandedMatrix, kept for many solves: Cholesky L L^T when the matrix is symmetric
+/// positive definite and its band narrow, else LU with partial pivoting (the algorithm of LAPACK's
+/// dgbtf2 for narrow bands, LAPACK dgbtrf for wide ones).
 class BandedLU {
  public:
   /// Factorises a copy of a; false (and not usable) when a is singular.
@@ -55,6 +59,11 @@ class BandedLU {
   void solve_in_place(Eigen::VectorXd& b) const;
 
  private:
+  void solve_columns(double* b, int ldb, int columns) const;
+  bool factorize_cholesky(const BandedMatrix& a);
+  bool cholesky_ = false;
+  int n_chol_ = 0, kl_chol_ = 0;
+  std::vector<double> chol_;
   BandedMatrix lu_;
   std::vector<int> ipiv_;
   bool valid_ = false;

@@ -1,6 +1,7 @@
 // The planar ANCF Euler–Bernoulli beam element ("cable") of the paper's section 3.
 #pragma once
 
+#include <array>
 #include <cmath>
 
 #include <Eigen/Core>
@@ -50,6 +51,16 @@ class BeamElement {
         54, 13 * l, 156, -22 * l,  //
         -13 * l, -3 * l * l, -22 * l, 4 * l * l;
     m *= rhoA_ * l / 420.0;
+    for (int g = 0; g < axial_.n; ++g) {
+      axial_ds_[g] = HermiteShape::at(axial_.xi[g], l).ds;
+      axial_w_[g] = l * axial_.weight[g] * EA_;
+    }
+    for (int g = 0; g < bending_.n; ++g) {
+      const HermiteShape h = HermiteShape::at(bending_.xi[g], l);
+      bending_ds_[g] = h.ds;
+      bending_d2s_[g] = h.d2s;
+      bending_w_[g] = l * bending_.weight[g] * EI_;
+    }
     mass_.setZero();
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j) mass_.block<2, 2>(2 * i, 2 * j) = m(i, j) * Eigen::Matrix2d::Identity();
@@ -107,67 +118,80 @@ class BeamElement {
     return u;
   }
 
-  /// Q^e = dU/de into *forces; K = dQ^e/de into *stiffness when it is not null.
+  /// Q^e = dU/de into *forces; K = dQ^e/de into *stiffness when it is not null. The shape
+  /// functions at the Gauss points are precomputed; K is assembled on its upper block triangle
+  /// and mirrored (it is a Hessian).
   template <typename T>
   void elastic_forces(const Vector8<T>& e, Vector8<T>* forces, Matrix8<T>* stiffness) const {
     using std::sqrt;
+    using M2 = Eigen::Matrix<T, 2, 2>;
     forces->setZero();
     if (stiffness) stiffness->setZero();
     // Axial part: f = EA/2 eps^2 depends on a = r' only.
     for (int g = 0; g < axial_.n; ++g) {
-      const HermiteShape h = HermiteShape::at(axial_.xi[g], l_);
-      const Vector2<T> a = combine(h.ds, e);
+      const std::array<double, 4>& ds = axial_ds_[g];
+      const Vector2<T> a = combine(ds, e);
       const T len = sqrt(a.squaredNorm());
       const Vector2<T> t = a / len;
       const T eps = len - T(1.0);
-      const double w = l_ * axial_.weight[g] * EA_;
-      const Vector2<T> grad = w * eps * t;  // df/da
-      for (int k = 0; k < 4; ++k) forces->template segment<2>(2 * k) += h.ds[k] * grad;
+      const double w = axial_w_[g];
+      const Vector2<T> grad = (w * eps) * t;  // df/da
+      for (int k = 0; k < 4; ++k) forces->template segment<2>(2 * k) += ds[k] * grad;
       if (stiffness) {
         // d2f/da2 = EA ( t t^T + eps (I - t t^T) / |a| )
-        const Eigen::Matrix<T, 2, 2> tt = t * t.transpose();
-        const Eigen::Matrix<T, 2, 2> haa = w * (tt + (eps / len) * (Eigen::Matrix<T, 2, 2>::Identity() - tt));
+        const T c = eps / len;
+        M2 haa = (w * (T(1.0) - c)) * (t * t.transpose());
+        haa.diagonal().array() += w * c;
         for (int k = 0; k < 4; ++k)
-          for (int m = 0; m < 4; ++m) stiffness->template block<2, 2>(2 * k, 2 * m) += (h.ds[k] * h.ds[m]) * haa;
+          for (int m = k; m < 4; ++m) stiffness->template block<2, 2>(2 * k, 2 * m) += (ds[k] * ds[m]) * haa;
       }
     }
     // Bending part: f = EI/2 kappa^2, kappa = c / q with c = a x b, q = a . a, a = r', b = r''.
     for (int g = 0; g < bending_.n; ++g) {
-      const HermiteShape h = HermiteShape::at(bending_.xi[g], l_);
-      const Vector2<T> a = combine(h.ds, e), b = combine(h.d2s, e);
+      const std::array<double, 4>& ds = bending_ds_[g];
+      const std::array<double, 4>& d2s = bending_d2s_[g];
+      const Vector2<T> a = combine(ds, e), b = combine(d2s, e);
       const T q = a.squaredNorm();
+      const T iq = T(1.0) / q;
       const T c = a[0] * b[1] - a[1] * b[0];
-      const T kappa = c / q;
+      const T kappa = c * iq;
       const Vector2<T> p(b[1], -b[0]);      // dc/da
       const Vector2<T> aperp(-a[1], a[0]);  // dc/db
-      const Vector2<T> dk_da = p / q - (2.0 * kappa / q) * a;
-      const Vector2<T> dk_db = aperp / q;
-      const double w = l_ * bending_.weight[g] * EI_;
-      const Vector2<T> ga = w * kappa * dk_da, gb = w * kappa * dk_db;
-      for (int k = 0; k < 4; ++k) forces->template segment<2>(2 * k) += h.ds[k] * ga + h.d2s[k] * gb;
+      const Vector2<T> dk_da = (p - (2.0 * kappa) * a) * iq;
+      const Vector2<T> dk_db = aperp * iq;
+      const double w = bending_w_[g];
+      const Vector2<T> ga = (w * kappa) * dk_da, gb = (w * kappa) * dk_db;
+      for (int k = 0; k < 4; ++k) forces->template segment<2>(2 * k) += ds[k] * ga + d2s[k] * gb;
       if (stiffness) {
-        using M2 = Eigen::Matrix<T, 2, 2>;
-        const T q2 = q * q;
+        const T iq2 = iq * iq;
         // Second derivatives of kappa (d2/db2 = 0):
         //   d2k/da2  = -2 (p a^T + a p^T) / q^2 - 2 c / q^2 I + 8 c a a^T / q^3
         //   d2k/dadb = -R / q - 2 a aperp^T / q^2, with dp/db = -R, R the +90 deg rotation.
-        M2 kaa = (-2.0 / q2) * (p * a.transpose() + a * p.transpose()) + (8.0 * c / (q2 * q)) * (a * a.transpose());
-        kaa.diagonal().array() -= 2.0 * c / q2;
-        M2 mR;
-        mR << T(0.0), T(1.0), T(-1.0), T(0.0);  // -R
-        const M2 kab = mR / q - (2.0 / q2) * (a * aperp.transpose());
+        M2 kaa = (-2.0 * iq2) * (p * a.transpose() + a * p.transpose()) + (8.0 * c * iq2 * iq) * (a * a.transpose());
+        kaa.diagonal().array() -= 2.0 * c * iq2;
+        M2 kab = (-2.0 * iq2) * (a * aperp.transpose());
+        kab(0, 1) += iq;
+        kab(1, 0) -= iq;
         // d2f = EI (dk dk^T + kappa d2k)
         const M2 haa = w * (dk_da * dk_da.transpose() + kappa * kaa);
         const M2 hab = w * (dk_da * dk_db.transpose() + kappa * kab);
         const M2 hbb = w * (dk_db * dk_db.transpose());
         const M2 hba = hab.transpose();
         for (int k = 0; k < 4; ++k)
-          for (int m = 0; m < 4; ++m)
-            stiffness->template block<2, 2>(2 * k, 2 * m) += (h.ds[k] * h.ds[m]) * haa + (h.ds[k] * h.d2s[m]) * hab +
-                                                             (h.d2s[k] * h.ds[m]) * hba + (h.d2s[k] * h.d2s[m]) * hbb;
+          for (int m = k; m < 4; ++m)
+            stiffness->template block<2, 2>(2 * k, 2 * m) += (ds[k] * ds[m]) * haa + (ds[k] * d2s[m]) * hab +
+                                                             (d2s[k] * ds[m]) * hba + (d2s[k] * d2s[m]) * hbb;
       }
     }
+    if (stiffness)
+      for (int k = 1; k < 4; ++k)
+        for (int m = 0; m < k; ++m)
+          stiffness->template block<2, 2>(2 * k, 2 * m) = stiffness->template block<2, 2>(2 * m, 2 * k).transpose();
   }
+
+  /// The Gauss rules in use.
+  const GaussRule& axial_rule() const { return axial_; }
+  const GaussRule& bending_rule() const { return bending_; }
 
  private:
   template <typename T>
@@ -179,6 +203,9 @@ class BeamElement {
 
   double l_, EA_, EI_, rhoA_;
   GaussRule axial_, bending_;
+  // Shape-function derivatives at the Gauss points and the weights l w_g EA, l w_g EI.
+  std::array<std::array<double, 4>, 5> axial_ds_{}, bending_ds_{}, bending_d2s_{};
+  std::array<double, 5> axial_w_{}, bending_w_{};
   Matrix8<double> mass_;
 };
 

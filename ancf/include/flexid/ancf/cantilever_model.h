@@ -2,6 +2,7 @@
 // stages of its equations of motion: elastic forces, residual, iteration matrix, energies.
 #pragma once
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
@@ -171,11 +172,16 @@ void CantileverModel::residual(const VectorX<T>& q, const VectorX<T>& v, const V
     for (int i = first; i < 8; ++i) (*r)[offset + i] += f[i];
   }
   // Beam inertia and mass-proportional damping: M (a + alpha v); gravity.
-  VectorX<T> w = a + p.alpha_per_s * v;
-  VectorX<T> Mw;
-  mass_.multiply(w, Mw);
-  *r += Mw;
-  for (int i = 0; i < n; ++i) (*r)[i] -= load_factor * gravity_[i];
+  const bool mass_damping = !is_exactly_zero(p.alpha_per_s);
+  for (int j = 0; j < n; ++j) {
+    const T wj = mass_damping ? T(a[j] + p.alpha_per_s * v[j]) : a[j];
+    const int i0 = std::max(0, j - kBandwidth), i1 = std::min(n - 1, j + kBandwidth);
+    for (int i = i0; i <= i1; ++i) {
+      const double mij = mass_(i, j);
+      if (mij != 0.0) (*r)[i] += mij * wj;
+    }
+    (*r)[j] -= load_factor * gravity_[j];
+  }
   r->template tail<4>().template head<2>() -= (load_factor * tip_force_n).cast<T>();
   if (tip_) {
     const Vector4<T> qt = q.template tail<4>(), vt = v.template tail<4>(), at = a.template tail<4>();

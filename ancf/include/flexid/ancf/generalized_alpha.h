@@ -2,10 +2,12 @@
 // the stiff equations of motion of an ANCF model, with Newton iterations on a reused factorisation.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include <Eigen/Core>
 
@@ -21,13 +23,17 @@ struct IntegratorOptions {
   /// rho_inf in [0, 1]: the amplification of infinitely fast modes (1: no numerical damping,
   /// 0: they are annihilated in one step). Low modes are not damped at any rho_inf (second order).
   double spectral_radius = 0.9;
-  /// Newton stops when every coordinate's correction is below tolerance * its scale (the beam length
-  /// for positions, 1 for slopes): a unit-aware norm.
+  /// Newton stops when the error left in every coordinate is estimated below tolerance * its scale
+  /// (the beam length for positions, 1 for slopes): a unit-aware norm. The estimate is the last
+  /// correction, or, from the second iteration on, the last correction times theta / (1 - theta)
+  /// with theta the observed contraction (Hairer & Wanner's stopping rule for simplified Newton).
   double tolerance = 1.0e-10;
   int max_newton_iterations = 8;
-  /// Keep the factorised iteration matrix across iterations and steps while Newton contracts fast.
+  /// Keep the factorised iteration matrix across iterations and, while it still contracts fast,
+  /// across steps; false: a fresh matrix at every iteration (full Newton).
   bool reuse_factorization = true;
-  /// Refactorise when a Newton iteration contracts the correction by less than this.
+  /// Refactorise (at the current iterate) when a Newton iteration contracts the correction by less
+  /// than this.
   double slow_contraction = 0.3;
 
   /// Throws std::invalid_argument naming the first bad option.
@@ -76,15 +82,17 @@ class GeneralizedAlpha {
   void initialize(const State<T>& s0) {
     state_ = s0;
     const int n = sys_.num_dofs();
-    VectorX<T> r;
     a_ = VectorX<T>::Zero(n);
-    sys_.residual(state_.q, state_.v, a_, p_, &r);
+    sys_.residual(state_.q, state_.v, a_, p_, &r_);
     ++summary_.residual_evaluations;
-    check_finite(r, "initial forces");
+    check_finite(r_, "initial forces");
     refactor(values_of(state_.q), 1.0, 0.0, 0.0);
-    a_ = -solve(r);
+    solve_in_place(r_);
+    a_ = -r_;
     acc_ = a_;
     factor_valid_ = false;  // that was the mass matrix, not the iteration matrix
+    stale_backoff_ = 1;
+    steps_until_stale_try_ = 0;
     valid_ = true;
   }
 
@@ -93,64 +101,86 @@ class GeneralizedAlpha {
   const IntegratorSummary& summary() const { return summary_; }
 
   /// One step of size options.step_s; throws SimulationError when it cannot be taken.
+  ///
+  /// Newton on a_{n+1} from the predictor a_{n+1} = a_n. Factorisation policy: the iteration matrix
+  /// of the last step is tried again only when it served the last step without a refactorisation
+  /// (or, after failures, every 2^k steps, k growing up to 5); otherwise it is formed at the predictor.
+  /// Within the step it is reused while each iteration contracts the correction by slow_contraction
+  /// or better, and formed afresh at the current iterate when not. A step that still fails is
+  /// retried from the predictor with a fresh matrix at every iteration before SimulationError.
   void step() {
     if (!valid_) throw std::logic_error("GeneralizedAlpha: step() before initialize()");
     const double h = opt_.step_s;
     const double t1 = state_.t + h;
     // Newmark parts that do not depend on a_{n+1}.
-    const VectorX<T> q_base = state_.q + h * state_.v + (h * h * (0.5 - beta_)) * acc_;
-    const VectorX<T> v_base = state_.v + (h * (1.0 - gamma_)) * acc_;
-    const VectorX<T> acc_base = (af_ * a_ - am_ * acc_) / (1.0 - am_);
+    q_base_ = state_.q + h * state_.v + (h * h * (0.5 - beta_)) * acc_;
+    v_base_ = state_.v + (h * (1.0 - gamma_)) * acc_;
+    acc_base_ = (af_ * a_ - am_ * acc_) / (1.0 - am_);
+    const Eigen::VectorXd& scale = sys_.coordinate_scale();
+    bool try_stale = opt_.reuse_factorization && factor_valid_ && steps_until_stale_try_ <= 0;
+    if (steps_until_stale_try_ > 0) --steps_until_stale_try_;
     for (int attempt = 0; attempt < 2; ++attempt) {
-      const bool fresh_each_iteration = attempt == 1 || !opt_.reuse_factorization;
-      VectorX<T> a1 = a_;  // predictor: the last acceleration
-      VectorX<T> q1, v1, r;
+      const bool full_newton = attempt == 1 || !opt_.reuse_factorization;
+      bool need_factor = full_newton || !try_stale;
+      bool refactored = false;
+      a1_ = a_;  // predictor: the last acceleration
       double last_err = 0.0;
       bool ok = false;
       for (int it = 0; it < opt_.max_newton_iterations; ++it) {
-        const VectorX<T> acc1 = acc_base + da_ * a1;
-        q1 = q_base + (h * h * beta_) * acc1;
-        v1 = v_base + (h * gamma_) * acc1;
-        sys_.residual(q1, v1, a1, p_, &r);
+        acc1_ = acc_base_ + da_ * a1_;
+        q1_ = q_base_ + (h * h * beta_) * acc1_;
+        v1_ = v_base_ + (h * gamma_) * acc1_;
+        sys_.residual(q1_, v1_, a1_, p_, &r_);
         ++summary_.residual_evaluations;
-        if (!all_finite_vector(r)) break;
-        if (fresh_each_iteration || !factor_valid_) refactor(values_of(q1), 1.0, cv_, cq_);
-        const VectorX<T> da = solve(r);
-        a1 -= da;
+        if (!all_finite_vector(r_)) break;
+        if (need_factor || full_newton) {
+          refactor(values_of_cheap(q1_), 1.0, cv_, cq_);
+          need_factor = false;
+          refactored = true;
+        }
+        solve_in_place(r_);
+        a1_ -= r_;
         ++summary_.newton_iterations;
         double err = 0.0;
-        const Eigen::VectorXd& scale = sys_.coordinate_scale();
-        for (Eigen::Index i = 0; i < da.size(); ++i)
-          err = std::max(err, cq_ * max_abs_part(da[i]) / (opt_.tolerance * scale[i]));
+        for (Eigen::Index i = 0; i < r_.size(); ++i)
+          err = std::max(err, cq_ * max_abs_part(r_[i]) / (opt_.tolerance * scale[i]));
         if (!std::isfinite(err)) break;
-        if (err <= 1.0) {
-          const VectorX<T> acc1n = acc_base + da_ * a1;
-          q1 = q_base + (h * h * beta_) * acc1n;
-          v1 = v_base + (h * gamma_) * acc1n;
-          acc_ = acc1n;
+        const double theta = it > 0 ? err / last_err : 1.0;
+        if (err <= 1.0 || (it > 0 && theta < 1.0 && err * theta / (1.0 - theta) <= 1.0)) {
+          acc1_ = acc_base_ + da_ * a1_;
+          q1_ = q_base_ + (h * h * beta_) * acc1_;
+          v1_ = v_base_ + (h * gamma_) * acc1_;
           summary_.max_correction = std::max(summary_.max_correction, err);
           ok = true;
           break;
         }
-        if (it > 0 && err > opt_.slow_contraction * last_err) {
-          if (!fresh_each_iteration) break;  // stale matrix: retry the step with fresh ones
-        }
+        if (it > 0 && theta > opt_.slow_contraction) need_factor = true;
         last_err = err;
       }
       if (ok) {
-        if (const std::string bad = sys_.check_state(values_of(q1)); !bad.empty())
+        if (const std::string bad = sys_.check_state(values_of_cheap(q1_)); !bad.empty())
           throw SimulationError(failure_text(t1, bad), state_.t);
-        state_.q = std::move(q1);
-        state_.v = std::move(v1);
+        acc_ = acc1_;
+        std::swap(state_.q, q1_);
+        std::swap(state_.v, v1_);
+        std::swap(a_, a1_);
         state_.t = t1;
-        a_ = std::move(a1);
         ++summary_.steps;
+        if (try_stale && attempt == 0) {
+          if (refactored) {  // the old matrix did not serve: back off before trying one again
+            stale_backoff_ = std::min(2 * stale_backoff_, 32);
+            steps_until_stale_try_ = stale_backoff_;
+          } else {
+            stale_backoff_ = 1;
+          }
+        }
         return;
       }
       factor_valid_ = false;
-      if (attempt == 1 || !opt_.reuse_factorization) {
+      try_stale = false;
+      if (full_newton) {
         double rn = 0.0;
-        for (Eigen::Index i = 0; i < r.size(); ++i) rn = std::max(rn, std::abs(value_of(r[i])));
+        for (Eigen::Index i = 0; i < r_.size(); ++i) rn = std::max(rn, std::abs(value_of(r_[i])));
         std::ostringstream why;
         why << "Newton did not converge in " << opt_.max_newton_iterations << " iterations (largest residual "
             << rn << ")";
@@ -187,15 +217,21 @@ class GeneralizedAlpha {
     ++summary_.factorizations;
     if (!factor_valid_) throw SimulationError(failure_text(state_.t, "singular iteration matrix"), state_.t);
   }
-  VectorX<T> solve(const VectorX<T>& r) const {
+  void solve_in_place(VectorX<T>& r) const {
     if constexpr (kIsPlainScalar<T>) {
-      Eigen::VectorXd x = r;
-      solver_.solve_in_place(x);
-      return x;
+      solver_.solve_in_place(r);
     } else {
       Eigen::MatrixXd b = parts_of(r);
       solver_.solve_in_place(b);
-      return from_parts<T>(b);
+      r = from_parts<T>(b);
+    }
+  }
+  // The value parts of x, without a copy for double.
+  static decltype(auto) values_of_cheap(const VectorX<T>& x) {
+    if constexpr (kIsPlainScalar<T>) {
+      return (x);
+    } else {
+      return values_of(x);
     }
   }
 
@@ -211,6 +247,9 @@ class GeneralizedAlpha {
   State<T> state_;
   VectorX<T> a_;    // a_n, the true acceleration
   VectorX<T> acc_;  // the algorithmic acceleration of Arnold & Brüls
+  // Work vectors of step(), kept to avoid allocations.
+  VectorX<T> q_base_, v_base_, acc_base_, a1_, acc1_, q1_, v1_, r_;
+  int stale_backoff_ = 1, steps_until_stale_try_ = 0;
   IntegratorSummary summary_;
 };
 

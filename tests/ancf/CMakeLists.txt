@@ -1,3 +1,4 @@
 flexid_test(test_ancf SOURCES
   beam_element_test.cc
-  LIBS flexid::ancf)
+  reference_test.cc
+  LIBS flexid::ancf flexid::identify Ceres::ceres)

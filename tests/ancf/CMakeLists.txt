@@ -1,4 +1,6 @@
 flexid_test(test_ancf SOURCES
   beam_element_test.cc
   reference_test.cc
+  dynamics_test.cc
+  tip_body_test.cc
   LIBS flexid::ancf flexid::identify Ceres::ceres)

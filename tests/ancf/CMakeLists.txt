@@ -3,4 +3,5 @@ flexid_test(test_ancf SOURCES
   reference_test.cc
   dynamics_test.cc
   tip_body_test.cc
+  runs_test.cc
   LIBS flexid::ancf flexid::identify Ceres::ceres)

@@ -18,8 +18,8 @@ struct InitialCondition {
   enum class Shape {
     kStraight,        ///< straight along the clamp direction, at rest
     kStaticTipForce,  ///< the equilibrium under gravity and tip_force_n on the free end, at rest, released
-    kTipVelocity,     ///< the gravity equilibrium; the free end node (and the tip body on it) moving at
-                      ///< tip_velocity_m_s, every other node at rest: an impact of vanishing duration
+    kTipVelocity,     ///< the gravity equilibrium set moving by a short impulse on the free end node:
+                      ///< see impact_velocity(); the end node moves at tip_velocity_m_s
   };
   Shape shape = Shape::kStraight;
   Eigen::Vector2d tip_force_n = Eigen::Vector2d::Zero();
@@ -38,11 +38,25 @@ struct CantileverExperiment {
   SimulationSettings simulation;
 };
 
+/// The velocity field v0 [m/s, 1/s] of an impact on the free end node at the state q (at rest), lasting
+/// about one time step h: v0 = (M + h^2 K_t)^{-1} M (M + h^2 K_t)^{-1} E lambda, with E the end
+/// node's position rows and the impulse lambda [N s] chosen so that the end node moves at
+/// tip_velocity. Mode k of the beam gets the impulse response of an instantaneous impact times
+/// 1 / (1 + (omega_k h)^2)^2: the modes the step
+/// resolves are struck as by a hammer, the unresolved ones (the element-level and axial modes,
+/// omega ~ 1e4-1e5 rad/s) barely, which is what an impact of finite duration does. (Giving the
+/// velocity to the end node alone instead, the others at rest, excites those modes so hard that
+/// Newton fails within a few 1 ms steps even at 0.05 m/s.) Computed in double from the value parts.
+Eigen::VectorXd impact_velocity(const CantileverModel& model, const Eigen::VectorXd& q, const Parameters<double>& p,
+                                const Eigen::Vector2d& tip_velocity_m_s, double step_s);
+
 /// The state at t = 0 (statics in T when the initial shape is an equilibrium, so that its
-/// derivatives with respect to p are exact too).
+/// derivatives with respect to p are exact too; the impact velocity field of kTipVelocity is a
+/// double, its derivatives with respect to p are left out). step_s is the time step of the run
+/// (the duration of the impact of kTipVelocity).
 template <typename T>
 State<T> initial_state(const CantileverModel& model, const InitialCondition& initial, const Parameters<T>& p,
-                       const StaticOptions& statics = {}) {
+                       const StaticOptions& statics = {}, double step_s = 1.0e-3) {
   State<T> s;
   const int n = model.num_dofs();
   s.v = VectorX<T>::Zero(n);
@@ -56,7 +70,11 @@ State<T> initial_state(const CantileverModel& model, const InitialCondition& ini
     case InitialCondition::Shape::kTipVelocity:
       s.q = solve_static<CantileverModel, T>(model, p, Eigen::Vector2d::Zero(), model.straight_configuration(),
                                              statics);
-      s.v.template tail<4>().template head<2>() = initial.tip_velocity_m_s.cast<T>();
+      {
+        const Parameters<double> pd{value_of(p.stiffness_factor), value_of(p.alpha_per_s), value_of(p.beta_s),
+                                    value_of(p.tip_mass_factor)};
+        s.v = impact_velocity(model, values_of(s.q), pd, initial.tip_velocity_m_s, step_s).template cast<T>();
+      }
       break;
   }
   return s;
@@ -77,7 +95,8 @@ MarkerPath<T> simulate_marker(const CantileverModel& model, const CantileverExpe
                               const Parameters<T>& p, IntegratorSummary* summary = nullptr,
                               std::vector<Eigen::VectorXd>* shapes = nullptr) {
   GeneralizedAlpha<CantileverModel, T> integrator(model, p, experiment.simulation.integrator);
-  integrator.initialize(initial_state<T>(model, experiment.initial, p, experiment.simulation.statics));
+  integrator.initialize(initial_state<T>(model, experiment.initial, p, experiment.simulation.statics,
+                                         experiment.simulation.integrator.step_s));
   MarkerPath<T> path;
   const size_t expected = static_cast<size_t>(experiment.simulation.duration_s / experiment.simulation.integrator.step_s) + 2;
   path.t_s.reserve(expected);

@@ -1,0 +1,131 @@
+// Whole runs: the derivatives of a simulation on ceres::Jet against central differences of double
+// runs (what the fit relies on), failure detection (SimulationError, never NaN), the initial shapes.
+#include <cmath>
+#include <string>
+
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include "paper_case.h"
+
+namespace flexid::ancf {
+namespace {
+
+using testing::index_at;
+using testing::paper_beam;
+using testing::paper_release;
+using Jet2 = ceres::Jet<double, 2>;
+
+// The tip's position at the end of a run, as a function of (stiffness_factor, alpha).
+template <typename T>
+Vector2<T> tip_at_end(const CantileverExperiment& ex, const T& stiffness, const T& alpha) {
+  const CantileverModel model(ex.beam);
+  Parameters<T> p;
+  p.stiffness_factor = stiffness;
+  p.alpha_per_s = alpha;
+  return simulate_marker<T>(model, ex, p).position_m.back();
+}
+
+// d(tip)/d(stiffness_factor, alpha) of 0.3 s runs, from the straight release and from a static
+// equilibrium under a tip force (whose derivatives come from solve_static in T). Newton tolerance
+// 1e-12 for both; central differences with steps 1e-4 (truncation ~1e-8 relative, Newton noise
+// ~1e-12 * L / 1e-4 ~ 4e-9 m): agreement within 1e-5 relative to the largest derivative.
+TEST(Runs, JetDerivativesOfAWholeRunMatchCentralDifferences) {
+  for (InitialCondition::Shape shape : {InitialCondition::Shape::kStraight, InitialCondition::Shape::kStaticTipForce}) {
+    CantileverExperiment ex = paper_release(0.3);
+    ex.initial.shape = shape;
+    ex.initial.tip_force_n = Eigen::Vector2d(0.0, -0.05);
+    ex.simulation.integrator.tolerance = 1e-12;
+    ex.simulation.statics.tolerance = 1e-13;
+    const double s0 = 1.0, a0 = 0.3, h = 1e-4;
+    const Vector2<Jet2> tj = tip_at_end<Jet2>(ex, Jet2(s0, 0), Jet2(a0, 1));
+    const Eigen::Vector2d ds = (tip_at_end<double>(ex, s0 + h, a0) - tip_at_end<double>(ex, s0 - h, a0)) / (2 * h);
+    const Eigen::Vector2d da = (tip_at_end<double>(ex, s0, a0 + h) - tip_at_end<double>(ex, s0, a0 - h)) / (2 * h);
+    const double scale = std::max(ds.cwiseAbs().maxCoeff(), da.cwiseAbs().maxCoeff());
+    const Eigen::Vector2d t0 = tip_at_end<double>(ex, s0, a0);
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_NEAR(tj[k].a, t0[k], 1e-9) << "value, coordinate " << k;
+      EXPECT_NEAR(tj[k].v[0], ds[k], 1e-5 * scale) << "d/d stiffness, coordinate " << k;
+      EXPECT_NEAR(tj[k].v[1], da[k], 1e-5 * scale) << "d/d alpha, coordinate " << k;
+    }
+    EXPECT_GT(ds.cwiseAbs().maxCoeff(), 1e-3);  // the derivatives are not trivially zero
+    EXPECT_GT(da.cwiseAbs().maxCoeff(), 1e-4);
+  }
+}
+
+// A step that blows up raises SimulationError naming the time, never a NaN path.
+TEST(Runs, ADivergingRunRaisesSimulationError) {
+  // 1000 m/s on the tip: the tension m v^2 / L would strain the wire by ~30 %, beyond the model.
+  CantileverExperiment ex = paper_release(0.05);
+  ex.initial.shape = InitialCondition::Shape::kTipVelocity;
+  ex.initial.tip_velocity_m_s = Eigen::Vector2d(0, -1000);
+  try {
+    simulate_marker(ex);
+    ADD_FAILURE() << "no SimulationError";
+  } catch (const SimulationError& e) {
+    EXPECT_TRUE(std::isfinite(e.time_reached()));
+    EXPECT_GE(e.time_reached(), 0.0);
+    EXPECT_NE(std::string(e.what()).find("simulation failed at t ="), std::string::npos) << e.what();
+  }
+  // A NaN parameter is caught at the first force evaluation.
+  const CantileverModel model(ex.beam);
+  Parameters<double> p;
+  p.stiffness_factor = std::nan("");
+  GeneralizedAlpha<CantileverModel, double> ga(model, p, ex.simulation.integrator);
+  EXPECT_THROW(ga.initialize(initial_state<double>(model, InitialCondition{}, p)), SimulationError);
+  // A NaN appearing mid-run (alpha = NaN multiplies a nonzero velocity only after the first step).
+  Parameters<double> pa;
+  pa.alpha_per_s = std::nan("");
+  EXPECT_THROW(simulate_marker<double>(model, paper_release(0.05), pa), SimulationError);
+}
+
+// interface.md's three initial shapes.
+TEST(Runs, InitialShapes) {
+  CantileverExperiment ex = paper_release(0.01);
+  const CantileverModel model(ex.beam);
+  const Parameters<double> p = model.nominal_parameters();
+  // straight: along +x at rest.
+  const MarkerPath<double> s = simulate_marker(ex);
+  EXPECT_NEAR(s.position_m[0].x(), 0.4, 1e-15);
+  EXPECT_NEAR(s.position_m[0].y(), 0.0, 1e-15);
+  EXPECT_EQ(s.velocity_m_s[0].norm(), 0.0);
+  // static_tip_force: the equilibrium under gravity and the force (static residual ~ 0), at rest;
+  // released, the tip accelerates against the removed force.
+  InitialCondition f;
+  f.shape = InitialCondition::Shape::kStaticTipForce;
+  f.tip_force_n = Eigen::Vector2d(0, -0.05);
+  const State<double> sf = initial_state<double>(model, f, p);
+  Eigen::VectorXd r;
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.num_dofs());
+  model.residual<double>(sf.q, zero, zero, p, 1.0, f.tip_force_n, &r);
+  EXPECT_LT(r.cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_EQ(sf.v.norm(), 0.0);
+  GeneralizedAlpha<CantileverModel, double> ga(model, p, ex.simulation.integrator);
+  ga.initialize(sf);
+  EXPECT_GT(ga.acceleration()[model.num_dofs() - 3], 0.5 * 0.05 / 0.022);  // ~F / m, upward
+  // tip_velocity: the gravity equilibrium set moving by a short impact on the tip (impact_velocity):
+  // the tip node moves at the given velocity, the first node (5 cm from the clamp) slower, and the run
+  // of 0.5 m/s under gravity goes through 0.2 s (giving the velocity to the tip node alone made Newton
+  // fail within 3 steps).
+  InitialCondition v;
+  v.shape = InitialCondition::Shape::kTipVelocity;
+  v.tip_velocity_m_s = Eigen::Vector2d(0.1, -0.5);
+  const State<double> sv = initial_state<double>(model, v, p);
+  const Eigen::VectorXd qg =
+      solve_static<CantileverModel, double>(model, p, Eigen::Vector2d::Zero(), model.straight_configuration());
+  EXPECT_LT((sv.q - qg).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((model.marker_velocity<double>(sv.q, sv.v) - v.tip_velocity_m_s).norm(), 1e-15);
+  const int n = model.num_dofs();
+  EXPECT_LT(sv.v.segment<2>(0).norm(), 0.8 * v.tip_velocity_m_s.norm());
+  // The sagged start is lower than the force-free one, and the path starts there.
+  EXPECT_LT(sf.q[model.num_dofs() - 3], qg[model.num_dofs() - 3]);
+  ex.initial = v;
+  ex.simulation.duration_s = 0.2;
+  const MarkerPath<double> pv = simulate_marker(ex);
+  EXPECT_LT((pv.velocity_m_s[0] - v.tip_velocity_m_s).norm(), 1e-12);
+  EXPECT_LT(pv.position_m[index_at(pv, 0.005)].y(), qg[n - 3] - 1e-3);  // it moved down, by ~2.5 mm
+  for (const auto& r : pv.position_m) ASSERT_TRUE(r.allFinite());
+}
+
+}  // namespace
+}  // namespace flexid::ancf

@@ -23,7 +23,7 @@ using Vector2 = Eigen::Matrix<T, 2, 1>;
 /// slender beam (L/d = 400), as the convergence table in the README shows.
 struct BeamIntegration {
   int axial_points = 2;    ///< for EA/2 eps^2
-  int bending_points = 4;  ///< for EI/2 kappa^2
+  int bending_points = 3;  ///< for EI/2 kappa^2 (exact to degree 5; 4 changes the results by < 1e-6)
 };
 
 /// One element of length l with nodal coordinates e = (r_0, r_0', r_l, r_l') in R^8: the positions

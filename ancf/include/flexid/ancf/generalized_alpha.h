@@ -27,7 +27,7 @@ struct IntegratorOptions {
   /// (the beam length for positions, 1 for slopes): a unit-aware norm. The estimate is the last
   /// correction, or, from the second iteration on, the last correction times theta / (1 - theta)
   /// with theta the observed contraction (Hairer & Wanner's stopping rule for simplified Newton).
-  double tolerance = 1.0e-10;
+  double tolerance = 1.0e-8;
   int max_newton_iterations = 8;
   /// Keep the factorised iteration matrix across iterations and, while it still contracts fast,
   /// across steps; false: a fresh matrix at every iteration (full Newton).

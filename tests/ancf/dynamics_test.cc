@@ -117,8 +117,9 @@ TEST(Dynamics, ConvergenceOrderInTimeStep) {
 
 // (6b) Exudyn's ANCFCable2D (8 elements, rho_inf 0.9, 1 ms), released straight at rest: uy(0.25 s)
 // = -0.24241 m, uy(0.5 s) = -0.32982 m, first trough -0.3344 m at 0.404 s, 1.056 Hz over 10 s;
-// within 1.5e-3 m and 0.5 % (the issue). The remaining differences (0.2-0.8 mm) have the sign of
-// the peer's membrane locking: its beam is slightly stiffer (see Reference.ExudynStatics...).
+// within 1.5e-3 m and 0.5 % (the issue). The remaining differences (0.2-0.8 mm) are the peer's
+// membrane locking: with the axial term fully integrated (4 Gauss points) flexid reproduces
+// Exudyn's uy(0.5 s) and trough to 1e-4 m (-0.32981, -0.33439 at 0.404 s).
 TEST(Dynamics, ExudynReleaseRun) {
   const CantileverExperiment ex = paper_release(sanitized() ? 1.0 : 10.0);
   const MarkerPath<double> p = simulate_marker(ex);
@@ -130,6 +131,17 @@ TEST(Dynamics, ExudynReleaseRun) {
   EXPECT_NEAR(p.position_m[trough].y(), -0.3344, 1.5e-3);
   EXPECT_NEAR(p.t_s[trough], 0.404, 0.005 * 0.404);
   std::printf("trough %.5f m at %.4f s\n", p.position_m[trough].y(), p.t_s[trough]);
+  {
+    CantileverExperiment locked = paper_release(0.7);
+    locked.beam.integration.axial_points = 4;
+    const MarkerPath<double> q = simulate_marker(locked);
+    EXPECT_NEAR(q.position_m[index_at(q, 0.5)].y(), -0.32982, 1e-4);
+    size_t tr = 0;
+    for (size_t i = 0; i < q.t_s.size(); ++i)
+      if (q.position_m[i].y() < q.position_m[tr].y()) tr = i;
+    EXPECT_NEAR(q.position_m[tr].y(), -0.3344, 1e-4);
+    EXPECT_NEAR(q.t_s[tr], 0.404, 1.5e-3);
+  }
   if (!sanitized()) {
     std::vector<double> y;
     for (const auto& r : p.position_m) y.push_back(r.y());

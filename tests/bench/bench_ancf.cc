@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include <Eigen/LU>
+
 #include "flexid/ancf/experiment.h"
 
 namespace {
@@ -48,6 +50,58 @@ void BM_ElementForcesAndJacobian(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ElementForcesAndJacobian)->Unit(benchmark::kNanosecond);
+
+// The iteration matrix M + c_v D + c_q K of the paper case at its static sag (1 ms step).
+BandedMatrix sag_iteration_matrix(const CantileverModel& model) {
+  const Eigen::VectorXd q = solve_static<CantileverModel, double>(model, model.nominal_parameters(),
+                                                                  Eigen::Vector2d::Zero(), model.straight_configuration());
+  BandedMatrix S = model.make_matrix();
+  model.iteration_matrix(q, 1.0, 5.3e-4, 2.6e-7, model.nominal_parameters(), 1.0, &S);
+  return S;
+}
+
+// Forming the iteration matrix (8 element Jacobians, assembly, tip body).
+void BM_IterationMatrix8(benchmark::State& state) {
+  const CantileverModel model(paper_case().beam);
+  const Eigen::VectorXd q = model.straight_configuration();
+  BandedMatrix S = model.make_matrix();
+  for (auto _ : state) {
+    model.iteration_matrix(q, 1.0, 5.3e-4, 2.6e-7, model.nominal_parameters(), 1.0, &S);
+    benchmark::DoNotOptimize(S(3, 3));
+  }
+}
+BENCHMARK(BM_IterationMatrix8)->Unit(benchmark::kNanosecond);
+
+// Factorisation of the 32 x 32 iteration matrix: banded (Cholesky, what the integrator uses) and dense.
+void BM_FactorBanded32(benchmark::State& state) {
+  const CantileverModel model(paper_case().beam);
+  const BandedMatrix S = sag_iteration_matrix(model);
+  BandedLU lu;
+  for (auto _ : state) benchmark::DoNotOptimize(lu.factorize(S));
+}
+BENCHMARK(BM_FactorBanded32)->Unit(benchmark::kNanosecond);
+
+void BM_FactorDense32(benchmark::State& state) {
+  const CantileverModel model(paper_case().beam);
+  const Eigen::MatrixXd S = sag_iteration_matrix(model).to_dense();
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu(S.rows());
+  for (auto _ : state) {
+    lu.compute(S);
+    benchmark::DoNotOptimize(lu.matrixLU()(3, 3));
+  }
+}
+BENCHMARK(BM_FactorDense32)->Unit(benchmark::kNanosecond);
+
+void BM_ResidualEvaluation8(benchmark::State& state) {
+  const CantileverModel model(paper_case().beam);
+  const Eigen::VectorXd q = model.straight_configuration(), v = Eigen::VectorXd::Constant(q.size(), 0.1);
+  Eigen::VectorXd r;
+  for (auto _ : state) {
+    model.residual<double>(q, v, v, model.nominal_parameters(), &r);
+    benchmark::DoNotOptimize(r[3]);
+  }
+}
+BENCHMARK(BM_ResidualEvaluation8)->Unit(benchmark::kNanosecond);
 
 }  // namespace
 

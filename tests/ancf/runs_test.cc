@@ -79,6 +79,23 @@ TEST(Runs, ADivergingRunRaisesSimulationError) {
   EXPECT_THROW(simulate_marker<double>(model, paper_release(0.05), pa), SimulationError);
 }
 
+// The paper case with the paper's alpha = 0.02 1/s: at 7.6 s one 1 ms step defeats Newton (full
+// Newton diverges from the predictor; before the substep fallback the run ended there with
+// SimulationError). The integrator takes that step as substeps and the run completes; the rest of
+// the run is rough (measured: 37 substepped steps, 4.2 Newton iterations per step against 2.2).
+TEST(Runs, PaperCaseWithAlphaRunsTenSeconds) {
+  CantileverExperiment ex = paper_release(10.0);
+  ex.beam.damping.alpha_per_s = 0.02;
+  IntegratorSummary summary;
+  const MarkerPath<double> p = simulate_marker(ex, &summary);
+  EXPECT_EQ(summary.steps, 10000);
+  EXPECT_GE(summary.substepped_steps, 1);
+  EXPECT_LE(summary.substepped_steps, 100);
+  for (const auto& r : p.position_m) ASSERT_TRUE(r.allFinite());
+  // Damped by alpha / 2 = 0.01 1/s: the energy lost over 10 s is small, the motion stays large.
+  EXPECT_LT(p.position_m[testing::index_at(p, 9.9)].y(), 0.0);
+}
+
 // interface.md's three initial shapes.
 TEST(Runs, InitialShapes) {
   CantileverExperiment ex = paper_release(0.01);

@@ -46,6 +46,7 @@ struct IntegratorSummary {
   long newton_iterations = 0;
   long factorizations = 0;
   long residual_evaluations = 0;
+  long substepped_steps = 0;  ///< steps taken as 2, 4 or 8 substeps after Newton failed on the full one
   double max_correction = 0.0;  ///< largest converged correction in the unit-aware norm (<= 1)
   std::string brief_report() const;
 };
@@ -107,11 +108,49 @@ class GeneralizedAlpha {
   /// (or, after failures, every 2^k steps, k growing up to 5); otherwise it is formed at the predictor.
   /// Within the step it is reused while each iteration contracts the correction by slow_contraction
   /// or better, and formed afresh at the current iterate when not. A step that still fails is
-  /// retried from the predictor with a fresh matrix at every iteration before SimulationError.
+  /// retried from the predictor with a fresh matrix at every iteration, then as 2, 4 and 8 substeps
+  /// (the paper case with alpha = 0.02 needs that once, at 7.6 s), before SimulationError.
   void step() {
     if (!valid_) throw std::logic_error("GeneralizedAlpha: step() before initialize()");
-    const double h = opt_.step_s;
-    const double t1 = state_.t + h;
+    const double t1 = state_.t + opt_.step_s;
+    std::string why;
+    if (advance(opt_.step_s, &why)) {
+      ++summary_.steps;
+      return;
+    }
+    // Fallback: the step as 2, 4 or 8 substeps (a better predictor, a better conditioned matrix).
+    const State<T> s0 = state_;
+    const VectorX<T> a0 = a_, acc0 = acc_;
+    for (int level = 1; level <= 3; ++level) {
+      const int m = 1 << level;
+      bool ok = true;
+      for (int k = 0; k < m && ok; ++k) ok = advance(opt_.step_s / m, &why);
+      if (ok) {
+        state_.t = t1;
+        ++summary_.steps;
+        ++summary_.substepped_steps;
+        return;
+      }
+      state_ = s0;
+      a_ = a0;
+      acc_ = acc0;
+    }
+    throw SimulationError(failure_text(t1, why + " (also in 2, 4 and 8 substeps)"), state_.t);
+  }
+
+  /// Steps until t_end (within half a step), calling observer after every step.
+  void run_until(double t_end, const Observer& observer) {
+    while (state_.t < t_end - 0.5 * opt_.step_s) {
+      step();
+      if (observer) observer(state_, a_);
+    }
+  }
+
+ private:
+  // One step of size h; false (the state unchanged, *why set) when it cannot be taken.
+  bool advance(double h, std::string* why) {
+    const double cq = h * h * beta_ * da_, cv = h * gamma_ * da_;
+    if (h != factor_step_) factor_valid_ = false;
     // Newmark parts that do not depend on a_{n+1}.
     q_base_ = state_.q + h * state_.v + (h * h * (0.5 - beta_)) * acc_;
     v_base_ = state_.v + (h * (1.0 - gamma_)) * acc_;
@@ -133,8 +172,11 @@ class GeneralizedAlpha {
         sys_.residual(q1_, v1_, a1_, p_, &r_);
         ++summary_.residual_evaluations;
         if (!all_finite_vector(r_)) break;
+        last_residual_ = 0.0;
+        for (Eigen::Index i = 0; i < r_.size(); ++i) last_residual_ = std::max(last_residual_, std::abs(value_of(r_[i])));
         if (need_factor || full_newton) {
-          refactor(values_of_cheap(q1_), 1.0, cv_, cq_);
+          refactor(values_of_cheap(q1_), 1.0, cv, cq);
+          factor_step_ = h;
           need_factor = false;
           refactored = true;
         }
@@ -143,7 +185,7 @@ class GeneralizedAlpha {
         ++summary_.newton_iterations;
         double err = 0.0;
         for (Eigen::Index i = 0; i < r_.size(); ++i)
-          err = std::max(err, cq_ * max_abs_part(r_[i]) / (opt_.tolerance * scale[i]));
+          err = std::max(err, cq * max_abs_part(r_[i]) / (opt_.tolerance * scale[i]));
         if (!std::isfinite(err)) break;
         const double theta = it > 0 ? err / last_err : 1.0;
         if (err <= 1.0 || (it > 0 && theta < 1.0 && err * theta / (1.0 - theta) <= 1.0)) {
@@ -158,14 +200,16 @@ class GeneralizedAlpha {
         last_err = err;
       }
       if (ok) {
-        if (const std::string bad = sys_.check_state(values_of_cheap(q1_)); !bad.empty())
-          throw SimulationError(failure_text(t1, bad), state_.t);
+        if (std::string bad = sys_.check_state(values_of_cheap(q1_)); !bad.empty()) {
+          factor_valid_ = false;
+          *why = std::move(bad);
+          return false;
+        }
         acc_ = acc1_;
         std::swap(state_.q, q1_);
         std::swap(state_.v, v1_);
         std::swap(a_, a1_);
-        state_.t = t1;
-        ++summary_.steps;
+        state_.t += h;
         if (try_stale && attempt == 0) {
           if (refactored) {  // the old matrix did not serve: back off before trying one again
             stale_backoff_ = std::min(2 * stale_backoff_, 32);
@@ -174,30 +218,21 @@ class GeneralizedAlpha {
             stale_backoff_ = 1;
           }
         }
-        return;
+        return true;
       }
       factor_valid_ = false;
       try_stale = false;
       if (full_newton) {
-        double rn = 0.0;
-        for (Eigen::Index i = 0; i < r_.size(); ++i) rn = std::max(rn, std::abs(value_of(r_[i])));
-        std::ostringstream why;
-        why << "Newton did not converge in " << opt_.max_newton_iterations << " iterations (largest residual "
-            << rn << ")";
-        throw SimulationError(failure_text(t1, why.str()), state_.t);
+        std::ostringstream w;
+        w << "Newton did not converge in " << opt_.max_newton_iterations << " iterations (largest residual "
+          << last_residual_ << ")";
+        *why = w.str();
+        return false;
       }
     }
+    return false;
   }
 
-  /// Steps until t_end (within half a step), calling observer after every step.
-  void run_until(double t_end, const Observer& observer) {
-    while (state_.t < t_end - 0.5 * opt_.step_s) {
-      step();
-      if (observer) observer(state_, a_);
-    }
-  }
-
- private:
   static bool all_finite_vector(const VectorX<T>& x) {
     for (Eigen::Index i = 0; i < x.size(); ++i)
       if (!all_finite(x[i])) return false;
@@ -250,6 +285,8 @@ class GeneralizedAlpha {
   // Work vectors of step(), kept to avoid allocations.
   VectorX<T> q_base_, v_base_, acc_base_, a1_, acc1_, q1_, v1_, r_;
   int stale_backoff_ = 1, steps_until_stale_try_ = 0;
+  double factor_step_ = 0.0;     // the step size of the factorised iteration matrix
+  double last_residual_ = 0.0;   // the largest |residual| of the last Newton attempt
   IntegratorSummary summary_;
 };
 

@@ -4,6 +4,7 @@ add_library(flexid_cli STATIC
   experiment_yaml.cc
   track_csv.cc
   verb_simulate.cc
+  verb_synth.cc
   yaml_section.cc)
 target_include_directories(flexid_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flexid_cli PUBLIC flexid::ancf flexid::identify flexid::tracker yaml-cpp

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
   std::vector<Verb> verbs = {
       add_simulate(app),
+      add_synth(app),
   };
   std::string verb_name = "flexid";
   try {

@@ -15,5 +15,6 @@ struct Verb {
 };
 
 Verb add_simulate(CLI::App& app);
+Verb add_synth(CLI::App& app);
 
 }  // namespace flexid::app

@@ -5,6 +5,9 @@ add_library(flexid_cli STATIC
   track_csv.cc
   verb_simulate.cc
   verb_synth.cc
+  report/report.cc
+  report/verb_report.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/report/chart_assets.cc
   yaml_section.cc)
 target_include_directories(flexid_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flexid_cli PUBLIC flexid::ancf flexid::identify flexid::tracker yaml-cpp
@@ -13,3 +16,10 @@ target_link_libraries(flexid_cli PUBLIC flexid::ancf flexid::identify flexid::tr
 add_executable(flexid main.cc)
 target_link_libraries(flexid PRIVATE flexid_cli flexid_options)
 install(TARGETS flexid RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The report's charting library (Vega, Vega-Lite) from npm, inlined into the binary (issue 6).
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/report/chart_assets.cc
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/report/chart_assets.cc
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/report/npm -P ${CMAKE_CURRENT_SOURCE_DIR}/report/chart_assets.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/report/chart_assets.cmake
+  COMMENT "Fetching the report's charting library (npm pack vega, vega-lite)" VERBATIM)

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   std::vector<Verb> verbs = {
       add_simulate(app),
       add_synth(app),
+      add_report(app),
   };
   std::string verb_name = "flexid";
   try {

@@ -16,5 +16,6 @@ struct Verb {
 
 Verb add_simulate(CLI::App& app);
 Verb add_synth(CLI::App& app);
+Verb add_report(CLI::App& app);
 
 }  // namespace flexid::app

@@ -6,7 +6,8 @@ PACKAGES="build-essential cmake pkg-config git
   libeigen3-dev libceres-dev libopencv-dev libfftw3-dev liblapack-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  ffmpeg"
+  ffmpeg
+  npm gnuplot-nox fonts-dejavu-core chromium"
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 missing=""

@@ -2,5 +2,6 @@ flexid_test(test_apps SOURCES
   cli_test.cc
   track_csv_test.cc
   synth_test.cc
+  report_test.cc
   LIBS flexid_cli)
 add_dependencies(test_apps flexid)

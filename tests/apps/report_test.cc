@@ -1,0 +1,179 @@
+// The report end to end: stage files with known numbers in, report.html out; the numbers are on the
+// page, a missing stage is shown as failed with its file, PNG copies exist, and headless Chromium
+// renders every figure without a script error and with ink in each figure's screenshot.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+int sh(const std::string& cmd) { return WEXITSTATUS(std::system(cmd.c_str())); }
+
+bool have(const std::string& program) { return sh("command -v " + program + " >/dev/null 2>&1") == 0; }
+
+class Report : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("flexid_report_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "run");
+    // A damped oscillation of the marker: f = 2.5 Hz, decay 0.3 1/s, 4 s at 100 frames/s; frames
+    // 50..59 lost.
+    const double f = 2.5, sigma = 0.3;
+    std::ofstream tr(dir_ / "run" / "track.csv"), tc(dir_ / "run" / "trace.csv");
+    tr << "frame,t_s,u_px,v_px,x_m,y_m,quality\n";
+    tc << "t_s,x_m,y_m,x_fit_m,y_fit_m\n";
+    for (int k = 0; k < 400; ++k) {
+      const double t = k / 100.0;
+      const double y = -0.02 * std::exp(-sigma * t) * std::cos(2 * M_PI * f * t) - 0.01;
+      const double x = 0.399 + 0.001 * std::cos(4 * M_PI * f * t);
+      char line[200];
+      if (k >= 50 && k < 60) {
+        std::snprintf(line, sizeof line, "%d,%.4f,,,,,0\n", k, t);
+      } else {
+        std::snprintf(line, sizeof line, "%d,%.4f,%.4f,%.4f,%.6e,%.6e,0.95\n", k, t, 20 + x / 2.5e-3, 30 - y / 2.5e-3,
+                      x, y);
+      }
+      tr << line;
+      std::snprintf(line, sizeof line, "%.4f,%.6e,%.6e,%.6e,%.6e\n", t, x, y, x + 1e-5, y * 1.01);
+      tc << line;
+    }
+    std::ofstream(dir_ / "run" / "identify.json")
+        << R"({"signal": "y_m", "samples": 390, "sample_rate_hz": 100.0, "unknown_key": {"a": 1},
+ "modes": [{"f_hz": 2.5003, "f_std_hz": 0.0021, "omega_rad_s": 15.71, "zeta": 0.019098, "zeta_std": 0.0007,
+            "log_decrement": 0.12, "decay_rate_per_s": 0.3},
+           {"f_hz": 15.67, "omega_rad_s": 98.4, "zeta": 0.0041}],
+ "youngs_modulus_pa": 1.9876e11, "youngs_modulus_std_pa": 2.0e9,
+ "rayleigh": {"alpha_per_s": 0.5432, "beta_s": 3.1e-5}})";
+    std::ofstream(dir_ / "run" / "fit.json")
+        << R"({"youngs_modulus_pa": 2.0034e11, "youngs_modulus_std_pa": 1.0e8, "alpha_per_s": 0.6071,
+ "alpha_std_per_s": 0.0012, "time_shift_s": 0.0, "rms_residual_m": 1.2e-4, "iterations": 9, "converged": true,
+ "termination": "CONVERGENCE"})";
+    std::ofstream(dir_ / "exp.yaml") << R"(beam:
+  length_m: 0.400
+  cross_section: {shape: circle, diameter_m: 0.002}
+  density_kg_m3: 7850
+  youngs_modulus_pa: 2.0e11
+  elements: 4
+tip_body: {mass_kg: 0.005}
+damping: {alpha_per_s: 0.6}
+simulation: {duration_s: 1.0, step_s: 1.0e-3}
+)";
+    std::ofstream(dir_ / "cal.yaml") << "origin_px: [20.0, 30.0]\nmetres_per_px: 2.5e-3\nx_axis_deg: 0.0\n";
+    // Footage for the shapes figure: a few frames of the synthetic camera.
+    const std::string synth = std::string(FLEXID_BINARY) + " synth " + (dir_ / "exp.yaml").string() +
+                              " --calibration " + (dir_ / "cal.yaml").string() + " -o " + (dir_ / "video/").string() +
+                              " --fps 100 --width 200 --height 120 --duration-s 0.05 -q";
+    ASSERT_EQ(sh(synth), 0);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  int report(const std::string& extra = "") {
+    return sh(std::string(FLEXID_BINARY) + " report " + (dir_ / "run").string() + " --experiment " +
+              (dir_ / "exp.yaml").string() + " --calibration " + (dir_ / "cal.yaml").string() + " --video " +
+              (dir_ / "video").string() + " " + extra + " >/dev/null 2>" + (dir_ / "err.txt").string());
+  }
+  // Headless Chromium with a fresh profile; returns its exit code.
+  int chromium(const std::string& what, const std::string& url) {
+    const fs::path profile = dir_ / ("profile" + std::to_string(runs_++));
+    return sh("timeout 90 chromium --headless --no-sandbox --disable-gpu --no-first-run "
+              "--disable-background-networking --disable-component-update --disable-sync --user-data-dir=" +
+              profile.string() + " --virtual-time-budget=20000 " + what + " '" + url + "' 2>/dev/null");
+  }
+  fs::path dir_;
+  int runs_ = 0;
+};
+
+TEST_F(Report, TablesCarryTheStageNumbers) {
+  ASSERT_EQ(report("--truth " + (dir_ / "exp.yaml").string()), 0) << slurp(dir_ / "err.txt");
+  const std::string html = slurp(dir_ / "run" / "report.html");
+  // The inputs' numbers, as the table prints them (6 significant digits, std 2).
+  for (const std::string s : {"198.76 &plusmn; 2", "200.34 &plusmn; 0.1", "0.5432", "0.6071 &plusmn; 0.0012",
+                              "3.1e-05", "2.5003 &plusmn; 0.0021", "15.67", "0.019098 &plusmn; 0.0007", "0.0041",
+                              "0.12</td>", "CONVERGENCE", "after 9 iterations",
+                              "400 frames, 390 found, 10 lost (2.5 %)", "+0.170 %", "+1.183 %"})
+    EXPECT_NE(html.find(s), std::string::npos) << s;
+  EXPECT_NE(html.find("vega-lite 6.4.1"), std::string::npos) << "the charting library is inlined";
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos) << "nothing loaded from outside";
+  if (have("gnuplot"))
+    for (const char* png : {"fig8_path_time.png", "fig3_spectrum.png", "fig12_decay.png", "fig10_path_plane.png"}) {
+      const cv::Mat img = cv::imread((dir_ / "run" / "figures" / png).string());
+      EXPECT_FALSE(img.empty()) << png;
+    }
+  else
+    EXPECT_NE(html.find("gnuplot is not installed"), std::string::npos);
+  EXPECT_FALSE(cv::imread((dir_ / "run" / "figures" / "fig6_shapes.png").string()).empty());
+}
+
+TEST_F(Report, AMissingStageIsShownWithItsFile) {
+  fs::remove(dir_ / "run" / "fit.json");
+  fs::remove(dir_ / "run" / "trace.csv");
+  ASSERT_EQ(report(), 0) << slurp(dir_ / "err.txt");
+  const std::string html = slurp(dir_ / "run" / "report.html");
+  EXPECT_NE(html.find("<tr class=\"failed\"><td>fit</td><td>failed</td>"), std::string::npos);
+  EXPECT_NE(html.find("fit.json: cannot be opened"), std::string::npos);
+  EXPECT_NE(html.find("no fit trace"), std::string::npos);
+  // The track alone still gives its figures.
+  EXPECT_NE(html.find("id=\"fig-spectrum\""), std::string::npos);
+}
+
+// Every figure renders in a real browser: the page reports as many rendered views as figures and
+// no script error, and each figure's area of a screenshot holds coloured ink (the data lines).
+TEST_F(Report, ChromiumRendersEveryFigure) {
+  if (std::getenv("FLEXID_SANITIZED")) GTEST_SKIP() << "Chromium is too slow beside the sanitizers; Release runs it";
+  ASSERT_TRUE(have("chromium")) << "headless Chromium is needed (scripts/setup.sh installs Debian's chromium)";
+  ASSERT_EQ(report(), 0) << slurp(dir_ / "err.txt");
+  const std::string url = "file://" + (dir_ / "run" / "report.html").string();
+  const std::string window = "--window-size=1100,5000 --hide-scrollbars ";
+  ASSERT_EQ(chromium(window + "--dump-dom > " + (dir_ / "dom.html").string(), url), 0);
+  const std::string dom = slurp(dir_ / "dom.html");
+  EXPECT_NE(dom.find("data-plots-expected=\"5\""), std::string::npos) << dom.substr(0, 2000);
+  EXPECT_NE(dom.find("data-plots-rendered=\"5\""), std::string::npos);
+  EXPECT_NE(dom.find("data-script-errors=\"0\""), std::string::npos);
+  EXPECT_NE(dom.find("<pre id=\"script-errors\"></pre>"), std::string::npos);
+  const size_t at = dom.find("data-layout=\"");
+  ASSERT_NE(at, std::string::npos);
+  const std::string layout = dom.substr(at + 13, dom.find('"', at + 13) - at - 13);
+  const fs::path shot = dir_ / "shot.png";
+  ASSERT_EQ(chromium(window + "--screenshot=" + shot.string(), url), 0);
+  const cv::Mat img = cv::imread(shot.string());
+  ASSERT_FALSE(img.empty());
+  int figures = 0;
+  std::stringstream ls(layout);
+  std::string item;
+  while (std::getline(ls, item, ';')) {
+    const std::string id = item.substr(0, item.find(':'));
+    int x = 0, y = 0, w = 0, h = 0;
+    ASSERT_EQ(std::sscanf(item.c_str() + id.size() + 1, "%d,%d,%d,%d", &x, &y, &w, &h), 4) << item;
+    const cv::Rect r = cv::Rect(x, y, w, h) & cv::Rect(0, 0, img.cols, img.rows);
+    ASSERT_GT(r.area(), 100 * 100) << id << " is not on the screenshot: " << item;
+    // Ink: saturated pixels (the data lines are coloured; axes, text and footage are grey).
+    int ink = 0;
+    for (int yy = r.y; yy < r.y + r.height; ++yy)
+      for (int xx = r.x; xx < r.x + r.width; ++xx) {
+        const cv::Vec3b p = img.at<cv::Vec3b>(yy, xx);
+        const int hi = std::max({p[0], p[1], p[2]}), lo = std::min({p[0], p[1], p[2]});
+        ink += hi - lo > 80;
+      }
+    EXPECT_GT(ink, 300) << id << ": the figure's area of the screenshot has no plotted data";
+    ++figures;
+  }
+  EXPECT_EQ(figures, 5);
+}
+
+}  // namespace

@@ -7,7 +7,10 @@ PACKAGES="build-essential cmake pkg-config git
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   ffmpeg
-  npm gnuplot-nox fonts-dejavu-core chromium"
+  gnuplot-nox fonts-dejavu-core chromium"
+# npm (the report's charting library is fetched at build time): Debian's only where none is installed
+# (a machine's own Node.js, e.g. NodeSource's, brings its npm and conflicts with Debian's).
+command -v npm >/dev/null 2>&1 || PACKAGES="$PACKAGES npm"
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 missing=""

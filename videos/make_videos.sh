@@ -1,0 +1,24 @@
+#!/bin/sh
+# Regenerates the sample footage in videos/ byte for byte with `flexid synth` (Motion JPEG .avi, seeded
+# noise), and each clip's truth.csv (the exposure-averaged target centre per frame).
+#   videos/make_videos.sh [path/to/flexid]      (default: build/release/apps/flexid)
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+flexid=${1:-"$here/../build/release/apps/flexid"}
+[ -x "$flexid" ] || { echo "make_videos.sh: no flexid at $flexid (build it first)" >&2; exit 2; }
+
+synth() {  # name, then synth options
+  name=$1; shift
+  "$flexid" synth "$here/$name/truth.yaml" --calibration "$here/$name/calibration.yaml" \
+    -o "$here/$name/$name.avi" --truth "$here/$name/truth.csv" --seed 2026 "$@"
+}
+
+# The paper's large release: 1 mm x 400 mm wire, 20 g tip mass, released straight; 10 s at 100 fps.
+synth large_release --fps 100 --width 400 --height 360 --read-noise 0.006 --flicker 0.01 \
+  --target-diameter-m 0.020 --tip-length-m 0.020 --tip-height-m 0.012
+# A small-amplitude release of the bare wire with a 1 g target (E and zeta): 5 s at 200 fps.
+synth small_release --fps 200 --width 760 --height 200 --read-noise 0.006 \
+  --target-diameter-m 0.010 --tip-length-m 0.006 --tip-height-m 0.006
+# An impact on the same wire: two modes; 4 s at 250 fps.
+synth impact --fps 250 --width 760 --height 200 --read-noise 0.006 \
+  --target-diameter-m 0.010 --tip-length-m 0.006 --tip-height-m 0.006

@@ -1,9 +1,14 @@
 # The verbs' code as an internal library (tests/apps link it), and the thin flexid executable.
 add_library(flexid_cli STATIC
   atomic_file.cc
+  calibration_yaml.cc
   experiment_yaml.cc
   track_csv.cc
+  verb_calibrate.cc
   verb_simulate.cc
+  verb_track.cc
+  verb_identify.cc
+  experiment_tolerances.cc
   verb_synth.cc
   report/report.cc
   report/verb_report.cc

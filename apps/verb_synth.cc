@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "atomic_file.h"
+#include "calibration_yaml.h"
 #include "experiment_yaml.h"
 #include "flexid/ancf/errors.h"
 #include "flexid/ancf/experiment.h"
@@ -19,26 +20,15 @@
 #include "flexid/tracker/video_writer.h"
 #include "input_error.h"
 #include "verbs.h"
-#include "yaml_section.h"
 
 namespace flexid::app {
 
 tracker::PlanarCalibration read_planar_calibration(const std::string& file) {
-  const YAML::Node root = load_yaml_file(file);
-  const YamlSection top(file, root, "",
-                        {"origin_px", "metres_per_px", "x_axis_deg", "camera_matrix", "dist_coeffs", "image_size_px",
-                         "description"});
-  tracker::PlanarCalibration c;
-  const Eigen::VectorXd o = top.numbers("origin_px", 2);
-  c.origin_px = {o[0], o[1]};
-  c.metres_per_px = top.number("metres_per_px");
-  c.x_axis_deg = top.number_or("x_axis_deg", 0.0);
-  try {
-    c.validate();
-  } catch (const std::exception& e) {
-    top.fail("metres_per_px", e.what());
-  }
-  return c;
+  const tracker::CameraCalibration c = read_calibration(file);
+  if (c.lens)
+    throw InputError(file, "synth renders lens distortion from --k1/--k2 (and prints the camera_matrix and "
+                           "dist_coeffs to put here); give it a calibration without camera_matrix/dist_coeffs");
+  return c.planar;
 }
 
 namespace {

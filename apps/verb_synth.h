@@ -34,7 +34,8 @@ struct SynthArgs {
   bool quiet = false;
 };
 
-/// Reads calibration.yaml's planar keys (interface.md). Throws InputError naming the file and key.
+/// Reads calibration.yaml (apps/calibration_yaml.h): its planar part; a lens model is refused (synth's
+/// lens comes from --k1/--k2). Throws InputError naming the file and key.
 tracker::PlanarCalibration read_planar_calibration(const std::string& file);
 
 void run_synth(const SynthArgs& args);

@@ -23,7 +23,7 @@
 #include "input_error.h"
 #include "report/chart_assets.h"
 #include "track_csv.h"
-#include "verb_synth.h"
+#include "calibration_yaml.h"
 
 namespace flexid::app::report {
 
@@ -666,7 +666,7 @@ ReportOutput write_report(const ReportInput& in) {
     try {
       if (in.experiment.empty() || in.calibration.empty()) throw std::runtime_error("needs the experiment and calibration");
       ancf::CantileverExperiment ex = read_experiment(in.experiment);
-      const tracker::PlanarCalibration cal = read_planar_calibration(in.calibration);
+      const tracker::CameraCalibration cal = read_calibration(in.calibration);
       ancf::CantileverModel model(ex.beam);
       ancf::Parameters<double> p = model.nominal_parameters();
       std::string which = "the experiment's parameters";
@@ -711,7 +711,7 @@ ReportOutput write_report(const ReportInput& in) {
           if (std::abs(path.t_s[i] - t) < std::abs(path.t_s[best] - t)) best = i;
         std::vector<cv::Point2d> poly;
         for (const Eigen::Vector2d& w : model.centreline(shapes[best], 8))
-          poly.push_back(cal.world_to_pixel({w.x(), w.y()}));
+          poly.push_back(cal.world_to_image({w.x(), w.y()}));
         polys.push_back(poly);
         times.push_back(path.t_s[best]);
       }

@@ -1,0 +1,141 @@
+// flexid run: the paper's workflow in one command. Each stage is the verb of the same name
+// (run_track, run_identify, run_fit), so `run` and the verbs cannot drift apart.
+#include "verb_run.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "input_error.h"
+#include "verb_fit.h"
+#include "verb_identify.h"
+#include "verb_track.h"
+#include "verbs.h"
+
+namespace flexid::app {
+
+namespace fs = std::filesystem;
+
+RunResult run_pipeline(const RunArgs& a) {
+  std::error_code ec;
+  fs::create_directories(a.out, ec);
+  if (ec || !fs::is_directory(a.out)) throw InputError(a.out, "cannot create the output folder: " + ec.message());
+  const fs::path dir(a.out);
+  const std::string track_csv = (dir / "track.csv").string(), id_json = (dir / "identify.json").string(),
+                    fit_json = (dir / "fit.json").string(), trace_csv = (dir / "trace.csv").string();
+  // A previous run's files would be taken for this run's: remove them first.
+  for (const std::string& f : {track_csv, id_json, fit_json, trace_csv}) fs::remove(f, ec);
+  fs::remove(dir / "report.html", ec);
+
+  RunResult r;
+  struct Stage {
+    std::string name, doing;
+    std::function<void()> run;
+  };
+  const std::vector<Stage> stages = {
+      {"track", "tracking " + a.video,
+       [&] {
+         TrackArgs t;
+         t.video = a.video;
+         t.calibration = a.calibration;
+         t.fps = a.fps;
+         t.output = track_csv;
+         t.progress = false;
+         run_track(t);
+       }},
+      {"identify", "identifying modes, damping and E",
+       [&] {
+         IdentifyArgs i;
+         i.track = track_csv;
+         i.experiment = a.experiment;
+         i.output = id_json;
+         run_identify(i);
+       }},
+      {"fit", "fitting E and alpha (ANCF simulation, Ceres)",
+       [&] {
+         FitArgs f;
+         f.experiment = a.experiment;
+         f.track = track_csv;
+         f.output = fit_json;
+         f.trace = trace_csv;
+         run_fit(f);
+       }},
+  };
+  const int total = static_cast<int>(stages.size()) + 1;
+  int k = 0;
+  for (const Stage& s : stages) {
+    ++k;
+    report::StageStatus st{s.name, "not run", "", 0.0};
+    if (r.failed_stage.empty()) {
+      std::cerr << "flexid run: [" << k << "/" << total << "] " << s.doing << " ..." << std::endl;
+      const auto t0 = std::chrono::steady_clock::now();
+      try {
+        s.run();
+        st.state = "ok";
+      } catch (const std::exception& e) {
+        std::string msg = e.what();
+        for (char& c : msg)
+          if (c == '\n') c = ' ';
+        st.state = "failed";
+        st.message = msg;
+        r.failed_stage = s.name;
+        r.error = msg;
+      }
+      st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::ostringstream line;
+      line.precision(3);
+      line << "flexid run: [" << k << "/" << total << "] " << s.name << " " << st.state << " in " << st.seconds << " s";
+      if (!st.message.empty()) line << ": " << st.message;
+      std::cerr << line.str() << std::endl;
+    } else {
+      st.message = "not run: " + r.failed_stage + " failed";
+    }
+    r.stages.push_back(st);
+  }
+
+  std::cerr << "flexid run: [" << total << "/" << total << "] writing the report ..." << std::endl;
+  report::ReportInput in;
+  in.out_dir = a.out;
+  in.title = a.title.empty() ? "flexid report: " + fs::path(a.video).filename().string() : a.title;
+  in.video = a.video;
+  in.experiment = a.experiment;
+  in.calibration = a.calibration;
+  // Only the files this run made (a failed stage left none).
+  in.track_csv = fs::exists(track_csv) ? track_csv : "";
+  in.identify_json = fs::exists(id_json) ? id_json : "";
+  in.fit_json = fs::exists(fit_json) ? fit_json : "";
+  in.trace_csv = fs::exists(trace_csv) ? trace_csv : "";
+  in.stages = r.stages;
+  in.truth = a.truth;
+  in.truth_source = a.truth_source;
+  r.report = report::write_report(in);
+  r.ok = r.failed_stage.empty();
+  std::cerr << "flexid run: report " << r.report.html << " (" << r.report.figures << " figures, "
+            << r.report.pngs.size() << " PNG)" << std::endl;
+  return r;
+}
+
+void run_run(const RunArgs& a) {
+  const RunResult r = run_pipeline(a);
+  if (!r.ok)
+    throw InputError(a.video, "the " + r.failed_stage + " stage failed (" + r.error + "); the files of the stages " +
+                                  "before it and the report are in " + a.out);
+}
+
+Verb add_run(CLI::App& app) {
+  auto a = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand("run", "Track, identify, fit and report: the whole workflow on one video");
+  cmd->add_option("video", a->video, "VIDEO: a video file, an image folder, or a Photron .cih")->required();
+  cmd->add_option("--experiment", a->experiment, "experiment.yaml (E is the fit's starting value)")->required();
+  cmd->add_option("--calibration", a->calibration, "calibration.yaml")->required();
+  cmd->add_option("--fps", a->fps, "frame rate [1/s], overriding the footage's");
+  cmd->add_option("--out", a->out, "DIR for track.csv, identify.json, fit.json, trace.csv, report.html")->required();
+  cmd->add_option("--title", a->title, "the report's title");
+  return {cmd, [a] { run_run(*a); }};
+}
+
+}  // namespace flexid::app

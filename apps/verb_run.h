@@ -1,0 +1,38 @@
+// flexid run VIDEO --experiment EXP.yaml --calibration CAL.yaml [--fps F] --out DIR: track,
+// identify, fit (with its trace) and report, one after the other.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "report/report.h"
+
+namespace flexid::app {
+
+struct RunArgs {
+  std::string video;
+  std::string experiment;
+  std::string calibration;
+  double fps = 0.0;  ///< > 0 overrides the footage's frame rate
+  std::string out;   ///< DIR: track.csv, identify.json, fit.json, trace.csv, report.html, figures/
+  std::string title;
+  std::map<std::string, double> truth;  ///< true values for the report (the demo's synthetic footage)
+  std::string truth_source;
+};
+
+struct RunResult {
+  std::vector<report::StageStatus> stages;
+  report::ReportOutput report;
+  bool ok = false;
+  std::string failed_stage, error;  ///< the first stage that failed, and its one-line error
+};
+
+/// Runs every stage, keeps the files of those that succeeded, writes the report in any case.
+/// Throws InputError only when DIR cannot be created.
+RunResult run_pipeline(const RunArgs& args);
+
+/// run_pipeline, then an InputError (exit code 2) naming the failed stage when one failed.
+void run_run(const RunArgs& args);
+
+}  // namespace flexid::app

@@ -13,4 +13,4 @@ marker_offset_m: [0.0, 0.0]
 gravity_m_s2: 9.81
 damping: {alpha_per_s: 0.02, beta_s: 0.0}
 initial: {shape: straight}
-simulation: {duration_s: 10.0, step_s: 1.0e-3, spectral_radius: 0.7}
+simulation: {duration_s: 10.0, step_s: 1.0e-3, spectral_radius: 0.5}

@@ -10,6 +10,7 @@
 #include "flexid/ancf/errors.h"
 #include "input_error.h"
 #include "verb_simulate.h"
+#include "plate_yaml.h"
 #include "verbs.h"
 
 namespace flexid::app {
@@ -28,6 +29,7 @@ void write_path(std::ostream& out, const ancf::MarkerPath<double>& path) {
 }  // namespace
 
 void run_simulate(const SimulateArgs& a) {
+  if (is_plate_experiment(a.experiment)) return simulate_plate_experiment(a.experiment, a.output);
   const ancf::CantileverExperiment ex = read_experiment(a.experiment);
   ancf::IntegratorSummary summary;
   ancf::MarkerPath<double> path;

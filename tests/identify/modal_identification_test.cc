@@ -142,6 +142,23 @@ TEST(ModalIdentification, StandardErrorsCover95Percent) {
   }
 }
 
+TEST(ModalIdentification, LongerBlocksAfterAModeDecayedKeepItsBound) {
+  // 40 s at 500 fps: mode 2 (27.3 Hz, zeta 0.005) is below the noise after ~10 s, so the fit
+  // switches to blocks sized for mode 1 there (fewer than half the blocks). Mode 2's RMS errors
+  // stay within 1.5x its Cramér–Rao bound (30 trials; the information given up is < 0.1 %).
+  const std::vector<TrueMode> modes = {{4.315, 0.002, 0.01, 0.3}, {27.3, 0.005, 0.004, 1.1}};
+  const int n = testing::sanitized() ? 10 : 30;
+  std::pair<double, double> crb;
+  const Stats st = trials(modes, 500.0, 20000, 30.0, n, 5000, 1, &crb);
+  std::printf("adaptive blocks, mode 2: rms f error / CRB %.2f, zeta %.2f, coverage f %.2f zeta %.2f\n",
+              st.rms_f / crb.first, st.rms_zeta / crb.second, double(st.covered_f) / st.n, double(st.covered_zeta) / st.n);
+  EXPECT_LT(st.rms_f, 1.5 * crb.first);
+  EXPECT_LT(st.rms_zeta, 1.5 * crb.second);
+  Identifier id;
+  const Identification r = id.identify(testing::make_signal(modes, 500.0, 20000, 30.0, 5000));
+  EXPECT_LT(r.fit.blocks, 20000 / r.fit.block_length / 2);
+}
+
 TEST(ModalIdentification, GapsAreNotFilledAndDoNotBias) {
   // Remove 5 runs of 200 frames (and every 97th frame): the fit uses the remaining samples at their
   // times; on a clean trace the result stays exact, and the report says what was done.
@@ -203,10 +220,40 @@ TEST(ModalIdentification, WarnsAboutLargeAmplitudesAndHarmonics) {
   }
   EXPECT_TRUE(large);
   EXPECT_TRUE(harmonic);
+  ASSERT_EQ(r.modes.size(), 2u);
+  EXPECT_FALSE(r.modes[0].possible_harmonic);
+  EXPECT_TRUE(r.modes[1].possible_harmonic);
   // The same trace on a 2 m beam (2.5 %): no large-amplitude warning.
   o.reference_length_m = 2.0;
   Identifier id2(o);
   for (const std::string& w : id2.identify(s).warnings) EXPECT_EQ(w.find("large amplitude"), std::string::npos) << w;
+}
+
+}  // namespace
+}  // namespace flexid::identify
+
+namespace flexid::identify {
+namespace {
+
+TEST(DampedSinusoids, TinySolverAndCeresProblemAgree) {
+  // The two Levenberg–Marquardt implementations reach the same least-squares minimum: f and zeta
+  // agree to 1e-3 of their standard errors on a noisy two-mode trace.
+  const std::vector<testing::TrueMode> modes = {{4.315, 0.002, 0.01, 0.3}, {27.3, 0.005, 0.004, 1.1}};
+  const Signal s = testing::make_signal(modes, 500.0, 4000, 20.0, 77);
+  const SignalLayout L = analyse_layout(s);
+  DampedSinusoidOptions a, b;
+  b.solver = DampedSinusoidOptions::Solver::kCeresProblem;
+  const std::vector<DampedSinusoidStart> start = {{4.31, -1.0}, {27.32, -1.0}};
+  const DampedSinusoidFit fa = fit_damped_sinusoids(s, L, start, a), fb = fit_damped_sinusoids(s, L, start, b);
+  ASSERT_EQ(fa.modes.size(), 2u);
+  ASSERT_EQ(fb.modes.size(), 2u);
+  EXPECT_TRUE(fa.converged);
+  EXPECT_TRUE(fb.converged);
+  for (size_t k = 0; k < 2; ++k) {
+    EXPECT_NEAR(fa.modes[k].f_hz, fb.modes[k].f_hz, 1e-3 * fa.modes[k].f_std_hz);
+    EXPECT_NEAR(fa.modes[k].zeta, fb.modes[k].zeta, 1e-3 * fa.modes[k].zeta_std);
+    EXPECT_NEAR(fa.modes[k].zeta_std, fb.modes[k].zeta_std, 1e-3 * fa.modes[k].zeta_std);
+  }
 }
 
 }  // namespace

@@ -54,12 +54,16 @@ TrackPoint TargetTracker::track(const cv::Mat& frame) {
     }
   }
   if (!p.found) p = locate(frame, pred, search);
-  if (!p.found && lost_ >= opt_.global_search_after && lost_ % 5 == 0)
+  if (!p.found && lost_ >= opt_.global_search_after && lost_ % 5 == 0) {
     p = locate(frame, {frame.cols / 2.0, frame.rows / 2.0}, std::max(frame.cols, frame.rows));
+    // Continuity: only as far from where it was lost as it can have moved since.
+    if (p.found && cv::norm(p.uv - last_) > 10.0 + 1.5 * std::max(2.0, max_speed_) * lost_) p = TrackPoint{};
+  }
   if (p.found) {
     if (last_found_) {
       velocity_ = p.uv - last_;
       have_velocity_ = true;
+      max_speed_ = std::max(max_speed_, cv::norm(velocity_));
     } else {
       velocity_ = {0, 0};
       have_velocity_ = false;
@@ -113,7 +117,7 @@ PatchTracker::PatchTracker(const cv::Mat& first, cv::Point2d seed, int patch_px,
       hxx += gx_(y, x) * gx_(y, x), hxy += gx_(y, x) * gy_(y, x), hyy += gy_(y, x) * gy_(y, x);
     }
   const double det = hxx * hyy - hxy * hxy;
-  if (!(det > 1e-9 * (hxx + hyy) * (hxx + hyy)))
+  if (!(det > 2e-3 * (hxx + hyy) * (hxx + hyy)))  // lambda_min / lambda_max below ~0.002
     throw std::invalid_argument("the template patch around the seed has texture in one direction only");
   hessian_inv_ = cv::Matx22d(hyy, -hxy, -hxy, hxx) * (1.0 / det);
 }

@@ -3,9 +3,11 @@ add_library(flexid_cli STATIC
   atomic_file.cc
   calibration_yaml.cc
   experiment_yaml.cc
+  fit_yaml.cc
   track_csv.cc
   verb_calibrate.cc
   plate_yaml.cc
+  verb_fit.cc
   verb_simulate.cc
   verb_track.cc
   verb_identify.cc

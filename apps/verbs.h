@@ -18,6 +18,7 @@ Verb add_simulate(CLI::App& app);
 Verb add_track(CLI::App& app);
 Verb add_calibrate(CLI::App& app);
 Verb add_identify(CLI::App& app);
+Verb add_fit(CLI::App& app);
 Verb add_synth(CLI::App& app);
 Verb add_report(CLI::App& app);
 

@@ -8,4 +8,5 @@ flexid_library(identify
     src/log_decrement.cc
     src/youngs_modulus.cc
     src/modal_identification.cc
+    src/fit.cc
   PUBLIC_DEPENDS flexid::ancf Eigen3::Eigen Ceres::ceres PkgConfig::FFTW3)

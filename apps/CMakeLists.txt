@@ -15,6 +15,8 @@ add_library(flexid_cli STATIC
   verb_synth.cc
   report/report.cc
   report/verb_report.cc
+  verb_run.cc
+  verb_demo.cc
   ${CMAKE_CURRENT_BINARY_DIR}/report/chart_assets.cc
   yaml_section.cc)
 target_include_directories(flexid_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -31,3 +33,5 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/report/chart_assets.cc
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/report/npm -P ${CMAKE_CURRENT_SOURCE_DIR}/report/chart_assets.cmake
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/report/chart_assets.cmake
   COMMENT "Fetching the report's charting library (npm pack vega, vega-lite)" VERBATIM)
+# flexid demo finds videos/ in the source tree it was built from (or FLEXID_VIDEOS, or an install).
+set_source_files_properties(verb_demo.cc PROPERTIES COMPILE_DEFINITIONS FLEXID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

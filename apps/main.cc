@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
       add_fit(app),
       add_synth(app),
       add_report(app),
+      add_run(app),
+      add_demo(app),
   };
   std::string verb_name = "flexid";
   if (argc > 1 && argv[1][0] != '-') {

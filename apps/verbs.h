@@ -21,5 +21,7 @@ Verb add_identify(CLI::App& app);
 Verb add_fit(CLI::App& app);
 Verb add_synth(CLI::App& app);
 Verb add_report(CLI::App& app);
+Verb add_run(CLI::App& app);
+Verb add_demo(CLI::App& app);
 
 }  // namespace flexid::app

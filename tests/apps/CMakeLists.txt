@@ -4,5 +4,6 @@ flexid_test(test_apps SOURCES
   plate_cli_test.cc
   synth_test.cc
   report_test.cc
+  report_run_test.cc
   LIBS flexid_cli)
 add_dependencies(test_apps flexid)

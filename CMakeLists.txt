@@ -48,3 +48,6 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/flexidConfigVersion
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexidConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/flexidConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexid)
+
+# The sample footage, for `flexid demo` from an installed binary (issue 6).
+install(DIRECTORY videos/ DESTINATION ${CMAKE_INSTALL_DATADIR}/flexid/videos)

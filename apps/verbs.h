@@ -19,5 +19,9 @@ Verb add_track(CLI::App& app);
 Verb add_calibrate(CLI::App& app);
 Verb add_identify(CLI::App& app);
 Verb add_fit(CLI::App& app);
+Verb add_synth(CLI::App& app);
+Verb add_report(CLI::App& app);
+Verb add_run(CLI::App& app);
+Verb add_demo(CLI::App& app);
 
 }  // namespace flexid::app

@@ -68,6 +68,7 @@ TEST(YoungsModulusEstimate, GravityAwareRecoversTheSimulatedModulus) {
   ex.initial.tip_force_n = Eigen::Vector2d(0.0, -5e-4);
   ex.simulation.duration_s = 8.0;
   ex.simulation.integrator.step_s = 1e-3;
+  ex.simulation.integrator.tolerance = 1e-10;  // Newton's error well below the period error
   const ancf::MarkerPath<double> path = ancf::simulate_marker(ex);
   Signal sig;
   for (size_t i = 0; i < path.t_s.size(); ++i) {

@@ -446,8 +446,78 @@ void fit_residuals(const CantileverExperiment& experiment, const MeasuredPath& t
   }
 }
 
+namespace {
+FitSummary fit_whole_track(const CantileverExperiment& experiment, const MeasuredPath& track,
+                           const FitOptions& options);
+
+MeasuredPath first_part(const MeasuredPath& track, double duration_s) {
+  MeasuredPath p;
+  for (size_t k = 0; k < track.size() && track.t_s[k] <= track.t_s[0] + duration_s; ++k) {
+    p.t_s.push_back(track.t_s[k]);
+    p.x_m.push_back(track.x_m[k]);
+    p.y_m.push_back(track.y_m[k]);
+  }
+  return p;
+}
+}  // namespace
+
 FitSummary fit_cantilever(const CantileverExperiment& experiment, const MeasuredPath& track,
                           const FitOptions& options) {
+  options.validate();
+  const double window = options.continuation_window_s;
+  const double span = track.size() > 1 ? track.t_s.back() - track.t_s.front() : 0.0;
+  if (!(window > 0.0) || span <= 1.5 * window) return fit_whole_track(experiment, track, options);
+  const auto t_start = Clock::now();
+  CantileverExperiment start = experiment;
+  FitOptions stage = options;
+  stage.continuation_window_s = 0.0;
+  std::vector<std::string> log;
+  int doubles = 0, jets = 0, failed = 0;
+  for (double w = window; w < span / 1.5; w *= 2.0) {
+    FitSummary s;
+    try {
+      s = fit_whole_track(start, first_part(track, w), stage);
+    } catch (const std::exception& e) {
+      log.push_back("continuation: the first " + std::to_string(w) + " s could not be fitted (" + e.what() +
+                    "); going on from the last start");
+      continue;
+    }
+    doubles += s.double_simulations;
+    jets += s.jet_simulations;
+    failed += s.failed_simulations;
+    for (const auto& l : s.estimate_log) log.push_back(l);
+    std::ostringstream m;
+    m << "continuation: first " << w << " s of the track: E " << s.youngs_modulus_pa << " Pa, alpha "
+      << s.alpha_per_s << " 1/s, t0 " << s.time_shift_s << " s";
+    log.push_back(m.str());
+    start.beam.youngs_modulus_pa = s.youngs_modulus_pa;
+    start.beam.damping.alpha_per_s = s.alpha_per_s;
+    if (const FitParameter* b = s.find("beta_s")) start.beam.damping.beta_s = b->value;
+    if (const FitParameter* mt = s.find("tip_mass_kg"); mt && start.beam.tip_body) start.beam.tip_body->mass_kg = mt->value;
+    stage.initial_time_shift_s = s.time_shift_s;
+    stage.estimate_youngs_modulus = stage.estimate_alpha = stage.estimate_time_shift = false;
+  }
+  FitSummary out = fit_whole_track(start, track, stage);
+  // Report the user's starting values, and the work of every stage.
+  for (FitParameter& p : out.parameters) {
+    if (p.name == "youngs_modulus_pa") p.start = experiment.beam.youngs_modulus_pa;
+    if (p.name == "alpha_per_s") p.start = experiment.beam.damping.alpha_per_s;
+    if (p.name == "beta_s") p.start = experiment.beam.damping.beta_s;
+    if (p.name == "time_shift_s") p.start = options.initial_time_shift_s;
+    if (p.name == "tip_mass_kg" && experiment.beam.tip_body) p.start = experiment.beam.tip_body->mass_kg;
+  }
+  log.insert(log.end(), out.estimate_log.begin(), out.estimate_log.end());
+  out.estimate_log = log;
+  out.double_simulations += doubles;
+  out.jet_simulations += jets;
+  out.failed_simulations += failed;
+  out.seconds_total = std::chrono::duration<double>(Clock::now() - t_start).count();
+  return out;
+}
+
+namespace {
+FitSummary fit_whole_track(const CantileverExperiment& experiment, const MeasuredPath& track,
+                           const FitOptions& options) {
   const auto t_start = Clock::now();
   options.validate();
   if (track.x_m.size() != track.size() || track.y_m.size() != track.size())
@@ -804,5 +874,6 @@ FitSummary fit_cantilever(const CantileverExperiment& experiment, const Measured
   sum.seconds_total = seconds_since(t_start);
   return sum;
 }
+}  // namespace
 
 }  // namespace flexid::identify

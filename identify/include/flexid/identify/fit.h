@@ -53,6 +53,12 @@ struct FitOptions {
   Loss loss = Loss::kSquared;
   double loss_scale_m = 1.0e-3;  ///< the residual size where a robust loss starts to bend
 
+  /// Continuation in time: a track longer than 1.5 windows is fitted first on its first
+  /// continuation_window_s, then on windows twice as long, each stage starting where the last one
+  /// ended, and last on the whole track. A long oscillating record has many local minima in E (a
+  /// phase lag of whole periods); a short one has one. 0 fits the whole track at once.
+  double continuation_window_s = 3.0;
+
   int max_iterations = 50;
   double function_tolerance = 1.0e-8;
   double gradient_tolerance = 1.0e-12;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "flexid/ancf/gauss.h"
@@ -101,6 +102,7 @@ class PlateElement {
     const GaussRule gb = GaussRule::points(integration.bending_points);
     for (int i = 0; i < gb.n; ++i)
       for (int j = 0; j < gb.n; ++j) bending_.push_back({shape(gb.xi[i], gb.xi[j]), a_ * b_ * gb.weight[i] * gb.weight[j]});
+    setup_stacked();
     // Mass matrix and gravity as tensor products of the beam's integrals of s_k s_k' and s_k.
     const Eigen::Matrix4d m1 = beam_mass(a_), m2 = beam_mass(b_);
     const Eigen::Vector4d w1(a_ / 2, a_ * a_ / 12, a_ / 2, -a_ * a_ / 12), w2(b_ / 2, b_ * b_ / 12, b_ / 2, -b_ * b_ / 12);
@@ -213,6 +215,10 @@ class PlateElement {
   /// Q^e = dU/de into *forces; K = dQ^e/de (48 x 48) into *stiffness when it is not null.
   template <typename T>
   void elastic_forces(const Vector48<T>& e, Vector48<T>* forces, MatrixXT<T>* stiffness) const {
+    if constexpr (kIsPlainScalar<T>) {
+      elastic_forces_double(e, forces, stiffness);
+      return;
+    }
     using std::sqrt;
     using M3 = Eigen::Matrix<T, 3, 3>;
     using V3 = Vec3<T>;
@@ -474,8 +480,158 @@ class PlateElement {
       }
   }
 
+  // The double path of elastic_forces, on stacked shape matrices (no heap allocation): the element's
+  // coordinates as E (16 x 3, E(m, c) = e[3m + c]), every sample's and Gauss point's r_i = S_i E in one
+  // product each, and the tangent assembled component-major (index 16 c + m), block (d, c), d >= c,
+  // as Ctot^T Y with Y = blockdiag(H_dc at each point) Ctot, the membrane part as F^T F with
+  // F = U G (Qm = U^T U); the lower triangle is mirrored into the dof-major output.
+  static constexpr int kMaxSamples = 75, kMaxBendingRows = 125;
+  using SampleMatrix = Eigen::Matrix<double, Eigen::Dynamic, 16, 0, kMaxSamples, 16>;
+  using BendingMatrix = Eigen::Matrix<double, Eigen::Dynamic, 16, 0, kMaxBendingRows, 16>;
+  void setup_stacked() {
+    const int ns = static_cast<int>(samples_.size()), ng = static_cast<int>(bending_.size());
+    ms1_.resize(ns, 16);
+    ms2_.resize(ns, 16);
+    for (int i = 0; i < ns; ++i) {
+      ms1_.row(i) = samples_[i].s.row(0);
+      ms2_.row(i) = samples_[i].s.row(1);
+    }
+    bend_c_.resize(5 * ng, 16);
+    for (int g = 0; g < ng; ++g) bend_c_.middleRows<5>(5 * g) = bending_[g].s.middleRows<5>(1);
+    const Eigen::LLT<Eigen::MatrixXd> llt(membrane_energy_);
+    membrane_chol_ok_ = llt.info() == Eigen::Success;
+    if (membrane_chol_ok_) membrane_u_ = llt.matrixU();
+  }
+  void elastic_forces_double(const Vector48<double>& e, Vector48<double>* forces, MatrixXT<double>* stiffness) const {
+    using Mat48 = Eigen::Matrix<double, 48, 48>;
+    using V3 = Eigen::Vector3d;
+    using M3 = Eigen::Matrix3d;
+    const Eigen::Matrix<double, 16, 3> E = Eigen::Map<const Eigen::Matrix<double, 3, 16>>(e.data()).transpose();
+    const int ns = static_cast<int>(samples_.size()), ng = static_cast<int>(bending_.size());
+    Eigen::Matrix<double, 48, 1> f;  // component-major forces
+    Mat48 K;                         // component-major tangent, lower triangle
+    if (stiffness) K.setZero();
+    // Membrane.
+    {
+      using SampleVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSamples, 1>;
+      using Sample3 = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxSamples, 3>;
+      const Sample3 R1 = ms1_ * E, R2 = ms2_ * E;
+      SampleVec z(ns);
+      for (int i = 0; i < ns; ++i) z[i] = sample_strain<double>(samples_[i].kind, R1.row(i).transpose(), R2.row(i).transpose());
+      const SampleVec sz = membrane_energy_ * z;
+      // G(i, 16 c + m) = d z_i / d e_(3m + c) = alpha_ic S1_im + beta_ic S2_im.
+      Eigen::Matrix<double, Eigen::Dynamic, 48, 0, kMaxSamples, 48> G(ns, 48);
+      for (int i = 0; i < ns; ++i) {
+        const int kind = samples_[i].kind;
+        for (int c = 0; c < 3; ++c) {
+          const double al = kind == 0 ? R1(i, c) : (kind == 2 ? 0.5 * R2(i, c) : 0.0);
+          const double be = kind == 1 ? R2(i, c) : (kind == 2 ? 0.5 * R1(i, c) : 0.0);
+          G.block<1, 16>(i, 16 * c) = al * ms1_.row(i) + be * ms2_.row(i);
+        }
+      }
+      f.noalias() = G.transpose() * sz;
+      if (stiffness) {
+        if (membrane_chol_ok_) {
+          const Eigen::Matrix<double, Eigen::Dynamic, 48, 0, kMaxSamples, 48> F = membrane_u_.triangularView<Eigen::Upper>() * G;
+          K.selfadjointView<Eigen::Lower>().rankUpdate(F.transpose());
+        } else {
+          const Eigen::Matrix<double, Eigen::Dynamic, 48, 0, kMaxSamples, 48> QG = membrane_energy_ * G;
+          K.noalias() += G.transpose() * QG;
+        }
+        // sum_i sz_i d2 z_i on the three diagonal blocks.
+        Eigen::Matrix<double, 16, 16> Hs = Eigen::Matrix<double, 16, 16>::Zero();
+        for (int i = 0; i < ns; ++i) {
+          const int kind = samples_[i].kind;
+          if (kind == 0) {
+            Hs.noalias() += sz[i] * ms1_.row(i).transpose() * ms1_.row(i);
+          } else if (kind == 1) {
+            Hs.noalias() += sz[i] * ms2_.row(i).transpose() * ms2_.row(i);
+          } else {
+            const Eigen::Matrix<double, 16, 16> t = (0.5 * sz[i]) * ms1_.row(i).transpose() * ms2_.row(i);
+            Hs += t + t.transpose();
+          }
+        }
+        for (int c = 0; c < 3; ++c) K.block<16, 16>(16 * c, 16 * c) += Hs;
+      }
+    }
+    // Bending: x = (r_1, r_2, r_11, r_22, r_12) at every point at once.
+    const Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxBendingRows, 3> X = bend_c_ * E;  // row 5 g + k: x_k at point g
+    Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxBendingRows, 3> grad(5 * ng, 3);
+    std::array<BendingMatrix, 6> Y;  // pairs (d, c), d >= c: (0,0) (1,0) (2,0) (1,1) (2,1) (2,2)
+    static constexpr int kPairD[6] = {0, 1, 2, 1, 2, 2}, kPairC[6] = {0, 0, 0, 1, 1, 2};
+    if (stiffness)
+      for (BendingMatrix& y : Y) y.resize(5 * ng, 16);
+    for (int g = 0; g < ng; ++g) {
+      const double w = bending_[g].w;
+      V3 x[5];
+      for (int k = 0; k < 5; ++k) x[k] = X.row(5 * g + k).transpose();
+      const V3& r1 = x[0];
+      const V3& r2 = x[1];
+      const V3 n = cross(r1, r2);
+      const double nn = n.squaredNorm(), inv3 = 1.0 / (nn * std::sqrt(nn)), inv5 = inv3 / nn;
+      V3 kappa;
+      for (int c = 0; c < 3; ++c) kappa[c] = x[2 + c].dot(n) * inv3;
+      const V3 Mv = w * (bend_ * kappa);
+      Eigen::Matrix<double, 15, 3> Gb = Eigen::Matrix<double, 15, 3>::Zero();
+      for (int c = 0; c < 3; ++c) {
+        const V3 phi = inv3 * x[2 + c] - (3.0 * kappa[c] / nn) * n;
+        Gb.block<3, 1>(0, c) = cross(r2, phi);
+        Gb.block<3, 1>(3, c) = cross(phi, r1);
+        Gb.block<3, 1>(6 + 3 * c, c) = inv3 * n;
+      }
+      const Eigen::Matrix<double, 15, 1> gr = Gb * Mv;
+      for (int k = 0; k < 5; ++k) grad.row(5 * g + k) = gr.segment<3>(3 * k).transpose();
+      if (!stiffness) continue;
+      Eigen::Matrix<double, 15, 15> H = (Gb * (w * bend_)) * Gb.transpose();
+      const V3 B = Mv[0] * x[2] + Mv[1] * x[3] + Mv[2] * x[4];
+      const double s = B.dot(n), inv7 = inv5 / nn;
+      M3 Phi = (-3.0 * inv5) * (B * n.transpose() + n * B.transpose()) + (15.0 * s * inv7) * (n * n.transpose());
+      Phi.diagonal().array() -= 3.0 * s * inv5;
+      const V3 gn = inv3 * B - (3.0 * s * inv5) * n;
+      M3 P = (-3.0 * inv5) * (n * n.transpose());
+      P.diagonal().array() += inv3;
+      const M3 D1 = -skew(r2), D2 = skew(r1);
+      const M3 PD1 = P * D1, PD2 = P * D2;
+      H.block<3, 3>(0, 0) += D1.transpose() * Phi * D1;
+      H.block<3, 3>(3, 3) += D2.transpose() * Phi * D2;
+      const M3 h12 = D1.transpose() * Phi * D2 - skew(gn);
+      H.block<3, 3>(0, 3) += h12;
+      H.block<3, 3>(3, 0) += h12.transpose();
+      for (int c = 0; c < 3; ++c) {
+        const M3 hb1 = Mv[c] * PD1, hb2 = Mv[c] * PD2;
+        H.block<3, 3>(6 + 3 * c, 0) += hb1;
+        H.block<3, 3>(0, 6 + 3 * c) += hb1.transpose();
+        H.block<3, 3>(6 + 3 * c, 3) += hb2;
+        H.block<3, 3>(3, 6 + 3 * c) += hb2.transpose();
+      }
+      const auto C = bend_c_.middleRows<5>(5 * g);
+      for (int p = 0; p < 6; ++p) {
+        Eigen::Matrix<double, 5, 5> Hdc;
+        for (int a = 0; a < 5; ++a)
+          for (int b = 0; b < 5; ++b) Hdc(a, b) = H(3 * a + kPairD[p], 3 * b + kPairC[p]);
+        Y[p].middleRows<5>(5 * g).noalias() = Hdc * C;
+      }
+    }
+    Eigen::Map<Eigen::Matrix<double, 16, 3>>(f.data()).noalias() += bend_c_.transpose() * grad;
+    for (int m = 0; m < 16; ++m)
+      for (int c = 0; c < 3; ++c) (*forces)[3 * m + c] = f[16 * c + m];
+    if (!stiffness) return;
+    for (int p = 0; p < 6; ++p) K.block<16, 16>(16 * kPairD[p], 16 * kPairC[p]).noalias() += bend_c_.transpose() * Y[p];
+    stiffness->resize(48, 48);
+    for (int j = 0; j < 48; ++j)
+      for (int i = j; i < 48; ++i) {
+        const int oi = 3 * (i % 16) + i / 16, oj = 3 * (j % 16) + j / 16;
+        (*stiffness)(oi, oj) = K(i, j);
+        (*stiffness)(oj, oi) = K(i, j);
+      }
+  }
+
   double a_, b_, h_, mu_;
   PlateIntegration integration_;
+  SampleMatrix ms1_, ms2_;
+  BendingMatrix bend_c_;
+  Eigen::MatrixXd membrane_u_;
+  bool membrane_chol_ok_ = false;
   Eigen::Matrix3d memb_, bend_;
   std::vector<Point> bending_;
   std::vector<Sample> samples_;

@@ -539,18 +539,18 @@ class PlateElement {
           K.noalias() += G.transpose() * QG;
         }
         // sum_i sz_i d2 z_i on the three diagonal blocks.
-        Eigen::Matrix<double, 16, 16> Hs = Eigen::Matrix<double, 16, 16>::Zero();
+        // Hs = X + X^T, X = S1^T W1 + S2^T W2: W1 = sz/2 S1 (eps_11), sz/2 S2 (eps_12); W2 = sz/2 S2 (eps_22).
+        SampleMatrix W1(ns, 16), W2(ns, 16);
         for (int i = 0; i < ns; ++i) {
           const int kind = samples_[i].kind;
-          if (kind == 0) {
-            Hs.noalias() += sz[i] * ms1_.row(i).transpose() * ms1_.row(i);
-          } else if (kind == 1) {
-            Hs.noalias() += sz[i] * ms2_.row(i).transpose() * ms2_.row(i);
-          } else {
-            const Eigen::Matrix<double, 16, 16> t = (0.5 * sz[i]) * ms1_.row(i).transpose() * ms2_.row(i);
-            Hs += t + t.transpose();
-          }
+          const double h = 0.5 * sz[i];
+          W1.row(i) = kind == 0 ? h * ms1_.row(i) : (kind == 2 ? h * ms2_.row(i) : 0.0 * ms1_.row(i));
+          W2.row(i) = kind == 1 ? h * ms2_.row(i) : 0.0 * ms2_.row(i);
         }
+        Eigen::Matrix<double, 16, 16> X;
+        X.noalias() = ms1_.transpose() * W1;
+        X.noalias() += ms2_.transpose() * W2;
+        const Eigen::Matrix<double, 16, 16> Hs = X + X.transpose();
         for (int c = 0; c < 3; ++c) K.block<16, 16>(16 * c, 16 * c) += Hs;
       }
     }

@@ -7,6 +7,26 @@
 
 namespace flexid::app {
 
+void read_simulation_section(const YamlSection& top, ancf::SimulationSettings* settings) {
+  auto sim = top.optional_section("simulation", {"duration_s", "step_s", "spectral_radius"});
+  if (!sim) return;
+  settings->duration_s = sim->number_or("duration_s", 10.0);
+  settings->integrator.step_s = sim->number_or("step_s", 1.0e-3);
+  settings->integrator.spectral_radius = sim->number_or("spectral_radius", 0.9);
+  if (!(settings->duration_s > 0.0)) sim->fail("duration_s", "'simulation.duration_s' must be positive");
+  if (!(settings->integrator.step_s > 0.0 && settings->integrator.step_s <= settings->duration_s))
+    sim->fail("step_s", "'simulation.step_s' must be positive and at most the duration");
+  if (!(settings->integrator.spectral_radius >= 0.0 && settings->integrator.spectral_radius <= 1.0))
+    sim->fail("spectral_radius", "'simulation.spectral_radius' must be in [0, 1]");
+}
+
+void read_damping_section(const YamlSection& top, ancf::RayleighDamping* damping) {
+  if (auto d = top.optional_section("damping", {"alpha_per_s", "beta_s"})) {
+    damping->alpha_per_s = d->number_or("alpha_per_s", 0.0);
+    damping->beta_s = d->number_or("beta_s", 0.0);
+  }
+}
+
 ancf::CantileverExperiment read_experiment(const std::string& file) {
   const YAML::Node root = load_yaml_file(file);
   const YamlSection top(file, root, "",
@@ -46,10 +66,7 @@ ancf::CantileverExperiment read_experiment(const std::string& file) {
   }
   b.marker_offset_m = top.vector2_or("marker_offset_m", Eigen::Vector2d::Zero());
   b.gravity_m_s2 = Eigen::Vector2d(0.0, -top.number_or("gravity_m_s2", 9.81));
-  if (auto d = top.optional_section("damping", {"alpha_per_s", "beta_s"})) {
-    b.damping.alpha_per_s = d->number_or("alpha_per_s", 0.0);
-    b.damping.beta_s = d->number_or("beta_s", 0.0);
-  }
+  read_damping_section(top, &b.damping);
   if (auto in = top.optional_section("initial", {"shape", "tip_force_n", "tip_velocity_m_s"})) {
     const std::string s = in->text("shape");
     if (s == "straight") {
@@ -64,16 +81,7 @@ ancf::CantileverExperiment read_experiment(const std::string& file) {
       in->fail("shape", "'initial.shape' must be straight, static_tip_force or tip_velocity, not '" + s + "'");
     }
   }
-  if (auto sim = top.optional_section("simulation", {"duration_s", "step_s", "spectral_radius"})) {
-    ex.simulation.duration_s = sim->number_or("duration_s", 10.0);
-    ex.simulation.integrator.step_s = sim->number_or("step_s", 1.0e-3);
-    ex.simulation.integrator.spectral_radius = sim->number_or("spectral_radius", 0.9);
-    if (!(ex.simulation.duration_s > 0.0)) sim->fail("duration_s", "'simulation.duration_s' must be positive");
-    if (!(ex.simulation.integrator.step_s > 0.0 && ex.simulation.integrator.step_s <= ex.simulation.duration_s))
-      sim->fail("step_s", "'simulation.step_s' must be positive and at most the duration");
-    if (!(ex.simulation.integrator.spectral_radius >= 0.0 && ex.simulation.integrator.spectral_radius <= 1.0))
-      sim->fail("spectral_radius", "'simulation.spectral_radius' must be in [0, 1]");
-  }
+  read_simulation_section(top, &ex.simulation);
   try {
     b.validate();
   } catch (const std::exception& e) {

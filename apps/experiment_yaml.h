@@ -13,4 +13,10 @@ namespace flexid::app {
 /// initial shape, 10 s at 1 ms. Throws InputError naming the file, line and key.
 ancf::CantileverExperiment read_experiment(const std::string& file);
 
+class YamlSection;
+/// The `simulation:` section (duration_s, step_s, spectral_radius), shared by beam and plate files.
+void read_simulation_section(const YamlSection& top, ancf::SimulationSettings* settings);
+/// The `damping:` section (alpha_per_s, beta_s).
+void read_damping_section(const YamlSection& top, ancf::RayleighDamping* damping);
+
 }  // namespace flexid::app

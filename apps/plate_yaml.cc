@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "atomic_file.h"
+#include "experiment_yaml.h"
 #include "flexid/ancf/errors.h"
 #include "input_error.h"
 #include "yaml_section.h"
@@ -78,10 +79,7 @@ ancf::PlateExperiment read_plate_experiment(const std::string& file) {
   } else {
     p.gravity_m_s2 = Eigen::Vector3d(0.0, -top.number_or("gravity_m_s2", 9.81), 0.0);
   }
-  if (auto d = top.optional_section("damping", {"alpha_per_s", "beta_s"})) {
-    p.damping.alpha_per_s = d->number_or("alpha_per_s", 0.0);
-    p.damping.beta_s = d->number_or("beta_s", 0.0);
-  }
+  read_damping_section(top, &p.damping);
   if (auto in = top.optional_section("initial", {"shape", "tip_force_n", "tip_velocity_m_s"})) {
     const std::string s = in->text("shape");
     if (s == "flat" || s == "straight") {
@@ -96,16 +94,7 @@ ancf::PlateExperiment read_plate_experiment(const std::string& file) {
       in->fail("shape", "'initial.shape' must be flat, static_tip_force or tip_velocity, not '" + s + "'");
     }
   }
-  if (auto sim = top.optional_section("simulation", {"duration_s", "step_s", "spectral_radius"})) {
-    ex.simulation.duration_s = sim->number_or("duration_s", 10.0);
-    ex.simulation.integrator.step_s = sim->number_or("step_s", 1.0e-3);
-    ex.simulation.integrator.spectral_radius = sim->number_or("spectral_radius", 0.9);
-    if (!(ex.simulation.duration_s > 0.0)) sim->fail("duration_s", "'simulation.duration_s' must be positive");
-    if (!(ex.simulation.integrator.step_s > 0.0 && ex.simulation.integrator.step_s <= ex.simulation.duration_s))
-      sim->fail("step_s", "'simulation.step_s' must be positive and at most the duration");
-    if (!(ex.simulation.integrator.spectral_radius >= 0.0 && ex.simulation.integrator.spectral_radius <= 1.0))
-      sim->fail("spectral_radius", "'simulation.spectral_radius' must be in [0, 1]");
-  }
+  read_simulation_section(top, &ex.simulation);
   try {
     p.validate();
   } catch (const std::exception& e) {

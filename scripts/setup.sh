@@ -3,7 +3,7 @@
 # Idempotent: packages already installed are left as they are.
 set -eu
 PACKAGES="build-essential cmake pkg-config git
-  libeigen3-dev libceres-dev libopencv-dev libfftw3-dev liblapack-dev
+  libeigen3-dev libceres-dev libopencv-dev libfftw3-dev liblapack-dev liblapacke-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   ffmpeg

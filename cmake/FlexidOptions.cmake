@@ -3,7 +3,11 @@ add_library(flexid_options INTERFACE)
 target_compile_options(flexid_options INTERFACE -Wall -Wextra -Wpedantic)
 if(FLEXID_SANITIZE)
   target_compile_options(flexid_options INTERFACE
-    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+    # Eigen 3.4's SparseMatrix copy constructor reads its never-initialised m_isRValue flag
+    # (SparseMatrixBase.h:194, "load of value 250, which is not a valid value for type 'bool'"): an
+    # Eigen defect in header code, so UBSan's bool check is off; every other check stays fatal.
+    -fno-sanitize=bool)
   target_link_options(flexid_options INTERFACE -fsanitize=address,undefined)
 endif()
 

@@ -14,6 +14,7 @@ void IntegratorOptions::validate() const {
   if (max_newton_iterations < 1) throw std::invalid_argument("integrator max_newton_iterations must be >= 1");
   if (!(slow_contraction > 0.0 && slow_contraction < 1.0))
     throw std::invalid_argument("integrator slow_contraction must be in (0, 1)");
+  if (tangent_reuse_steps < 0) throw std::invalid_argument("integrator tangent_reuse_steps must be >= 0");
 }
 
 std::string IntegratorSummary::brief_report() const {

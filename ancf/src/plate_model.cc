@@ -65,15 +65,100 @@ void PlateSpec::validate() const {
 
 bool PlateSolver::factorize(const Eigen::SparseMatrix<double>& a) {
   if (!analysed_) {
-    ldlt_.analyzePattern(a);
     analysed_ = true;
+    // The smallest block size b (a divisor of n) for which every entry lies in a diagonal or a
+    // neighbouring block.
+    const int n = static_cast<int>(a.rows());
+    for (int b = 1; b < n && !use_blocks_; ++b) {
+      if (n % b != 0 || 3 * b > 2 * n) continue;  // at least 2 blocks, and fewer than a dense matrix
+      bool ok = true;
+      for (int j = 0; j < a.outerSize() && ok; ++j)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(a, j); it; ++it)
+          if (std::abs(static_cast<int>(it.row()) / b - j / b) > 1) {
+            ok = false;
+            break;
+          }
+      if (ok) {
+        use_blocks_ = true;
+        block_ = b;
+        blocks_ = n / b;
+      }
+    }
+  }
+  if (use_blocks_ && factorize_blocks(a)) {
+    blocks_valid_ = true;
+    return true;
+  }
+  blocks_valid_ = false;
+  if (!ldlt_analysed_) {
+    ldlt_.analyzePattern(a);
+    ldlt_analysed_ = true;
   }
   ldlt_.factorize(a);
   return ldlt_.info() == Eigen::Success;
 }
 
-void PlateSolver::solve_in_place(Eigen::VectorXd& b) const { b = ldlt_.solve(b).eval(); }
-void PlateSolver::solve_in_place(Eigen::MatrixXd& b) const { b = ldlt_.solve(b).eval(); }
+bool PlateSolver::factorize_blocks(const Eigen::SparseMatrix<double>& a) {
+  const int b = block_;
+  diag_.resize(blocks_);
+  sub_.resize(blocks_ - 1);
+  for (Eigen::MatrixXd& d : diag_) d.setZero(b, b);
+  for (Eigen::MatrixXd& d : sub_) d.setZero(b, b);
+  // The lower triangle of A into its blocks.
+  for (int j = 0; j < a.outerSize(); ++j) {
+    const int kj = j / b, jl = j - kj * b;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(a, j); it; ++it) {
+      const int i = static_cast<int>(it.row());
+      if (i < j) continue;
+      const int ki = i / b;
+      if (ki == kj) {
+        diag_[kj](i - ki * b, jl) = it.value();
+      } else {
+        sub_[kj](i - ki * b, jl) = it.value();
+      }
+    }
+  }
+  // A_kk - L_k(k-1) L_k(k-1)^T = L_kk L_kk^T,  L_(k+1)k = A_(k+1)k L_kk^-T.
+  for (int k = 0; k < blocks_; ++k) {
+    if (k > 0) diag_[k].selfadjointView<Eigen::Lower>().rankUpdate(sub_[k - 1], -1.0);
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(diag_[k]);
+    if (llt.info() != Eigen::Success) return false;
+    if (k + 1 < blocks_)
+      diag_[k].triangularView<Eigen::Lower>().transpose().solveInPlace<Eigen::OnTheRight>(sub_[k]);
+  }
+  return true;
+}
+
+template <typename Rhs>
+void PlateSolver::solve_blocks(Rhs& x) const {
+  const int b = block_;
+  // L y = x, then L^T x = y, block by block.
+  for (int k = 0; k < blocks_; ++k) {
+    auto xk = x.middleRows(k * b, b);
+    if (k > 0) xk.noalias() -= sub_[k - 1] * x.middleRows((k - 1) * b, b);
+    diag_[k].triangularView<Eigen::Lower>().solveInPlace(xk);
+  }
+  for (int k = blocks_ - 1; k >= 0; --k) {
+    auto xk = x.middleRows(k * b, b);
+    if (k + 1 < blocks_) xk.noalias() -= sub_[k].transpose() * x.middleRows((k + 1) * b, b);
+    diag_[k].triangularView<Eigen::Lower>().transpose().solveInPlace(xk);
+  }
+}
+
+void PlateSolver::solve_in_place(Eigen::VectorXd& b) const {
+  if (blocks_valid_) {
+    solve_blocks(b);
+  } else {
+    b = ldlt_.solve(b).eval();
+  }
+}
+void PlateSolver::solve_in_place(Eigen::MatrixXd& b) const {
+  if (blocks_valid_) {
+    solve_blocks(b);
+  } else {
+    b = ldlt_.solve(b).eval();
+  }
+}
 
 PlateModel::PlateModel(const PlateSpec& spec)
     : spec_(spec), nx_(spec.elements_x), ny_(spec.elements_y), element_(make_element(spec)) {
@@ -135,14 +220,24 @@ PlateModel::PlateModel(const PlateSpec& spec)
       }
     }
   // Constant mass matrix and gravity forces.
-  mass_ = pattern_;
+  mass_ = make_matrix();
   gravity_.setZero(n);
-  const Eigen::MatrixXd me = element_.mass_matrix();
+  const Eigen::Matrix<double, 48, 48>& me = element_.mass_matrix();
   const Vector48<double> ge = element_.gravity_forces(spec_.gravity_m_s2);
   for (int k = 0; k < num_elements(); ++k) {
     add_element_matrix(k, me, 1.0, &mass_);
     for (int i = 0; i < 48; ++i)
       if (dofs_[k][i] >= 0) gravity_[dofs_[k][i]] += ge[i];
+  }
+  // The scalar part of M: the entries (3 i, 3 j) of the first component.
+  mass_outer_.assign(1, 0);
+  for (int j = 0; j < n; j += 3) {
+    for (Matrix::InnerIterator it(mass_, j); it; ++it)
+      if (it.row() % 3 == 0 && it.value() != 0.0) {
+        mass_inner_.push_back(static_cast<int>(it.row()) / 3);
+        mass_value_.push_back(it.value());
+      }
+    mass_outer_.push_back(static_cast<int>(mass_inner_.size()));
   }
   // Free-edge points, the tip body, the edge moment's shares (the integrals of the value shape
   // functions along the edge, normalised to 1).
@@ -197,7 +292,20 @@ Eigen::VectorXd PlateModel::edge_force(const Eigen::Vector3d& F) const {
   return r;
 }
 
-void PlateModel::add_element_matrix(int k, const Eigen::MatrixXd& ke, double c, Matrix* S) const {
+PlateModel::Matrix PlateModel::make_matrix() const {
+  // Built from the pattern's arrays (not copied: Eigen 3.4's SparseMatrix copy reads a flag of the
+  // source that UBSan reports as an uninitialised bool).
+  Matrix m(pattern_.rows(), pattern_.cols());
+  const Eigen::Index nnz = pattern_.nonZeros();
+  m.resizeNonZeros(nnz);
+  std::copy(pattern_.outerIndexPtr(), pattern_.outerIndexPtr() + pattern_.outerSize() + 1, m.outerIndexPtr());
+  std::copy(pattern_.innerIndexPtr(), pattern_.innerIndexPtr() + nnz, m.innerIndexPtr());
+  std::fill(m.valuePtr(), m.valuePtr() + nnz, 0.0);
+  return m;
+}
+
+template <typename ElementMatrix>
+void PlateModel::add_element_matrix(int k, const ElementMatrix& ke, double c, Matrix* S) const {
   double* val = S->valuePtr();
   const std::vector<int>& slot = slots_[k];
   for (int jl = 0; jl < 48; ++jl)
@@ -208,7 +316,8 @@ void PlateModel::add_element_matrix(int k, const Eigen::MatrixXd& ke, double c, 
 }
 
 void PlateModel::iteration_matrix(const Eigen::VectorXd& q, double c_m, double c_d, double c_k,
-                                  const Parameters<double>& p, double load_factor, Matrix* S) const {
+                                  const Parameters<double>& p, double load_factor, PlateTangentCache* cache,
+                                  Matrix* S) const {
   const double cmass = c_m + c_d * p.alpha_per_s;
   const double cstiff = c_k * p.stiffness_factor + c_d * p.beta_s * p.stiffness_factor;
   const int nnz = static_cast<int>(pattern_.nonZeros());
@@ -216,12 +325,24 @@ void PlateModel::iteration_matrix(const Eigen::VectorXd& q, double c_m, double c
   const double* mval = mass_.valuePtr();
   for (int i = 0; i < nnz; ++i) val[i] = cmass * mval[i];
   if (cstiff != 0.0) {
-    Vector48<double> qe;
-    MatrixXT<double> ke;
+    PlateElement::Matrix48 ke, kb;
+    const bool reuse = cache && cache->age >= 0 && cache->age < cache->max_age &&
+                       static_cast<int>(cache->bending.size()) == num_elements();
+    if (cache && !reuse) cache->bending.resize(num_elements());
     for (int k = 0; k < num_elements(); ++k) {
-      element_.elastic_forces<double>(element_coordinates(q, k), &qe, &ke);
+      const Vector48<double> e = element_coordinates(q, k);
+      if (reuse) {
+        element_.split_forces(e, nullptr, &ke, nullptr);
+        ke += cache->bending[k];
+      } else if (cache) {
+        element_.split_forces(e, nullptr, &ke, &cache->bending[k]);
+        ke += cache->bending[k];
+      } else {
+        element_.split_forces(e, nullptr, &ke, &ke);
+      }
       add_element_matrix(k, ke, cstiff, S);
     }
+    if (cache) cache->age = reuse ? cache->age + 1 : 1;
   }
   if (tip_) {
     const Vector9<double> y = point_coordinates(q, tip_point_);
@@ -233,7 +354,7 @@ void PlateModel::iteration_matrix(const Eigen::VectorXd& q, double c_m, double c
     for (int m = 0; m < 16; ++m)
       for (int k = 0; k < 3; ++k)
         for (int c = 0; c < 3; ++c) Wm(3 * k + c, 3 * m + c) = tip_point_.s(k, m);
-    const Eigen::MatrixXd ke = Wm.transpose() * st * Wm;
+    const Eigen::Matrix<double, 48, 48> ke = Wm.transpose() * st * Wm;
     add_element_matrix(tip_point_.element, ke, 1.0, S);
   }
 }

@@ -8,4 +8,5 @@ flexid_test(test_ancf SOURCES
 flexid_test(test_ancf_plate SOURCES
   plate_element_test.cc
   plate_model_test.cc
+  plate_solver_test.cc
   LIBS flexid::ancf Ceres::ceres)

@@ -39,7 +39,8 @@ void BM_PaperPlateRelease10s(benchmark::State& state) {
   s0.v = Eigen::VectorXd::Zero(model.num_dofs());
   IntegratorOptions opt;
   opt.step_s = 1e-3;
-  opt.refactor_every_step = state.range(2) != 0;
+  opt.refactor_every_step = true;
+  opt.tangent_reuse_steps = static_cast<int>(state.range(2));
   IntegratorSummary summary;
   for (auto _ : state) {
     GeneralizedAlpha<PlateModel, double> ga(model, p, opt);
@@ -50,8 +51,9 @@ void BM_PaperPlateRelease10s(benchmark::State& state) {
   }
   state.counters["newton_per_step"] = static_cast<double>(summary.newton_iterations) / summary.steps;
   state.counters["factorizations"] = static_cast<double>(summary.factorizations);
+  state.counters["residuals_per_step"] = static_cast<double>(summary.residual_evaluations) / summary.steps;
 }
-BENCHMARK(BM_PaperPlateRelease10s)->Args({4, 2, 1})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PaperPlateRelease10s)->Args({4, 2, 0})->Args({4, 2, 5})->Args({4, 2, 10})->Args({4, 2, 20})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 Vector48<double> bent_element(const PlateElement& el) {
   Vector48<double> e;

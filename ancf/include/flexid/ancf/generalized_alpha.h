@@ -7,6 +7,7 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include <Eigen/Core>
@@ -38,6 +39,12 @@ struct IntegratorOptions {
   /// Never carry a factorisation over from an earlier step. For a thin plate, whose membrane
   /// stiffness turns with it, a factorisation from an earlier step does not contract.
   bool refactor_every_step = false;
+  /// For systems that can keep the slowly varying part of their tangent from an earlier
+  /// configuration (PlateModel: the elements' bending tangents; its membrane part is always fresh):
+  /// reuse it for up to this many iteration matrices. A matrix formed within a step because Newton
+  /// contracted slowly, and every matrix of a retried step, is exact. Only the Newton matrix
+  /// changes, not the converged solution. 0 or 1: always exact.
+  int tangent_reuse_steps = 0;
 
   /// Throws std::invalid_argument naming the first bad option.
   void validate() const;
@@ -53,6 +60,23 @@ struct IntegratorSummary {
   double max_correction = 0.0;  ///< largest converged correction in the unit-aware norm (<= 1)
   std::string brief_report() const;
 };
+
+namespace detail {
+// System::TangentCache when the system has one (see IntegratorOptions::tangent_reuse_steps).
+template <typename System, typename = void>
+struct TangentCacheOf {
+  struct type {
+    int max_age = 0;
+    void invalidate() {}
+  };
+  static constexpr bool kPresent = false;
+};
+template <typename System>
+struct TangentCacheOf<System, std::void_t<typename System::TangentCache>> {
+  using type = typename System::TangentCache;
+  static constexpr bool kPresent = true;
+};
+}  // namespace detail
 
 /// Integrates M(q) a + f(q, v) = 0 with generalized-alpha. System is a model (CantileverModel,
 /// PlateModel) providing num_dofs(), coordinate_scale(), residual<T>(q, v, a, p, &r),
@@ -189,7 +213,8 @@ class GeneralizedAlpha {
         last_residual_ = 0.0;
         for (Eigen::Index i = 0; i < r_.size(); ++i) last_residual_ = std::max(last_residual_, std::abs(value_of(r_[i])));
         if (need_factor || full_newton) {
-          refactor(values_of_cheap(q1_), 1.0, cv, cq);
+          // The step's first matrix may reuse cached tangent parts; later ones are exact.
+          refactor(values_of_cheap(q1_), 1.0, cv, cq, /*exact=*/full_newton || it > 0);
           factor_step_ = h;
           need_factor = false;
           refactored = true;
@@ -260,8 +285,14 @@ class GeneralizedAlpha {
     s << "simulation failed at t = " << t << " s (step " << summary_.steps + 1 << " of " << opt_.step_s << " s): " << why;
     return s.str();
   }
-  void refactor(const Eigen::VectorXd& q, double cm, double cd, double ck) {
-    sys_.iteration_matrix(q, cm, cd, ck, pd_, 1.0, &S_);
+  void refactor(const Eigen::VectorXd& q, double cm, double cd, double ck, bool exact = true) {
+    if constexpr (detail::TangentCacheOf<System>::kPresent) {
+      if (exact) cache_.invalidate();
+      cache_.max_age = opt_.tangent_reuse_steps;
+      sys_.iteration_matrix(q, cm, cd, ck, pd_, 1.0, &cache_, &S_);
+    } else {
+      sys_.iteration_matrix(q, cm, cd, ck, pd_, 1.0, &S_);
+    }
     factor_valid_ = solver_.factorize(S_);
     ++summary_.factorizations;
     if (!factor_valid_) throw SimulationError(failure_text(state_.t, "singular iteration matrix"), state_.t);
@@ -290,6 +321,7 @@ class GeneralizedAlpha {
   IntegratorOptions opt_;
   typename System::Matrix S_;
   typename System::Solver solver_;
+  typename detail::TangentCacheOf<System>::type cache_;
   bool factor_valid_ = false;
   bool valid_ = false;
   double am_, af_, gamma_, beta_, da_, cq_, cv_;

@@ -492,9 +492,13 @@ class PlateElement {
     const int ns = static_cast<int>(samples_.size()), ng = static_cast<int>(bending_.size());
     ms1_.resize(ns, 16);
     ms2_.resize(ns, 16);
+    ms1t_.resize(16, ns);
+    ms2t_.resize(16, ns);
     for (int i = 0; i < ns; ++i) {
       ms1_.row(i) = samples_[i].s.row(0);
       ms2_.row(i) = samples_[i].s.row(1);
+      ms1t_.col(i) = samples_[i].s.row(0).transpose();
+      ms2t_.col(i) = samples_[i].s.row(1).transpose();
     }
     bend_c_.resize(5 * ng, 16);
     for (int g = 0; g < ng; ++g) bend_c_.middleRows<5>(5 * g) = bending_[g].s.middleRows<5>(1);
@@ -503,63 +507,104 @@ class PlateElement {
     if (membrane_chol_ok_) membrane_u_ = llt.matrixU();
   }
   void elastic_forces_double(const Vector48<double>& e, Vector48<double>* forces, MatrixXT<double>* stiffness) const {
-    using Mat48 = Eigen::Matrix<double, 48, 48>;
+    if (!stiffness) {
+      split_forces(e, forces, nullptr, nullptr);
+      return;
+    }
+    Matrix48 K;
+    split_forces(e, forces, &K, &K);
+    *stiffness = K;
+  }
+
+ public:
+  using Matrix48 = Eigen::Matrix<double, 48, 48>;
+  /// The double path in parts: forces Q^e (when not null) and the membrane and bending parts of
+  /// K = K_membrane + K_bending (each when not null; the same matrix for both gives their sum).
+  /// The plate's bending tangent changes slowly (it scales with h^3, the membrane's with h), so an
+  /// integrator may keep it from an earlier step and refresh only the membrane part.
+  void split_forces(const Vector48<double>& e, Vector48<double>* forces, Matrix48* membrane_stiffness,
+                    Matrix48* bending_stiffness) const {
     using V3 = Eigen::Vector3d;
     using M3 = Eigen::Matrix3d;
     const Eigen::Matrix<double, 16, 3> E = Eigen::Map<const Eigen::Matrix<double, 3, 16>>(e.data()).transpose();
     const int ns = static_cast<int>(samples_.size()), ng = static_cast<int>(bending_.size());
     Eigen::Matrix<double, 48, 1> f;  // component-major forces
-    Mat48 K;                         // component-major tangent, lower triangle
+    Matrix48 K;                        // component-major tangent, lower triangle
+    const bool km = membrane_stiffness != nullptr, kb = bending_stiffness != nullptr;
+    const bool same = membrane_stiffness == bending_stiffness;
+    const bool stiffness = km || kb;
     if (stiffness) K.setZero();
     // Membrane.
     {
       using SampleVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSamples, 1>;
       using Sample3 = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxSamples, 3>;
-      const Sample3 R1 = ms1_ * E, R2 = ms2_ * E;
+      // Products with 3 columns: coefficient-based (lazyProduct), faster than GEMM's packing here.
+      const Sample3 R1 = ms1_.lazyProduct(E), R2 = ms2_.lazyProduct(E);
       SampleVec z(ns);
       for (int i = 0; i < ns; ++i) z[i] = sample_strain<double>(samples_[i].kind, R1.row(i).transpose(), R2.row(i).transpose());
       const SampleVec sz = membrane_energy_ * z;
-      // G(i, 16 c + m) = d z_i / d e_(3m + c) = alpha_ic S1_im + beta_ic S2_im.
-      Eigen::Matrix<double, Eigen::Dynamic, 48, 0, kMaxSamples, 48> G(ns, 48);
+      // Gt(16 c + m, i) = d z_i / d e_(3m + c) = alpha_ic S1_im + beta_ic S2_im (G transposed: its
+      // columns are contiguous).
+      Eigen::Matrix<double, 48, Eigen::Dynamic, 0, 48, kMaxSamples> Gt(48, ns);
       for (int i = 0; i < ns; ++i) {
         const int kind = samples_[i].kind;
         for (int c = 0; c < 3; ++c) {
-          const double al = kind == 0 ? R1(i, c) : (kind == 2 ? 0.5 * R2(i, c) : 0.0);
-          const double be = kind == 1 ? R2(i, c) : (kind == 2 ? 0.5 * R1(i, c) : 0.0);
-          G.block<1, 16>(i, 16 * c) = al * ms1_.row(i) + be * ms2_.row(i);
+          auto g = Gt.col(i).segment<16>(16 * c);
+          if (kind == 0) {
+            g = R1(i, c) * ms1t_.col(i);
+          } else if (kind == 1) {
+            g = R2(i, c) * ms2t_.col(i);
+          } else {
+            g = (0.5 * R2(i, c)) * ms1t_.col(i) + (0.5 * R1(i, c)) * ms2t_.col(i);
+          }
         }
       }
-      f.noalias() = G.transpose() * sz;
-      if (stiffness) {
+      f.noalias() = Gt * sz;
+      if (km) {
         if (membrane_chol_ok_) {
-          const Eigen::Matrix<double, Eigen::Dynamic, 48, 0, kMaxSamples, 48> F = membrane_u_.triangularView<Eigen::Upper>() * G;
-          K.selfadjointView<Eigen::Lower>().rankUpdate(F.transpose());
+          // G^T Qm G = (U G)^T (U G) with Qm = U^T U.
+          const Eigen::Matrix<double, 48, Eigen::Dynamic, 0, 48, kMaxSamples> Ft =
+              Gt * membrane_u_.transpose().triangularView<Eigen::Lower>();
+          K.selfadjointView<Eigen::Lower>().rankUpdate(Ft);
         } else {
-          const Eigen::Matrix<double, Eigen::Dynamic, 48, 0, kMaxSamples, 48> QG = membrane_energy_ * G;
-          K.noalias() += G.transpose() * QG;
+          const Eigen::Matrix<double, 48, Eigen::Dynamic, 0, 48, kMaxSamples> QGt = Gt * membrane_energy_;
+          K.noalias() += QGt * Gt.transpose();
         }
-        // sum_i sz_i d2 z_i on the three diagonal blocks.
-        // Hs = X + X^T, X = S1^T W1 + S2^T W2: W1 = sz/2 S1 (eps_11), sz/2 S2 (eps_12); W2 = sz/2 S2 (eps_22).
-        SampleMatrix W1(ns, 16), W2(ns, 16);
+        // sum_i sz_i d2 z_i on the three diagonal blocks: Hs = X + X^T, X = S1^T W1 + S2^T W2 with
+        // W1 = sz/2 S1 (eps_11), sz/2 S2 (eps_12); W2 = sz/2 S2 (eps_22) row by row.
+        Eigen::Matrix<double, 16, Eigen::Dynamic, 0, 16, kMaxSamples> W1t(16, ns), W2t(16, ns);
         for (int i = 0; i < ns; ++i) {
           const int kind = samples_[i].kind;
           const double h = 0.5 * sz[i];
-          W1.row(i) = kind == 0 ? h * ms1_.row(i) : (kind == 2 ? h * ms2_.row(i) : 0.0 * ms1_.row(i));
-          W2.row(i) = kind == 1 ? h * ms2_.row(i) : 0.0 * ms2_.row(i);
+          if (kind == 0) {
+            W1t.col(i) = h * ms1t_.col(i);
+            W2t.col(i).setZero();
+          } else if (kind == 1) {
+            W1t.col(i).setZero();
+            W2t.col(i) = h * ms2t_.col(i);
+          } else {
+            W1t.col(i) = h * ms2t_.col(i);
+            W2t.col(i).setZero();
+          }
         }
         Eigen::Matrix<double, 16, 16> X;
-        X.noalias() = ms1_.transpose() * W1;
-        X.noalias() += ms2_.transpose() * W2;
+        X.noalias() = ms1t_ * W1t.transpose();
+        X.noalias() += ms2t_ * W2t.transpose();
         const Eigen::Matrix<double, 16, 16> Hs = X + X.transpose();
         for (int c = 0; c < 3; ++c) K.block<16, 16>(16 * c, 16 * c) += Hs;
       }
     }
+    if (km && !same) {
+      to_dof_major(K, membrane_stiffness);
+      K.setZero();
+    }
+    if (!forces && !kb) return;
     // Bending: x = (r_1, r_2, r_11, r_22, r_12) at every point at once.
-    const Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxBendingRows, 3> X = bend_c_ * E;  // row 5 g + k: x_k at point g
+    const Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxBendingRows, 3> X = bend_c_.lazyProduct(E);  // row 5 g + k: x_k at point g
     Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxBendingRows, 3> grad(5 * ng, 3);
     std::array<BendingMatrix, 6> Y;  // pairs (d, c), d >= c: (0,0) (1,0) (2,0) (1,1) (2,1) (2,2)
     static constexpr int kPairD[6] = {0, 1, 2, 1, 2, 2}, kPairC[6] = {0, 0, 0, 1, 1, 2};
-    if (stiffness)
+    if (kb)
       for (BendingMatrix& y : Y) y.resize(5 * ng, 16);
     for (int g = 0; g < ng; ++g) {
       const double w = bending_[g].w;
@@ -581,7 +626,7 @@ class PlateElement {
       }
       const Eigen::Matrix<double, 15, 1> gr = Gb * Mv;
       for (int k = 0; k < 5; ++k) grad.row(5 * g + k) = gr.segment<3>(3 * k).transpose();
-      if (!stiffness) continue;
+      if (!kb) continue;
       Eigen::Matrix<double, 15, 15> H = (Gb * (w * bend_)) * Gb.transpose();
       const V3 B = Mv[0] * x[2] + Mv[1] * x[3] + Mv[2] * x[4];
       const double s = B.dot(n), inv7 = inv5 / nn;
@@ -612,23 +657,31 @@ class PlateElement {
         Y[p].middleRows<5>(5 * g).noalias() = Hdc * C;
       }
     }
-    Eigen::Map<Eigen::Matrix<double, 16, 3>>(f.data()).noalias() += bend_c_.transpose() * grad;
-    for (int m = 0; m < 16; ++m)
-      for (int c = 0; c < 3; ++c) (*forces)[3 * m + c] = f[16 * c + m];
-    if (!stiffness) return;
+    if (forces) {
+      Eigen::Map<Eigen::Matrix<double, 16, 3>>(f.data()).noalias() += bend_c_.transpose().lazyProduct(grad);
+      for (int m = 0; m < 16; ++m)
+        for (int c = 0; c < 3; ++c) (*forces)[3 * m + c] = f[16 * c + m];
+    }
+    if (!kb) return;
     for (int p = 0; p < 6; ++p) K.block<16, 16>(16 * kPairD[p], 16 * kPairC[p]).noalias() += bend_c_.transpose() * Y[p];
-    stiffness->resize(48, 48);
+    to_dof_major(K, bending_stiffness);
+  }
+
+ private:
+  // The lower triangle of a component-major tangent (index 16 c + m) to the full dof-major one (3 m + c).
+  static void to_dof_major(const Matrix48& K, Matrix48* out) {
     for (int j = 0; j < 48; ++j)
       for (int i = j; i < 48; ++i) {
         const int oi = 3 * (i % 16) + i / 16, oj = 3 * (j % 16) + j / 16;
-        (*stiffness)(oi, oj) = K(i, j);
-        (*stiffness)(oj, oi) = K(i, j);
+        (*out)(oi, oj) = K(i, j);
+        (*out)(oj, oi) = K(i, j);
       }
   }
 
   double a_, b_, h_, mu_;
   PlateIntegration integration_;
   SampleMatrix ms1_, ms2_;
+  Eigen::Matrix<double, 16, Eigen::Dynamic, 0, 16, kMaxSamples> ms1t_, ms2t_;
   BendingMatrix bend_c_;
   Eigen::MatrixXd membrane_u_;
   bool membrane_chol_ok_ = false;

@@ -35,8 +35,12 @@ struct PlateExperiment {
   /// Statics stop at 1e-8 of the unit-aware norm (4 nm on a 0.4 m plate): the round-off of the
   /// membrane forces (E h 1e-16 b ~ 1e-9 N) moves the soft bending directions by ~1e-10 m, so the
   /// default 1e-11 can be out of reach.
+  /// Its bending tangent turns slowly (stiffness ~ h^3 against the membrane's ~ h): the elements'
+  /// bending tangents are reused for 20 iteration matrices (the paper's plate still takes 2.0 Newton
+  /// iterations per step; 2.4 s -> 2.9 s CPU for its 10 s when they are always fresh).
   PlateExperiment() {
     simulation.integrator.refactor_every_step = true;
+    simulation.integrator.tangent_reuse_steps = 20;
     simulation.statics.tolerance = 1e-8;
   }
 };

@@ -63,17 +63,41 @@ struct PlateLoad {
   double edge_moment_nm = 0.0;
 };
 
-/// Sparse LDL^T (Eigen's SimplicialLDLT, AMD ordering) of a symmetric iteration matrix; the pattern is
-/// analysed once and reused (every matrix of a model has the same pattern).
+/// The factorisation of a symmetric iteration matrix. A plate's matrix is block tridiagonal (the
+/// nodes of one row across the width form a block: an element couples two neighbouring rows), so
+/// it is factorised as A = L L^T block by block with dense Cholesky kernels (Eigen's LLT): O(n b^2)
+/// for blocks of b = 12 (ny + 1) coordinates, 3-4 times faster than a general sparse LDL^T at the
+/// paper's 4 x 2 mesh. The block size is found from the pattern at the first factorisation (the
+/// smallest divisor of n for which the pattern is block tridiagonal). A matrix that is not positive
+/// definite there (statics near a limit point) or not block tridiagonal falls back to Eigen's
+/// SimplicialLDLT (AMD ordering), whose pattern is analysed once and reused.
 class PlateSolver {
  public:
   bool factorize(const Eigen::SparseMatrix<double>& a);
   void solve_in_place(Eigen::VectorXd& b) const;
   void solve_in_place(Eigen::MatrixXd& b) const;
+  /// The block size in use (0 before the first factorisation or when the sparse LDL^T is in use).
+  int block_size() const { return blocks_valid_ ? block_ : 0; }
 
  private:
+  bool factorize_blocks(const Eigen::SparseMatrix<double>& a);
+  template <typename Rhs>
+  void solve_blocks(Rhs& b) const;
+
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
-  bool analysed_ = false;
+  bool analysed_ = false, ldlt_analysed_ = false, use_blocks_ = false, blocks_valid_ = false;
+  int block_ = 0, blocks_ = 0;
+  std::vector<Eigen::MatrixXd> diag_;  // L_kk (lower triangles)
+  std::vector<Eigen::MatrixXd> sub_;   // L_(k+1)k
+};
+
+/// Element bending tangents kept from an earlier configuration (PlateElement::split_forces): the
+/// integrator's cache for PlateModel::iteration_matrix.
+struct PlateTangentCache {
+  std::vector<PlateElement::Matrix48> bending;
+  int age = -1;     ///< iteration matrices formed from them since they were computed; -1: none
+  int max_age = 0;  ///< form at most this many from them (0: the bending parts are always fresh)
+  void invalidate() { age = -1; }
 };
 
 /// A point of the free edge: its element and the shape-function rows giving y = (r, r_1, r_2) there.
@@ -94,6 +118,7 @@ class PlateModel {
   using Matrix = Eigen::SparseMatrix<double>;
   using Solver = PlateSolver;
   using Load = PlateLoad;
+  using TangentCache = PlateTangentCache;
   /// A state is rejected when a membrane strain exceeds this (a steel plate would have yielded long
   /// before, so the integration diverged).
   static constexpr double kMaxMembraneStrain = 0.05;
@@ -197,11 +222,18 @@ class PlateModel {
   /// the Newton matrix of the residual (the tip body's velocity tangents are left out, and so is the
   /// edge moment's stiffness, which add_load_stiffness adds).
   void iteration_matrix(const Eigen::VectorXd& q, double c_m, double c_d, double c_k, const Parameters<double>& p,
-                        double load_factor, Matrix* S) const;
+                        double load_factor, Matrix* S) const {
+    iteration_matrix(q, c_m, c_d, c_k, p, load_factor, nullptr, S);
+  }
+  /// The same with the elements' bending tangents taken from *cache while it is young enough
+  /// (cache->age < cache->max_age), else computed and stored there: only the Newton matrix differs,
+  /// by the bending stiffness's change since (small against the membrane's, which is always fresh).
+  void iteration_matrix(const Eigen::VectorXd& q, double c_m, double c_d, double c_k, const Parameters<double>& p,
+                        double load_factor, PlateTangentCache* cache, Matrix* S) const;
   /// S += c (-d/dq of the load's forces) for a configuration-dependent load (the edge moment).
   void add_load_stiffness(const Eigen::VectorXd& q, const PlateLoad& load, double c, Matrix* S) const;
   /// A zeroed matrix of the model's sparsity pattern.
-  Matrix make_matrix() const { return pattern_; }
+  Matrix make_matrix() const;
 
   /// Empty when q is a state the model describes; otherwise what is wrong with it.
   std::string check_state(const Eigen::VectorXd& q) const;
@@ -214,7 +246,8 @@ class PlateModel {
  private:
   template <typename T>
   void add_edge_moment(const VectorX<T>& q, double scale, VectorX<T>* r) const;
-  void add_element_matrix(int k, const Eigen::MatrixXd& ke, double c, Matrix* S) const;
+  template <typename ElementMatrix>
+  void add_element_matrix(int k, const ElementMatrix& ke, double c, Matrix* S) const;
 
   PlateSpec spec_;
   int nx_, ny_;
@@ -227,6 +260,10 @@ class PlateModel {
   std::vector<std::vector<int>> slots_;        // element (i, j) -> index into the matrix values, -1 if none
   std::vector<double> edge_weights_;           // share of the edge moment of free-edge node j
   Matrix pattern_, mass_;
+  // The mass matrix is M_scalar (x) I3 (positions and slopes interpolated alike in x, y, z): its
+  // scalar part in CSC form, on coordinates d / 3, for the residual's M (a + alpha v).
+  std::vector<int> mass_outer_, mass_inner_;
+  std::vector<double> mass_value_;
   Eigen::VectorXd gravity_, scale_, flat_;
   PlateLoad no_load_;
 };
@@ -278,8 +315,12 @@ void PlateModel::residual(const VectorX<T>& q, const VectorX<T>& v, const Vector
   }
   // Plate inertia and mass-proportional damping M (a + alpha v), gravity and the load.
   const VectorX<T> w = a + p.alpha_per_s * v;
-  for (int j = 0; j < mass_.outerSize(); ++j)
-    for (Matrix::InnerIterator it(mass_, j); it; ++it) (*r)[it.row()] += it.value() * w[j];
+  for (int j = 0; j + 1 < static_cast<int>(mass_outer_.size()); ++j)
+    for (int k = mass_outer_[j]; k < mass_outer_[j + 1]; ++k) {
+      const int i = mass_inner_[k];
+      const double m = mass_value_[k];
+      for (int c = 0; c < 3; ++c) (*r)[3 * i + c] += m * w[3 * j + c];
+    }
   for (int i = 0; i < n; ++i) (*r)[i] -= load_factor * gravity_[i];
   if (load.force.size() == n)
     for (int i = 0; i < n; ++i) (*r)[i] -= load_factor * load.force[i];

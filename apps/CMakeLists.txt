@@ -20,6 +20,12 @@ add_library(flexid_cli STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/report/chart_assets.cc
   yaml_section.cc)
 target_include_directories(flexid_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+if(FLEXID_SANITIZE)
+  # The report's one long function of JSON literals (Vega specs) takes GCC over 10 CPU minutes to
+  # optimise with the sanitizers' instrumentation; unoptimised it takes under one and is still
+  # fully instrumented.
+  set_source_files_properties(report/report.cc PROPERTIES COMPILE_OPTIONS "-O0")
+endif()
 target_link_libraries(flexid_cli PUBLIC flexid::ancf flexid::identify flexid::tracker yaml-cpp
                       nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE flexid_options)
 

@@ -324,10 +324,19 @@ void PlateModel::iteration_matrix(const Eigen::VectorXd& q, double c_m, double c
   double* val = S->valuePtr();
   const double* mval = mass_.valuePtr();
   for (int i = 0; i < nnz; ++i) val[i] = cmass * mval[i];
-  if (cstiff != 0.0) {
-    PlateElement::Matrix48 ke, kb;
-    const bool reuse = cache && cache->age >= 0 && cache->age < cache->max_age &&
-                       static_cast<int>(cache->bending.size()) == num_elements();
+  const bool fused = cache && cache->membrane_valid && cache->membrane_q.size() == q.size() && cache->membrane_q == q;
+  if (cache) cache->membrane_valid = false;
+  if (cstiff != 0.0 && fused) {
+    // The residual's pass left the tangents at this q.
+    PlateElement::Matrix48 ke;
+    for (int k = 0; k < num_elements(); ++k) {
+      ke = cache->membrane[k] + cache->bending[k];
+      add_element_matrix(k, ke, cstiff, S);
+    }
+    cache->age = cache->bending_fresh ? 1 : cache->age + 1;
+  } else if (cstiff != 0.0) {
+    PlateElement::Matrix48 ke;
+    const bool reuse = cache && cache->bending_reusable(num_elements());
     if (cache && !reuse) cache->bending.resize(num_elements());
     for (int k = 0; k < num_elements(); ++k) {
       const Vector48<double> e = element_coordinates(q, k);
@@ -357,6 +366,36 @@ void PlateModel::iteration_matrix(const Eigen::VectorXd& q, double c_m, double c
     const Eigen::Matrix<double, 48, 48> ke = Wm.transpose() * st * Wm;
     add_element_matrix(tip_point_.element, ke, 1.0, S);
   }
+}
+
+void PlateModel::residual_with_tangents(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& a,
+                                        const Parameters<double>& p, PlateTangentCache* cache, Eigen::VectorXd* r) const {
+  const int ne = num_elements();
+  r->setZero(num_dofs());
+  const bool bending_fresh = !cache->bending_reusable(ne);
+  cache->membrane.resize(ne);
+  if (bending_fresh) cache->bending.resize(ne);
+  const bool stiffness_damping = p.beta_s != 0.0;
+  Vector48<double> qe, ve;
+  PlateElement::Matrix48 kb;
+  for (int k = 0; k < ne; ++k) {
+    const Vector48<double> e = element_coordinates(q, k);
+    element_.split_forces(e, &qe, &cache->membrane[k], bending_fresh ? &cache->bending[k] : nullptr);
+    const std::array<int, 48>& d = dofs_[k];
+    Vector48<double> f = p.stiffness_factor * qe;
+    if (stiffness_damping) {
+      // beta s K(q) v needs the exact tangent: the bending part at q too.
+      if (!bending_fresh) element_.split_forces(e, nullptr, nullptr, &kb);
+      for (int i = 0; i < 48; ++i) ve[i] = d[i] >= 0 ? v[d[i]] : 0.0;
+      f += (p.beta_s * p.stiffness_factor) * ((cache->membrane[k] + (bending_fresh ? cache->bending[k] : kb)) * ve);
+    }
+    for (int i = 0; i < 48; ++i)
+      if (d[i] >= 0) (*r)[d[i]] += f[i];
+  }
+  add_nonelastic_residual(q, v, a, p, 1.0, no_load_, r);
+  cache->membrane_q = q;
+  cache->membrane_valid = true;
+  cache->bending_fresh = bending_fresh;
 }
 
 void PlateModel::add_load_stiffness(const Eigen::VectorXd& q, const PlateLoad& load, double c, Matrix* S) const {

@@ -130,6 +130,41 @@ TEST(PlateModel, ResidualInertiaIsTheMassMatrixTimesTheAcceleration) {
   EXPECT_LT((r1 - r0 - ma).cwiseAbs().maxCoeff(), 1e-9 * ma.cwiseAbs().maxCoeff());
 }
 
+TEST(PlateModel, ResidualWithTangentsIsTheResidualAndLeavesTheExactMatrix) {
+  // The one-pass residual + element tangents against the separate residual and iteration matrix,
+  // with Rayleigh beta (its K v term needs the exact tangent) at a moving, deformed state: equal to
+  // round-off; and the matrix formed at a different q does not use the left tangents.
+  const PlateModel model(paper_plate(3, 2));
+  Parameters<double> p = model.nominal_parameters();
+  p.alpha_per_s = 0.05;
+  p.beta_s = 1e-4;
+  const Eigen::VectorXd q = deformed(model, 0.02);
+  const Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(model.num_dofs(), -0.1, 0.1);
+  const Eigen::VectorXd a = Eigen::VectorXd::LinSpaced(model.num_dofs(), 2.0, -1.0);
+  Eigen::VectorXd r_plain, r_fused;
+  model.residual<double>(q, v, a, p, &r_plain);
+  PlateTangentCache cache;
+  cache.max_age = 20;
+  for (int pass = 0; pass < 2; ++pass) {  // pass 1: the bending tangents are reused (from this q)
+    model.residual_with_tangents(q, v, a, p, &cache, &r_fused);
+    EXPECT_LT((r_fused - r_plain).cwiseAbs().maxCoeff(), 1e-13 * r_plain.cwiseAbs().maxCoeff());
+    PlateModel::Matrix exact = model.make_matrix(), fused = model.make_matrix();
+    model.iteration_matrix(q, 1.0, 5e-4, 2.6e-7, p, 1.0, &exact);
+    model.iteration_matrix(q, 1.0, 5e-4, 2.6e-7, p, 1.0, &cache, &fused);
+    EXPECT_LT((Eigen::MatrixXd(exact) - Eigen::MatrixXd(fused)).cwiseAbs().maxCoeff(),
+              1e-13 * Eigen::MatrixXd(exact).cwiseAbs().maxCoeff());
+    EXPECT_EQ(cache.age, pass + 1);
+    EXPECT_FALSE(cache.membrane_valid);  // consumed
+  }
+  model.residual_with_tangents(q, v, a, p, &cache, &r_fused);
+  const Eigen::VectorXd q2 = deformed(model, 0.03);
+  PlateModel::Matrix exact = model.make_matrix(), other = model.make_matrix();
+  cache.invalidate();
+  model.iteration_matrix(q2, 1.0, 5e-4, 2.6e-7, p, 1.0, &exact);
+  model.iteration_matrix(q2, 1.0, 5e-4, 2.6e-7, p, 1.0, &cache, &other);
+  EXPECT_EQ((Eigen::MatrixXd(exact) - Eigen::MatrixXd(other)).cwiseAbs().maxCoeff(), 0.0);
+}
+
 TEST(PlateModel, ReusedBendingTangentChangesOnlyTheNewtonMatrix) {
   // (1) max_age 0 gives exactly the matrix without a cache. (2) A cache from another state gives a
   // different matrix, close to the exact one (the bending part is small). (3) Dynamics: the paper's

@@ -53,7 +53,7 @@ void BM_PaperPlateRelease10s(benchmark::State& state) {
   state.counters["factorizations"] = static_cast<double>(summary.factorizations);
   state.counters["residuals_per_step"] = static_cast<double>(summary.residual_evaluations) / summary.steps;
 }
-BENCHMARK(BM_PaperPlateRelease10s)->Args({4, 2, 0})->Args({4, 2, 5})->Args({4, 2, 10})->Args({4, 2, 20})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PaperPlateRelease10s)->Args({4, 2, 0})->Args({4, 2, 20})->Args({4, 2, 50})->Args({8, 4, 20})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 Vector48<double> bent_element(const PlateElement& el) {
   Vector48<double> e;

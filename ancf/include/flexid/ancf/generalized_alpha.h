@@ -76,6 +76,12 @@ struct TangentCacheOf<System, std::void_t<typename System::TangentCache>> {
   using type = typename System::TangentCache;
   static constexpr bool kPresent = true;
 };
+// Whether System has residual_with_tangents(q, v, a, p, &cache, &r) (double only): the residual
+// and the element tangents of the iteration matrix at the same q in one pass.
+template <typename System, typename = void>
+struct HasResidualWithTangents : std::false_type {};
+template <typename System>
+struct HasResidualWithTangents<System, std::void_t<decltype(&System::residual_with_tangents)>> : std::true_type {};
 }  // namespace detail
 
 /// Integrates M(q) a + f(q, v) = 0 with generalized-alpha. System is a model (CantileverModel,
@@ -207,14 +213,24 @@ class GeneralizedAlpha {
         acc1_ = acc_base_ + da_ * a1_;
         q1_ = q_base_ + (h * h * beta_) * acc1_;
         v1_ = v_base_ + (h * gamma_) * acc1_;
-        sys_.residual(q1_, v1_, a1_, p_, &r_);
+        const bool factor_now = need_factor || full_newton;
+        // The step's first matrix may reuse cached tangent parts; later ones are exact.
+        if (factor_now) begin_tangent(/*exact=*/full_newton || it > 0);
+        if constexpr (kIsPlainScalar<T> && detail::HasResidualWithTangents<System>::value) {
+          if (factor_now) {
+            sys_.residual_with_tangents(q1_, v1_, a1_, p_, &cache_, &r_);
+          } else {
+            sys_.residual(q1_, v1_, a1_, p_, &r_);
+          }
+        } else {
+          sys_.residual(q1_, v1_, a1_, p_, &r_);
+        }
         ++summary_.residual_evaluations;
         if (!all_finite_vector(r_)) break;
         last_residual_ = 0.0;
         for (Eigen::Index i = 0; i < r_.size(); ++i) last_residual_ = std::max(last_residual_, std::abs(value_of(r_[i])));
-        if (need_factor || full_newton) {
-          // The step's first matrix may reuse cached tangent parts; later ones are exact.
-          refactor(values_of_cheap(q1_), 1.0, cv, cq, /*exact=*/full_newton || it > 0);
+        if (factor_now) {
+          form_and_factor(values_of_cheap(q1_), 1.0, cv, cq);
           factor_step_ = h;
           need_factor = false;
           refactored = true;
@@ -285,10 +301,17 @@ class GeneralizedAlpha {
     s << "simulation failed at t = " << t << " s (step " << summary_.steps + 1 << " of " << opt_.step_s << " s): " << why;
     return s.str();
   }
-  void refactor(const Eigen::VectorXd& q, double cm, double cd, double ck, bool exact = true) {
+  void refactor(const Eigen::VectorXd& q, double cm, double cd, double ck) {
+    begin_tangent(true);
+    form_and_factor(q, cm, cd, ck);
+  }
+  // Before the residual that precedes an iteration matrix: whether that matrix must be exact.
+  void begin_tangent(bool exact) {
+    if (exact) cache_.invalidate();
+    cache_.max_age = opt_.tangent_reuse_steps;
+  }
+  void form_and_factor(const Eigen::VectorXd& q, double cm, double cd, double ck) {
     if constexpr (detail::TangentCacheOf<System>::kPresent) {
-      if (exact) cache_.invalidate();
-      cache_.max_age = opt_.tangent_reuse_steps;
       sys_.iteration_matrix(q, cm, cd, ck, pd_, 1.0, &cache_, &S_);
     } else {
       sys_.iteration_matrix(q, cm, cd, ck, pd_, 1.0, &S_);

@@ -98,6 +98,15 @@ struct PlateTangentCache {
   int age = -1;     ///< iteration matrices formed from them since they were computed; -1: none
   int max_age = 0;  ///< form at most this many from them (0: the bending parts are always fresh)
   void invalidate() { age = -1; }
+  bool bending_reusable(int elements) const {
+    return age >= 0 && age < max_age && static_cast<int>(bending.size()) == elements;
+  }
+
+  // Left by PlateModel::residual_with_tangents for the iteration matrix at the same q: the
+  // membrane tangents (and the bending ones, when they were due) from the residual's own pass.
+  std::vector<PlateElement::Matrix48> membrane;
+  Eigen::VectorXd membrane_q;
+  bool membrane_valid = false, bending_fresh = false;
 };
 
 /// A point of the free edge: its element and the shape-function rows giving y = (r, r_1, r_2) there.
@@ -218,6 +227,12 @@ class PlateModel {
     residual(q, v, a, p, 1.0, no_load_, r);
   }
 
+  /// residual<double>, and in the same pass over the elements their membrane tangents at q (and the
+  /// bending ones when the cache's are not reusable) into *cache, for the iteration matrix that
+  /// Newton forms next at this q (which then skips the elements' second pass).
+  void residual_with_tangents(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& a,
+                              const Parameters<double>& p, PlateTangentCache* cache, Eigen::VectorXd* r) const;
+
   /// S = c_m (M + M_tip) + c_d (alpha (M + M_tip) + beta s K) + c_k (s K - lambda dQ^g_tip/dq):
   /// the Newton matrix of the residual (the tip body's velocity tangents are left out, and so is the
   /// edge moment's stiffness, which add_load_stiffness adds).
@@ -246,6 +261,10 @@ class PlateModel {
  private:
   template <typename T>
   void add_edge_moment(const VectorX<T>& q, double scale, VectorX<T>* r) const;
+  // Everything of the residual but the elastic and stiffness-damping forces.
+  template <typename T>
+  void add_nonelastic_residual(const VectorX<T>& q, const VectorX<T>& v, const VectorX<T>& a, const Parameters<T>& p,
+                               double load_factor, const PlateLoad& load, VectorX<T>* r) const;
   template <typename ElementMatrix>
   void add_element_matrix(int k, const ElementMatrix& ke, double c, Matrix* S) const;
 
@@ -295,8 +314,7 @@ void PlateModel::add_edge_moment(const VectorX<T>& q, double scale, VectorX<T>* 
 template <typename T>
 void PlateModel::residual(const VectorX<T>& q, const VectorX<T>& v, const VectorX<T>& a, const Parameters<T>& p,
                           double load_factor, const PlateLoad& load, VectorX<T>* r) const {
-  const int n = num_dofs();
-  r->setZero(n);
+  r->setZero(num_dofs());
   const bool stiffness_damping = !is_exactly_zero(p.beta_s);
   Vector48<T> qe;
   MatrixXT<T> ke;
@@ -313,6 +331,14 @@ void PlateModel::residual(const VectorX<T>& q, const VectorX<T>& v, const Vector
     for (int i = 0; i < 48; ++i)
       if (d[i] >= 0) (*r)[d[i]] += f[i];
   }
+  add_nonelastic_residual(q, v, a, p, load_factor, load, r);
+}
+
+template <typename T>
+void PlateModel::add_nonelastic_residual(const VectorX<T>& q, const VectorX<T>& v, const VectorX<T>& a,
+                                         const Parameters<T>& p, double load_factor, const PlateLoad& load,
+                                         VectorX<T>* r) const {
+  const int n = num_dofs();
   // Plate inertia and mass-proportional damping M (a + alpha v), gravity and the load.
   const VectorX<T> w = a + p.alpha_per_s * v;
   for (int j = 0; j + 1 < static_cast<int>(mass_outer_.size()); ++j)

@@ -417,7 +417,7 @@ double PlateModel::max_abs_membrane_strain(const Eigen::VectorXd& q) const {
   // strongly bent coarse element has spurious strains that the energy does not see).
   double m = 0.0;
   for (int k = 0; k < num_elements(); ++k)
-    m = std::max(m, element_.membrane_samples<double>(element_coordinates(q, k)).cwiseAbs().maxCoeff());
+    m = std::max(m, element_.max_abs_membrane_sample(element_coordinates(q, k)));
   return m;
 }
 

@@ -165,6 +165,37 @@ TEST(PlateModel, ResidualWithTangentsIsTheResidualAndLeavesTheExactMatrix) {
   EXPECT_EQ((Eigen::MatrixXd(exact) - Eigen::MatrixXd(other)).cwiseAbs().maxCoeff(), 0.0);
 }
 
+TEST(PlateModel, CheckStateRejectsLargeMembraneStrainsAndNaN) {
+  // The free nodes moved out along x by 10 % (1 %) of their distance from the clamp, slopes r_1 =
+  // 1.1 e_x (1.01 e_x): eps_11 is about 0.1 (0.01), and not uniform (the clamped nodes stay).
+  // The largest strain must equal the one from the element's generic sample path (combine(), the
+  // T-templated code, not the stacked products check_state uses), and 0.05 separates the two.
+  const PlateModel model(paper_plate(2, 1));
+  EXPECT_EQ(model.check_state(model.flat_configuration()), "");
+  auto stretched = [&](double f) {
+    Eigen::VectorXd q = model.flat_configuration();
+    for (int i = 1; i <= 2; ++i)
+      for (int j = 0; j <= 1; ++j) {
+        q[model.node_dof(i, j)] *= f;
+        q[model.node_dof(i, j) + 3] = f;
+      }
+    return q;
+  };
+  for (double f : {1.1, 1.01}) {
+    const Eigen::VectorXd q = stretched(f);
+    double ref = 0.0;
+    for (int k = 0; k < model.num_elements(); ++k)
+      ref = std::max(ref, model.element().membrane_samples<double>(model.element_coordinates<double>(q, k)).cwiseAbs().maxCoeff());
+    EXPECT_NEAR(model.max_abs_membrane_strain(q), ref, 1e-14);
+    EXPECT_NEAR(ref, f - 1.0, 0.5 * (f - 1.0));
+  }
+  EXPECT_EQ(model.check_state(stretched(1.01)), "");
+  EXPECT_NE(model.check_state(stretched(1.1)).find("membrane strain"), std::string::npos);
+  Eigen::VectorXd bad = model.flat_configuration();
+  bad[5] = std::nan("");
+  EXPECT_NE(model.check_state(bad).find("not finite"), std::string::npos);
+}
+
 TEST(PlateModel, ReusedBendingTangentChangesOnlyTheNewtonMatrix) {
   // (1) max_age 0 gives exactly the matrix without a cache. (2) A cache from another state gives a
   // different matrix, close to the exact one (the bending part is small). (3) Dynamics: the paper's

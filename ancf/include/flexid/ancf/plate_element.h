@@ -2,6 +2,7 @@
 // bicubic Hermite interpolation of the mid-surface, nonlinear membrane strains and curvatures.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -190,6 +191,16 @@ class PlateElement {
     for (size_t i = 0; i < samples_.size(); ++i)
       z[static_cast<int>(i)] = sample_strain(samples_[i].kind, combine(samples_[i].s, 0, e), combine(samples_[i].s, 1, e));
     return z;
+  }
+
+  /// max |eps| over the membrane strains the energy sees (membrane_samples without allocating) [-].
+  double max_abs_membrane_sample(const Vector48<double>& e) const {
+    const Eigen::Matrix<double, 16, 3> E = Eigen::Map<const Eigen::Matrix<double, 3, 16>>(e.data()).transpose();
+    const Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxSamples, 3> R1 = ms1_.lazyProduct(E), R2 = ms2_.lazyProduct(E);
+    double m = 0.0;
+    for (int i = 0; i < R1.rows(); ++i)
+      m = std::max(m, std::abs(sample_strain<double>(samples_[i].kind, R1.row(i).transpose(), R2.row(i).transpose())));
+    return m;
   }
 
   /// U [J].
@@ -559,7 +570,7 @@ class PlateElement {
           }
         }
       }
-      f.noalias() = Gt * sz;
+      if (forces) f.noalias() = Gt * sz;
       if (km) {
         if (membrane_chol_ok_) {
           // G^T Qm G = (U G)^T (U G) with Qm = U^T U.

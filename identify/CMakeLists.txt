@@ -9,4 +9,6 @@ flexid_library(identify
     src/youngs_modulus.cc
     src/modal_identification.cc
     src/fit.cc
+    src/fit_plate.cc
+    src/plate_modulus.cc
   PUBLIC_DEPENDS flexid::ancf Eigen3::Eigen Ceres::ceres PkgConfig::FFTW3)

@@ -1,5 +1,6 @@
 // The fit: Young's modulus and Rayleigh damping (and optionally a time shift, a calibration
-// correction, beta and the tip mass) by least squares between a simulated and a measured marker path.
+// correction, beta and the tip mass) by least squares between a simulated and a measured marker path:
+// of the beam (planar, x and y) or of the plate (x, y and, when the track has it, z).
 #pragma once
 
 #include <stdexcept>
@@ -9,15 +10,18 @@
 #include <Eigen/Core>
 
 #include "flexid/ancf/experiment.h"
+#include "flexid/ancf/plate_experiment.h"
 
 namespace flexid::identify {
 
 /// A measured marker path: the valid frames only (quality > 0), times increasing [s], world
-/// coordinates of interface.md [m].
+/// coordinates of interface.md [m]. z_m empty: a 2D track (x, y only); otherwise one z per sample
+/// (a plate's track from a 3D source; the beam moves in the x-y plane and takes no z).
 struct MeasuredPath {
   std::vector<double> t_s;
   std::vector<double> x_m;
   std::vector<double> y_m;
+  std::vector<double> z_m;
   size_t size() const { return t_s.size(); }
 };
 
@@ -30,7 +34,8 @@ struct MeasuredPath {
 ///   time_shift_s        fit_time_shift: t0, the simulated time of frame time 0 (the camera started
 ///                       t0 after the release; before the release the marker rests at its start)
 ///   rotation_rad, offset_x_m, offset_y_m   fit_calibration: the simulated point is compared as
-///                       R(rotation) p_sim + offset with the measured one (a small calibration error)
+///                       R(rotation) p_sim + offset with the measured one (a small calibration error);
+///                       for the plate R turns about world z and the offset is in x, y (z unchanged)
 ///   tip_mass_kg         fit_tip_mass (needs a tip body), as a factor on the experiment's mass
 struct FitOptions {
   bool fit_beta = false;
@@ -111,8 +116,10 @@ struct FitSummary {
   double seconds_estimates = 0.0, seconds_least_squares = 0.0, seconds_total = 0.0;
   std::vector<std::string> estimate_log;  ///< what the starting-value estimates did
 
-  /// The fitted path at the measured times (in the measured frame: rotation and offset applied).
-  std::vector<double> x_fit_m, y_fit_m;
+  /// The fitted path at the measured times (in the measured frame: rotation and offset applied);
+  /// z_fit_m only for a track with z_m.
+  std::vector<double> x_fit_m, y_fit_m, z_fit_m;
+  int dimensions = 2;              ///< coordinates compared per frame: 2 (x, y) or 3 (x, y, z)
 
   const FitParameter* find(const std::string& name) const;
   /// A few lines: the unknowns with start, fitted value and std, residual, iterations, time.
@@ -133,6 +140,14 @@ class FitError : public std::runtime_error {
 FitSummary fit_cantilever(const ancf::CantileverExperiment& experiment, const MeasuredPath& track,
                           const FitOptions& options = {});
 
+/// Fits a plate experiment's simulation (ancf::simulate_plate_marker) to the measured path: x, y and,
+/// when track.z_m is not empty, z at every frame. The experiment gives the starting E (the plate's
+/// material E11_pa; the fit scales E11, E22 and E12 together: Parameters::stiffness_factor), the
+/// starting / fixed damping (plate.damping) and the tip body (plate.tip_body). Everything else as
+/// fit_cantilever; the reported youngs_modulus_pa is E11.
+FitSummary fit_plate(const ancf::PlateExperiment& experiment, const MeasuredPath& track,
+                     const FitOptions& options = {});
+
 /// The names of the unknowns for these options, in their order (FitSummary::parameters).
 std::vector<std::string> fit_unknown_names(const FitOptions& options);
 
@@ -141,6 +156,10 @@ std::vector<std::string> fit_unknown_names(const FitOptions& options);
 /// J not null also dr/du from one Jet simulation; with J null one double simulation. For tests
 /// and diagnostics; throws what the simulation throws.
 void fit_residuals(const ancf::CantileverExperiment& experiment, const MeasuredPath& track, const FitOptions& options,
+                   const Eigen::VectorXd& unknowns, Eigen::VectorXd* r, Eigen::MatrixXd* J = nullptr);
+
+/// fit_residuals of the plate: 3 entries per sample (x, y, z) when track.z_m is given, else 2.
+void fit_residuals(const ancf::PlateExperiment& experiment, const MeasuredPath& track, const FitOptions& options,
                    const Eigen::VectorXd& unknowns, Eigen::VectorXd* r, Eigen::MatrixXd* J = nullptr);
 
 /// The mean oscillation period [s] of a sampled signal from its upward crossings of the mean (with

@@ -23,7 +23,8 @@ void read_fit_options(const std::string& file, identify::FitOptions* o) {
   if (!root.IsMap() || !root["fit"]) return;
   // The top level is checked by read_experiment; here only the `fit:` mapping.
   const YamlSection top(file, root, "", {"beam", "plate", "tip_body", "marker_offset_m", "gravity_m_s2", "damping",
-                                         "initial", "simulation", "description", "fit"});
+                                         "initial", "simulation", "description", "fit",
+                                         "marker_attachment_m"});
   const auto fit = top.optional_section(
       "fit", {"beta", "time_shift", "calibration", "tip_mass", "initial_time_shift_s", "max_time_shift_s", "loss",
               "loss_scale_m", "max_iterations", "estimates"});

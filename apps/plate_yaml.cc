@@ -27,7 +27,7 @@ ancf::PlateExperiment read_plate_experiment(const std::string& file) {
   const YAML::Node root = load_yaml_file(file);
   const YamlSection top(file, root, "",
                         {"plate", "tip_body", "marker_offset_m", "marker_attachment_m", "gravity_m_s2", "damping",
-                         "initial", "simulation", "description"});
+                         "initial", "simulation", "description", "fit"});
   ancf::PlateExperiment ex;
   ancf::PlateSpec& p = ex.plate;
   const YamlSection plate =

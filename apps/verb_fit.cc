@@ -11,6 +11,7 @@
 #include "fit_yaml.h"
 #include "flexid/identify/fit.h"
 #include "input_error.h"
+#include "plate_yaml.h"
 #include "track_csv.h"
 #include "verb_fit.h"
 #include "verbs.h"
@@ -19,27 +20,32 @@ namespace flexid::app {
 
 namespace {
 
-identify::MeasuredPath measured_path(const TrackTable& t) {
+// with_z: also z_m (a plate's track from a 3D source); a frame with an empty z_m cell is left out
+// like one without x_m or y_m.
+identify::MeasuredPath measured_path(const TrackTable& t, bool with_z) {
   const auto& x = t.column("x_m");
   const auto& y = t.column("y_m");
   const auto& q = t.column("quality");
   const auto& ts = t.column("t_s");
+  const std::vector<double>* z = with_z ? &t.column("z_m") : nullptr;
   identify::MeasuredPath m;
   for (size_t i = 0; i < t.rows(); ++i) {
-    if (!(q[i] > 0.0) || std::isnan(x[i]) || std::isnan(y[i])) continue;
+    if (!(q[i] > 0.0) || std::isnan(x[i]) || std::isnan(y[i]) || (z && std::isnan((*z)[i]))) continue;
     m.t_s.push_back(ts[i]);
     m.x_m.push_back(x[i]);
     m.y_m.push_back(y[i]);
+    if (z) m.z_m.push_back((*z)[i]);
   }
   if (m.size() == 0)
-    throw InputError(t.file, "no frame with quality > 0 and x_m, y_m (was the track made with a calibration?)");
+    throw InputError(t.file, std::string("no frame with quality > 0 and x_m, y_m") + (z ? ", z_m" : "") +
+                                 " (was the track made with a calibration?)");
   return m;
 }
 
 // NaN (an undetermined std) is written as null.
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-nlohmann::json fit_json(const identify::FitSummary& s, size_t samples) {
+nlohmann::json fit_json(const identify::FitSummary& s, size_t samples, const char* model) {
   nlohmann::json j;
   j["youngs_modulus_pa"] = number(s.youngs_modulus_pa);
   j["youngs_modulus_std_pa"] = number(s.youngs_modulus_std_pa);
@@ -65,6 +71,8 @@ nlohmann::json fit_json(const identify::FitSummary& s, size_t samples) {
   j["correlation_youngs_modulus_alpha"] = number(s.correlation_e_alpha);
   j["termination"] = s.termination;
   if (!s.warning.empty()) j["warning"] = s.warning;
+  j["model"] = model;
+  j["dimensions"] = s.dimensions;
   j["samples"] = samples;
   j["residuals"] = s.residuals;
   j["residual_std_m"] = number(s.residual_std_m);
@@ -89,20 +97,35 @@ nlohmann::json fit_json(const identify::FitSummary& s, size_t samples) {
   return j;
 }
 
+// A 3D fit appends z_m,z_fit_m (the 2D columns keep their places).
 void write_trace(std::ostream& out, const identify::MeasuredPath& m, const identify::FitSummary& s) {
-  out << "t_s,x_m,y_m,x_fit_m,y_fit_m\n";
-  char line[200];
+  const bool z = s.dimensions == 3;
+  out << "t_s,x_m,y_m,x_fit_m,y_fit_m" << (z ? ",z_m,z_fit_m" : "") << "\n";
+  char line[260];
   for (size_t k = 0; k < m.size(); ++k) {
-    std::snprintf(line, sizeof line, "%.6f,%.9e,%.9e,%.9e,%.9e\n", m.t_s[k], m.x_m[k], m.y_m[k], s.x_fit_m[k],
+    std::snprintf(line, sizeof line, "%.6f,%.9e,%.9e,%.9e,%.9e", m.t_s[k], m.x_m[k], m.y_m[k], s.x_fit_m[k],
                   s.y_fit_m[k]);
     out << line;
+    if (z) {
+      std::snprintf(line, sizeof line, ",%.9e,%.9e", m.z_m[k], s.z_fit_m[k]);
+      out << line;
+    }
+    out << "\n";
   }
 }
 
 }  // namespace
 
 void run_fit(const FitArgs& a) {
-  const ancf::CantileverExperiment ex = read_experiment(a.experiment);
+  // A plate experiment (a `plate:` section) is fitted in 3D when the track has z_m.
+  const bool plate = is_plate_experiment(a.experiment);
+  std::unique_ptr<ancf::CantileverExperiment> beam_ex;
+  std::unique_ptr<ancf::PlateExperiment> plate_ex;
+  if (plate) {
+    plate_ex = std::make_unique<ancf::PlateExperiment>(read_plate_experiment(a.experiment));
+  } else {
+    beam_ex = std::make_unique<ancf::CantileverExperiment>(read_experiment(a.experiment));
+  }
   identify::FitOptions o;
   read_fit_options(a.experiment, &o);
   o.fit_beta = o.fit_beta || a.fit_beta;
@@ -122,19 +145,20 @@ void run_fit(const FitArgs& a) {
   } catch (const std::invalid_argument& e) {
     throw InputError("flexid fit", e.what());
   }
-  if (o.fit_tip_mass && !ex.beam.tip_body) throw InputError(a.experiment, "--fit-tip-mass needs a tip_body");
+  const bool has_tip_body = plate ? plate_ex->plate.tip_body.has_value() : beam_ex->beam.tip_body.has_value();
+  if (o.fit_tip_mass && !has_tip_body) throw InputError(a.experiment, "--fit-tip-mass needs a tip_body");
 
   const TrackTable table = read_track_csv(a.track);
-  const identify::MeasuredPath m = measured_path(table);
+  const identify::MeasuredPath m = measured_path(table, plate && table.has("z_m"));
   identify::FitSummary s;
   try {
-    s = identify::fit_cantilever(ex, m, o);
+    s = plate ? identify::fit_plate(*plate_ex, m, o) : identify::fit_cantilever(*beam_ex, m, o);
   } catch (const identify::FitError& e) {
     throw InputError(a.experiment, e.what());
   } catch (const std::invalid_argument& e) {
     throw InputError(a.track, e.what());
   }
-  const std::string json = fit_json(s, m.size()).dump(2) + "\n";
+  const std::string json = fit_json(s, m.size(), plate ? "plate" : "beam").dump(2) + "\n";
   if (!a.trace.empty()) {
     AtomicFile f(a.trace);
     write_trace(f.stream(), m, s);
@@ -154,11 +178,11 @@ void run_fit(const FitArgs& a) {
 Verb add_fit(CLI::App& app) {
   auto a = std::make_shared<FitArgs>();
   CLI::App* cmd = app.add_subcommand("fit", "Fit E and alpha (Ceres) so that the simulated marker path matches the track");
-  cmd->add_option("experiment", a->experiment, "experiment.yaml (E is the starting value; optional fit: section)")
+  cmd->add_option("experiment", a->experiment, "experiment.yaml, beam or plate (E is the starting value; optional fit: section)")
       ->required();
-  cmd->add_option("track", a->track, "TRACK.csv (x_m, y_m; quality-0 frames are left out)")->required();
+  cmd->add_option("track", a->track, "TRACK.csv (x_m, y_m, and z_m for a plate when present; quality-0 frames are left out)")->required();
   cmd->add_option("-o,--output", a->output, "FIT.json; default: stdout");
-  cmd->add_option("--trace", a->trace, "TRACE.csv: t_s,x_m,y_m,x_fit_m,y_fit_m");
+  cmd->add_option("--trace", a->trace, "TRACE.csv: t_s,x_m,y_m,x_fit_m,y_fit_m (+ z_m,z_fit_m in 3D)");
   cmd->add_flag("--fit-beta", a->fit_beta, "also fit Rayleigh beta");
   cmd->add_flag("--fit-time-shift", a->fit_time_shift, "also fit t0, the time from the release to frame 0");
   cmd->add_flag("--fit-calibration", a->fit_calibration, "also fit a small calibration rotation and offset");

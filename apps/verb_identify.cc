@@ -13,8 +13,10 @@
 #include "experiment_yaml.h"
 #include "flexid/identify/material.h"
 #include "flexid/identify/modal_identification.h"
+#include "flexid/identify/plate_modulus.h"
 #include "flexid/identify/youngs_modulus.h"
 #include "input_error.h"
+#include "plate_yaml.h"
 #include "track_csv.h"
 #include "verbs.h"
 
@@ -98,14 +100,20 @@ void run_identify(const IdentifyArgs& a) {
     throw InputError(a.track, "no valid samples of '" + a.signal + "' (every frame has quality 0 or an empty cell)");
 
   std::unique_ptr<ancf::CantileverExperiment> ex;
+  std::unique_ptr<ancf::PlateExperiment> plate;
   identify::SpecTolerances tol;
   if (!a.experiment.empty()) {
-    ex = std::make_unique<ancf::CantileverExperiment>(read_experiment(a.experiment));
-    tol = read_experiment_tolerances(a.experiment);
+    if (is_plate_experiment(a.experiment)) {
+      plate = std::make_unique<ancf::PlateExperiment>(read_plate_experiment(a.experiment));
+    } else {
+      ex = std::make_unique<ancf::CantileverExperiment>(read_experiment(a.experiment));
+      tol = read_experiment_tolerances(a.experiment);
+    }
   }
 
   identify::IdentifyOptions opt;
   if (ex) opt.reference_length_m = ex->beam.length_m;
+  if (plate) opt.reference_length_m = plate->plate.length_m;
   identify::Identifier id(opt);
   identify::Signal sig{smp.t_s, smp.value, smp.frame};
   identify::Identification r;
@@ -176,6 +184,28 @@ void run_identify(const IdentifyArgs& a) {
                        {"thickness_m", tol.thickness_m}, {"density_kg_m3", tol.density_kg_m3},
                        {"tip_mass_kg", tol.tip_mass_kg}};
   }
+  if (plate && !r.modes.empty()) {
+    // The plate: E from f1 by the ANCF plate linearised about its gravity equilibrium (plate_modulus.h).
+    const auto& m1 = r.modes.front().fit;
+    std::vector<identify::ModulusEstimate> est;
+    try {
+      est = identify::plate_youngs_modulus_estimates(plate->plate, m1.f_hz, m1.f_std_hz, plate->simulation.statics);
+    } catch (const std::exception& e) {
+      warnings.push_back(std::string("the plate's Young's modulus failed (") + e.what() + ")");
+    }
+    if (!est.empty()) {
+      json ej = json::array();
+      for (const auto& e : est)
+        ej.push_back({{"method", e.method}, {"description", e.description}, {"youngs_modulus_pa", e.youngs_modulus_pa},
+                      {"std_pa", e.std_pa}, {"std_from_frequency_pa", e.std_from_frequency_pa},
+                      {"std_from_geometry_pa", e.std_from_geometry_pa}});
+      const identify::ModulusEstimate& best = est.back();  // gravity-aware when there is gravity
+      j["youngs_modulus_pa"] = best.youngs_modulus_pa;
+      j["youngs_modulus_std_pa"] = best.std_pa;
+      j["youngs_modulus_method"] = best.method;
+      j["youngs_modulus_estimates"] = ej;
+    }
+  }
   const json ray = rayleigh_json(r.modes);
   if (!ray.is_null()) j["rayleigh"] = ray;
   j["warnings"] = warnings;
@@ -197,7 +227,7 @@ Verb add_identify(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("identify", "Natural frequencies, damping, Young's modulus and Rayleigh constants from a track");
   cmd->add_option("track", args->track, "TRACK.csv")->required();
   cmd->add_option("--signal", args->signal, "the column to analyse (default y_m)");
-  cmd->add_option("--experiment", args->experiment, "experiment.yaml: gives E (three ways) and the beam length");
+  cmd->add_option("--experiment", args->experiment, "experiment.yaml: gives E (beam: three ways; plate: ANCF with and without gravity) and the length");
   cmd->add_option("-o,--output", args->output, "ID.json; default: stdout");
   return {cmd, [args] { run_identify(*args); }};
 }

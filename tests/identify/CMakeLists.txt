@@ -4,6 +4,7 @@ flexid_test(test_identify SOURCES
   modal_identification_test.cc
   log_decrement_test.cc
   youngs_modulus_test.cc
+  plate_modulus_test.cc
   identify_cli_test.cc
   spectrum_test.cc
   LIBS flexid::identify)
@@ -11,5 +12,7 @@ target_link_libraries(test_identify PRIVATE nlohmann_json::nlohmann_json)
 flexid_test(test_fit SOURCES
   fit_test.cc
   fit_cli_test.cc
+  fit_plate_test.cc
+  fit_plate_cli_test.cc
   LIBS flexid::identify nlohmann_json::nlohmann_json)
 add_dependencies(test_fit flexid)

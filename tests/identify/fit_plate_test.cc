@@ -1,0 +1,154 @@
+// The plate's Ceres fit against truth that is not the fit: synthetic 3D tracks simulated by ancf with
+// known E and alpha (double, on the step grid, the fit's own mesh and step) plus seeded noise;
+// derivatives against central differences of double simulations.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "fit_test_util.h"
+#include "flexid/identify/fit.h"
+#include "plate_test_util.h"
+
+namespace flexid::identify {
+namespace {
+
+using testing::paper_plate;
+using testing::sanitized;
+using testing::synthetic_plate_track;
+
+// d r / d u of the plate's 3D residuals from one Jet simulation against central differences of
+// double simulations, for every unknown at once (8 unknowns, the Jet<4> path). Steps: relative 1e-3
+// (E, tip mass), absolute for alpha 1e-3 /s, beta 2e-5 s (about 1 % of the 1 / omega of the modes
+// that beta damps, 1e-3 s), t0 1e-5 s, rotation 1e-5, offsets 1e-5 m. The integrator's Newton
+// tolerance is 1e-8 of the length (4 nm; the plate's membrane round-off keeps it from much less):
+// Jet and double runs take different Newton paths, so their values differ by up to ~4e-9 m, and a
+// difference carries up to 4e-9 m / (step |dr/du|) of noise per entry (<= 5e-4 for beta, the
+// smallest column times its step; <= 1e-5 for the others); with the O(step^2) truncation the
+// columns must agree to 1e-3 of their norm (measured: 3e-7 for E, 1e-7 for alpha, 5e-4 for beta).
+TEST(PlateFitDerivatives, JacobianMatchesCentralDifferencesOfDoubleSimulations) {
+  const ancf::PlateExperiment ex = paper_plate(2, 1);
+  const double duration = sanitized() ? 0.1 : 0.3;
+  const MeasuredPath track = synthetic_plate_track(ex, 250, duration, 1e-4, 7);
+  FitOptions o;
+  o.fit_beta = o.fit_time_shift = o.fit_calibration = o.fit_tip_mass = true;
+  const std::vector<std::string> names = fit_unknown_names(o);
+  ASSERT_EQ(names.size(), 8u);
+  Eigen::VectorXd u(8);
+  u << 2.1e11, 0.06, 5e-5, 0.012, 0.01, 1e-3, -2e-3, 0.41;
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  fit_residuals(ex, track, o, u, &r, &J);
+  ASSERT_EQ(J.rows(), 3 * static_cast<int>(track.size()));
+  Eigen::VectorXd r_double;
+  fit_residuals(ex, track, o, u, &r_double, nullptr);
+  EXPECT_LT((r - r_double).cwiseAbs().maxCoeff(), 1e-8) << "Jet values equal the double simulation's";
+  const double step[8] = {2.1e11 * 1e-3, 1e-3, 2e-5, 1e-5, 1e-5, 1e-5, 1e-5, 0.41 * 1e-3};
+  for (int j = 0; j < 8; ++j) {
+    Eigen::VectorXd up = u, um = u, rp, rm;
+    up[j] += step[j];
+    um[j] -= step[j];
+    fit_residuals(ex, track, o, up, &rp, nullptr);
+    fit_residuals(ex, track, o, um, &rm, nullptr);
+    const Eigen::VectorXd fd = (rp - rm) / (2 * step[j]);
+    const double err = (J.col(j) - fd).norm() / J.col(j).norm();
+    std::printf("  %-18s |J| %.4e  |J - FD| / |J| %.2e\n", names[j].c_str(), J.col(j).norm(), err);
+    EXPECT_LT(err, 1e-3) << names[j] << ": |J - FD| / |J| = " << err;
+    EXPECT_GT(J.col(j).norm(), 0.0) << names[j];
+  }
+  // The z rows carry derivatives too (the plate moves in z under the tip force's 0.05 N).
+  double z_norm = 0;
+  for (int k = 0; k < static_cast<int>(track.size()); ++k) z_norm += J.row(3 * k + 2).head(2).squaredNorm();
+  EXPECT_GT(z_norm, 0.0);
+}
+
+// The residuals at the truth minus the noise-free path: equal to minus the noise (the simulated
+// marker is the same ancf run that made the track), in x, y and z.
+TEST(PlateFitDerivatives, ResidualsAreSimulatedMinusMeasured) {
+  const ancf::PlateExperiment ex = paper_plate(2, 1);
+  const MeasuredPath noisy = synthetic_plate_track(ex, 250, 0.2, 1e-4, 3);
+  const MeasuredPath clean = synthetic_plate_track(ex, 250, 0.2, 0.0, 3);
+  Eigen::VectorXd u(2), r;
+  u << 2e11, 0.05;
+  fit_residuals(ex, noisy, FitOptions{}, u, &r);
+  ASSERT_EQ(r.size(), 3 * static_cast<int>(noisy.size()));
+  for (size_t k = 0; k < noisy.size(); ++k) {
+    EXPECT_NEAR(r[3 * k], clean.x_m[k] - noisy.x_m[k], 1e-12);
+    EXPECT_NEAR(r[3 * k + 1], clean.y_m[k] - noisy.y_m[k], 1e-12);
+    EXPECT_NEAR(r[3 * k + 2], clean.z_m[k] - noisy.z_m[k], 1e-12);
+  }
+  // A 2D track: two residuals per frame, the same x and y.
+  MeasuredPath flat = noisy;
+  flat.z_m.clear();
+  Eigen::VectorXd r2;
+  fit_residuals(ex, flat, FitOptions{}, u, &r2);
+  ASSERT_EQ(r2.size(), 2 * static_cast<int>(noisy.size()));
+  for (size_t k = 0; k < noisy.size(); ++k) EXPECT_DOUBLE_EQ(r2[2 * k + 1], r[3 * k + 1]);
+}
+
+struct Recovery {
+  FitSummary fit;
+  double seconds = 0;
+};
+
+// Truth E = 200 GPa, alpha = 0.05 /s; the fit starts from E = 230 GPa (+15 %) and alpha = 0.
+Recovery recover(bool with_z, double duration_s) {
+  const ancf::PlateExperiment truth = paper_plate(2, 1);
+  const MeasuredPath track = synthetic_plate_track(truth, 250, duration_s, 1e-4, 11, with_z);
+  ancf::PlateExperiment start = truth;
+  start.plate.material = ancf::PlateMaterial::isotropic(2.3e11, 0.3);
+  start.plate.damping.alpha_per_s = 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  Recovery out;
+  out.fit = fit_plate(start, track);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("%s\n  wall %.2f s\n", out.fit.brief_report().c_str(), out.seconds);
+  for (const auto& l : out.fit.estimate_log) std::printf("  %s\n", l.c_str());
+  return out;
+}
+
+// Tolerances: E within 0.5 % and alpha within 10 % of the truth (the issue's). With 0.1 mm of noise
+// on ~750 frames of a ~9 mm oscillation the stds are ~0.01 % (E) and ~1 % (alpha); truth and fit
+// share mesh and step, so only the noise separates them.
+TEST(PlateFitRecovery, ThreeDimensionalTrackFromFifteenPercentOff) {
+  const Recovery rc = recover(true, sanitized() ? 1.5 : 3.0);
+  const FitSummary& s = rc.fit;
+  EXPECT_EQ(s.dimensions, 3);
+  EXPECT_EQ(s.z_fit_m.size(), s.x_fit_m.size());
+  EXPECT_NEAR(s.youngs_modulus_pa, 2e11, 0.005 * 2e11);
+  EXPECT_NEAR(s.alpha_per_s, 0.05, 0.005);
+  EXPECT_TRUE(s.converged) << s.warning;
+  // The residual is the noise: rms within 20 % of 0.1 mm.
+  EXPECT_NEAR(s.rms_residual_m, 1e-4, 2e-5);
+}
+
+TEST(PlateFitRecovery, TwoDimensionalTrackWorksToo) {
+  if (sanitized()) GTEST_SKIP() << "the 3D recovery covers the sanitized build";
+  const Recovery rc = recover(false, 3.0);
+  const FitSummary& s = rc.fit;
+  EXPECT_EQ(s.dimensions, 2);
+  EXPECT_TRUE(s.z_fit_m.empty());
+  EXPECT_NEAR(s.youngs_modulus_pa, 2e11, 0.005 * 2e11);
+  EXPECT_NEAR(s.alpha_per_s, 0.05, 0.005);
+}
+
+TEST(PlateFitOptions, BadTracksAreInvalidArguments) {
+  const ancf::PlateExperiment ex = paper_plate(2, 1);
+  MeasuredPath m = synthetic_plate_track(ex, 250, 0.05, 0.0, 1);
+  MeasuredPath short_z = m;
+  short_z.z_m.pop_back();
+  EXPECT_THROW(fit_plate(ex, short_z), std::invalid_argument);
+  MeasuredPath nan_z = m;
+  nan_z.z_m[3] = std::nan("");
+  EXPECT_THROW(fit_plate(ex, nan_z), std::invalid_argument);
+  // The beam takes no z.
+  const ancf::CantileverExperiment beam = testing::paper_case(2, 0.1);
+  MeasuredPath beam_track = testing::synthetic_track(beam, 250, 0.05, 0, 0, 0);
+  beam_track.z_m.assign(beam_track.size(), 0.0);
+  EXPECT_THROW(fit_cantilever(beam, beam_track), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace flexid::identify

@@ -21,15 +21,16 @@ using testing::synthetic_plate_track;
 
 // d r / d u of the plate's 3D residuals from one Jet simulation against central differences of
 // double simulations, for every unknown at once (8 unknowns, the Jet<4> path). Steps: relative 1e-3
-// (E, tip mass), absolute for alpha 1e-3 /s, beta 2e-5 s (about 1 % of the 1 / omega of the modes
-// that beta damps, 1e-3 s), t0 1e-5 s, rotation 1e-5, offsets 1e-5 m. The integrator's Newton
-// tolerance is 1e-8 of the length (4 nm; the plate's membrane round-off keeps it from much less):
-// Jet and double runs take different Newton paths, so their values differ by up to ~4e-9 m, and a
-// difference carries up to 4e-9 m / (step |dr/du|) of noise per entry (<= 5e-4 for beta, the
-// smallest column times its step; <= 1e-5 for the others); with the O(step^2) truncation the
-// columns must agree to 1e-3 of their norm (measured: 3e-7 for E, 1e-7 for alpha, 5e-4 for beta).
+// (E, tip mass), absolute for alpha 1e-3 /s, beta 2e-5 s (2 % of the 1 / omega ~ 1e-3 s of the modes
+// that beta damps), t0 1e-5 s, rotation 1e-5, offsets 1e-5 m. The integrator's Newton tolerance is
+// 1e-10 of the length here (4e-11 m): at the plate's default 1e-8 the Jet and double runs, which take
+// different Newton paths, differ by ~1e-9 m, and that noise over the smallest column times its step
+// (beta's) was 2e-3 of the column. Now noise is below 1e-5 of every column and the O(step^2)
+// truncation below 5e-4 (beta's (2e-5 / 1e-3)^2); the columns must agree to 1e-3 of their norm
+// (measured: 2e-7 for E, 5e-9 for alpha, 2.8e-4 for beta, 3e-7 for the tip mass).
 TEST(PlateFitDerivatives, JacobianMatchesCentralDifferencesOfDoubleSimulations) {
-  const ancf::PlateExperiment ex = paper_plate(2, 1);
+  ancf::PlateExperiment ex = paper_plate(2, 1);
+  ex.simulation.integrator.tolerance = 1e-10;
   const double duration = sanitized() ? 0.1 : 0.3;
   const MeasuredPath track = synthetic_plate_track(ex, 250, duration, 1e-4, 7);
   FitOptions o;
@@ -44,7 +45,7 @@ TEST(PlateFitDerivatives, JacobianMatchesCentralDifferencesOfDoubleSimulations) 
   ASSERT_EQ(J.rows(), 3 * static_cast<int>(track.size()));
   Eigen::VectorXd r_double;
   fit_residuals(ex, track, o, u, &r_double, nullptr);
-  EXPECT_LT((r - r_double).cwiseAbs().maxCoeff(), 1e-8) << "Jet values equal the double simulation's";
+  EXPECT_LT((r - r_double).cwiseAbs().maxCoeff(), 1e-9) << "Jet values equal the double simulation's";
   const double step[8] = {2.1e11 * 1e-3, 1e-3, 2e-5, 1e-5, 1e-5, 1e-5, 1e-5, 0.41 * 1e-3};
   for (int j = 0; j < 8; ++j) {
     Eigen::VectorXd up = u, um = u, rp, rm;

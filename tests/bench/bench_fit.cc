@@ -1,6 +1,8 @@
 // Benchmarks of the fit on the paper's case (L = 0.4 m, d = 1 mm, 20 g, released straight, 6 s of
 // track at 250 fps, 8 elements, 1 ms steps): one simulation in double and in Jet (2 and 4
 // derivatives; the fit's evaluation with its Jacobian), and the whole fit from 20 % off in E.
+// The plate: one 3D fit of the paper's plate (400 x 204 x 0.4 mm, 400 g, gravity; 4 x 2 mesh, 2 ms
+// steps, 3 s of track at 250 fps with x, y, z) from 15 % off in E.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -8,6 +10,7 @@
 #include <ceres/jet.h>
 
 #include "../identify/fit_test_util.h"
+#include "../identify/plate_test_util.h"
 #include "flexid/identify/fit.h"
 
 namespace {
@@ -66,6 +69,28 @@ void BM_PaperCaseFit(benchmark::State& state) {
   state.counters["converged"] = s.converged;
 }
 BENCHMARK(BM_PaperCaseFit)->Unit(benchmark::kSecond)->Iterations(1);
+
+// The plate's fit (E and alpha from x, y, z; estimates, least squares, covariance), 0.1 mm noise,
+// start E +15 %, alpha 0; truth alpha 0.05 /s.
+void BM_PaperPlateFit3D(benchmark::State& state) {
+  const ancf::PlateExperiment truth = identify::testing::paper_plate(4, 2, 2e-3);
+  const identify::MeasuredPath track = identify::testing::synthetic_plate_track(truth, 250, 3.0, 1e-4, 2026);
+  ancf::PlateExperiment start = truth;
+  start.plate.material = ancf::PlateMaterial::isotropic(2.3e11, 0.3);
+  start.plate.damping.alpha_per_s = 0.0;
+  identify::FitSummary s;
+  for (auto _ : state) {
+    s = identify::fit_plate(start, track);
+    benchmark::DoNotOptimize(s.youngs_modulus_pa);
+  }
+  std::fprintf(stderr, "paper-plate 3D fit: %s\n  E error %+.4f %%, alpha error %+.3f %%\n", s.brief_report().c_str(),
+               100.0 * (s.youngs_modulus_pa / 2e11 - 1.0), 100.0 * (s.alpha_per_s / 0.05 - 1.0));
+  state.counters["iterations"] = s.iterations;
+  state.counters["double_sims"] = s.double_simulations;
+  state.counters["jet_sims"] = s.jet_simulations;
+  state.counters["converged"] = s.converged;
+}
+BENCHMARK(BM_PaperPlateFit3D)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

@@ -1,4 +1,5 @@
 // flexid fit EXP.yaml TRACK.csv [-o FIT.json] [--trace TRACE.csv]: the Ceres fit of identify/fit.h.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -149,7 +150,13 @@ void run_fit(const FitArgs& a) {
   if (o.fit_tip_mass && !has_tip_body) throw InputError(a.experiment, "--fit-tip-mass needs a tip_body");
 
   const TrackTable table = read_track_csv(a.track);
-  const identify::MeasuredPath m = measured_path(table, plate && table.has("z_m"));
+  // z_m is used when the column is there and has a value (an all-empty column is a 2D track).
+  bool with_z = plate && table.has("z_m");
+  if (with_z) {
+    const std::vector<double>& z = table.column("z_m");
+    with_z = std::any_of(z.begin(), z.end(), [](double v) { return !std::isnan(v); });
+  }
+  const identify::MeasuredPath m = measured_path(table, with_z);
   identify::FitSummary s;
   try {
     s = plate ? identify::fit_plate(*plate_ex, m, o) : identify::fit_cantilever(*beam_ex, m, o);

@@ -133,6 +133,27 @@ TEST_F(PlateFitCli, NaNTextInZIsExitTwoWithOneLineAndNoOutput) {
   EXPECT_NE(r.err.find("bad.csv"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("z_m"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(path("fit.json")));
+  // An all-empty z_m column is a 2D track (exit 0, "dimensions": 2, two residuals per frame).
+  {
+    std::ifstream in(trk);
+    std::ostringstream out;
+    std::string line;
+    std::getline(in, line);
+    out << line << "\n";
+    while (std::getline(in, line)) {
+      // frame,t_s,u,v,x,y,z,quality: drop the z cell's content.
+      size_t c = 0;
+      for (int commas = 0; commas < 6; ++commas) c = line.find(',', c) + 1;
+      out << line.substr(0, c) << line.substr(line.find(',', c)) << "\n";
+    }
+    const std::string flat = write("flat.csv", out.str());
+    const Result r3 = run("fit " + exp + " " + flat + " -o " + path("fit2d.json"));
+    ASSERT_EQ(r3.code, 0) << r3.err;
+    std::ifstream jf(path("fit2d.json"));
+    const nlohmann::json j = nlohmann::json::parse(jf);
+    EXPECT_EQ(j["dimensions"], 2);
+    EXPECT_EQ(j["residuals"].get<size_t>(), 2 * j["samples"].get<size_t>());
+  }
   // A plate key error names the key.
   std::string text = kPlate;
   text.replace(text.find("mesh:"), 5, "meshh:");

@@ -39,26 +39,10 @@ TEST(PlateFitDerivatives, JacobianMatchesCentralDifferencesOfDoubleSimulations) 
   ASSERT_EQ(names.size(), 8u);
   Eigen::VectorXd u(8);
   u << 2.1e11, 0.06, 5e-5, 0.012, 0.01, 1e-3, -2e-3, 0.41;
+  const std::vector<double> step = {2.1e11 * 1e-3, 1e-3, 2e-5, 1e-5, 1e-5, 1e-5, 1e-5, 0.41 * 1e-3};
   Eigen::VectorXd r;
-  Eigen::MatrixXd J;
-  fit_residuals(ex, track, o, u, &r, &J);
+  const Eigen::MatrixXd J = testing::checked_fit_jacobian(ex, track, o, u, step, 1e-3, &r, /*print=*/true);
   ASSERT_EQ(J.rows(), 3 * static_cast<int>(track.size()));
-  Eigen::VectorXd r_double;
-  fit_residuals(ex, track, o, u, &r_double, nullptr);
-  EXPECT_LT((r - r_double).cwiseAbs().maxCoeff(), 1e-9) << "Jet values equal the double simulation's";
-  const double step[8] = {2.1e11 * 1e-3, 1e-3, 2e-5, 1e-5, 1e-5, 1e-5, 1e-5, 0.41 * 1e-3};
-  for (int j = 0; j < 8; ++j) {
-    Eigen::VectorXd up = u, um = u, rp, rm;
-    up[j] += step[j];
-    um[j] -= step[j];
-    fit_residuals(ex, track, o, up, &rp, nullptr);
-    fit_residuals(ex, track, o, um, &rm, nullptr);
-    const Eigen::VectorXd fd = (rp - rm) / (2 * step[j]);
-    const double err = (J.col(j) - fd).norm() / J.col(j).norm();
-    std::printf("  %-18s |J| %.4e  |J - FD| / |J| %.2e\n", names[j].c_str(), J.col(j).norm(), err);
-    EXPECT_LT(err, 1e-3) << names[j] << ": |J - FD| / |J| = " << err;
-    EXPECT_GT(J.col(j).norm(), 0.0) << names[j];
-  }
   // The z rows carry derivatives too (the plate moves in z under the tip force's 0.05 N).
   double z_norm = 0;
   for (int k = 0; k < static_cast<int>(track.size()); ++k) z_norm += J.row(3 * k + 2).head(2).squaredNorm();

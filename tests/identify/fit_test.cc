@@ -36,25 +36,10 @@ TEST(FitDerivatives, JacobianMatchesCentralDifferencesOfDoubleSimulations) {
   ASSERT_EQ(names.size(), 8u);
   Eigen::VectorXd u(8);
   u << 2.1e11, 0.03, 2e-5, 0.013, 0.01, 1e-3, -2e-3, 0.021;
+  const std::vector<double> step = {2.1e11 * 1e-4, 1e-4, 1e-6, 1e-5, 1e-5, 1e-5, 1e-5, 0.021 * 1e-4};
   Eigen::VectorXd r;
-  Eigen::MatrixXd J;
-  fit_residuals(ex, track, o, u, &r, &J);
+  const Eigen::MatrixXd J = testing::checked_fit_jacobian(ex, track, o, u, step, 1e-4, &r);
   ASSERT_EQ(J.rows(), 2 * static_cast<int>(track.size()));
-  Eigen::VectorXd r_double;
-  fit_residuals(ex, track, o, u, &r_double, nullptr);
-  EXPECT_LT((r - r_double).cwiseAbs().maxCoeff(), 1e-9) << "Jet values equal the double simulation's";
-  const double step[8] = {2.1e11 * 1e-4, 1e-4, 1e-6, 1e-5, 1e-5, 1e-5, 1e-5, 0.021 * 1e-4};
-  for (int j = 0; j < 8; ++j) {
-    Eigen::VectorXd up = u, um = u, rp, rm;
-    up[j] += step[j];
-    um[j] -= step[j];
-    fit_residuals(ex, track, o, up, &rp, nullptr);
-    fit_residuals(ex, track, o, um, &rm, nullptr);
-    const Eigen::VectorXd fd = (rp - rm) / (2 * step[j]);
-    const double err = (J.col(j) - fd).norm() / J.col(j).norm();
-    EXPECT_LT(err, 1e-4) << names[j] << ": |J - FD| / |J| = " << err;
-    EXPECT_GT(J.col(j).norm(), 0.0) << names[j];
-  }
   // The gradient of the cost, J^T r, against the same differences.
   Eigen::VectorXd g = J.transpose() * r;
   for (int j = 0; j < 8; ++j) {

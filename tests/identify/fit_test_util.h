@@ -3,9 +3,14 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <random>
 #include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
 
 #include "flexid/ancf/experiment.h"
 #include "flexid/identify/fit.h"
@@ -50,6 +55,35 @@ inline MeasuredPath synthetic_track(const ancf::CantileverExperiment& truth, dou
     m.y_m.push_back(p.y() + noise(rng));
   }
   return m;
+}
+
+/// The fit's Jet Jacobian at the unknowns u (SI units) against central differences of double
+/// simulations with the given steps: every column within rel_tol in |J - FD| / |J| and not zero, and
+/// the Jet run's residuals equal to the double run's (1e-9 m). Returns J, the residuals into *r.
+/// For the beam's and the plate's fit_residuals alike.
+template <typename Experiment>
+Eigen::MatrixXd checked_fit_jacobian(const Experiment& ex, const MeasuredPath& track, const FitOptions& o,
+                                     const Eigen::VectorXd& u, const std::vector<double>& step, double rel_tol,
+                                     Eigen::VectorXd* r, bool print = false) {
+  const std::vector<std::string> names = fit_unknown_names(o);
+  Eigen::MatrixXd J;
+  fit_residuals(ex, track, o, u, r, &J);
+  Eigen::VectorXd r_double;
+  fit_residuals(ex, track, o, u, &r_double, nullptr);
+  EXPECT_LT((*r - r_double).cwiseAbs().maxCoeff(), 1e-9) << "Jet values equal the double simulation's";
+  for (int j = 0; j < static_cast<int>(u.size()); ++j) {
+    Eigen::VectorXd up = u, um = u, rp, rm;
+    up[j] += step[static_cast<size_t>(j)];
+    um[j] -= step[static_cast<size_t>(j)];
+    fit_residuals(ex, track, o, up, &rp, nullptr);
+    fit_residuals(ex, track, o, um, &rm, nullptr);
+    const Eigen::VectorXd fd = (rp - rm) / (2 * step[static_cast<size_t>(j)]);
+    const double err = (J.col(j) - fd).norm() / J.col(j).norm();
+    if (print) std::printf("  %-18s |J| %.4e  |J - FD| / |J| %.2e\n", names[j].c_str(), J.col(j).norm(), err);
+    EXPECT_LT(err, rel_tol) << names[j] << ": |J - FD| / |J| = " << err;
+    EXPECT_GT(J.col(j).norm(), 0.0) << names[j];
+  }
+  return J;
 }
 
 inline bool sanitized() {

@@ -1,14 +1,25 @@
 flexid_library(identify
   SOURCES
+    src/ancf_modulus.cc
     src/cantilever_frequency.cc
+    src/damped_sinusoids.cc
+    src/fit.cc
+    src/fit_covariance.cc
+    src/fit_estimates.cc
+    src/fit_inputs.cc
+    src/fit_layout.cc
+    src/fit_model.cc
+    src/fit_model_beam.cc
+    src/fit_model_plate.cc
+    src/fit_solve.cc
+    src/fit_start.cc
+    src/fit_summary.cc
+    src/fit_unknowns.cc
+    src/log_decrement.cc
     src/material.cc
+    src/modal_identification.cc
+    src/observation.cc
     src/signal.cc
     src/spectrum.cc
-    src/damped_sinusoids.cc
-    src/log_decrement.cc
     src/youngs_modulus.cc
-    src/modal_identification.cc
-    src/fit.cc
-    src/fit_plate.cc
-    src/plate_modulus.cc
   PUBLIC_DEPENDS flexid::ancf Eigen3::Eigen Ceres::ceres PkgConfig::FFTW3)

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <sstream>
 
+#include "flexid/ancf/scalar_types.h"
+#include "scalar_instantiation.h"
+
 namespace flexid::ancf {
 
 namespace {
@@ -52,7 +55,31 @@ Parameters<double> CantileverModel::nominal_parameters() const {
   return p;
 }
 
-Eigen::VectorXd CantileverModel::straight_configuration() const { return straight_; }
+Eigen::MatrixXd CantileverModel::tip_force_directions() const {
+  const int n = num_dofs();
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n, 2);
+  G(n - 4, 0) = 1.0;
+  G(n - 3, 1) = 1.0;
+  return G;
+}
+
+Frame CantileverModel::tip_frame(const Eigen::VectorXd& q) const {
+  const Eigen::Vector4d e = q.tail<4>();
+  const Eigen::Vector2d t = e.tail<2>().normalized();
+  Frame f;
+  f.origin_m << e[0], e[1], 0.0;
+  f.t << t.x(), t.y(), 0.0;
+  f.n << -t.y(), t.x(), 0.0;
+  f.w = Eigen::Vector3d::UnitZ();
+  return f;
+}
+
+Frame CantileverModel::marker_frame(const Eigen::VectorXd& q) const {
+  Frame f = tip_frame(q);
+  const Eigen::Vector2d m = marker_position<double>(q);
+  f.origin_m << m.x(), m.y(), 0.0;
+  return f;
+}
 
 std::vector<Eigen::Vector2d> CantileverModel::centreline(const Eigen::VectorXd& q, int per_element) const {
   std::vector<Eigen::Vector2d> pts;
@@ -142,5 +169,76 @@ std::string CantileverModel::check_state(const Eigen::VectorXd& q) const {
   }
   return {};
 }
+
+template <typename T>
+void CantileverModel::elastic_forces(const VectorX<T>& q, VectorX<T>* Q, BandedMatrix* K) const {
+  Q->setZero(num_dofs());
+  if (K) K->set_zero();
+  Vector8<T> qe;
+  Matrix8<T> ke;
+  for (int k = 0; k < spec_.elements; ++k) {
+    const Vector8<T> e = element_coordinates(q, k);
+    element_.elastic_forces(e, &qe, K ? &ke : nullptr);
+    const int first = k == 0 ? 4 : 0;  // the clamp's rows are not unknowns
+    const int offset = 4 * (k - 1);
+    for (int i = first; i < 8; ++i) {
+      (*Q)[offset + i] += qe[i];
+      if (K)
+        for (int j = first; j < 8; ++j) (*K)(offset + i, offset + j) += value_of(ke(i, j));
+    }
+  }
+}
+
+template <typename T>
+void CantileverModel::residual(const VectorX<T>& q, const VectorX<T>& v, const VectorX<T>& a, const Parameters<T>& p,
+                               double load_factor, const Eigen::Vector2d& tip_force_n, VectorX<T>* r) const {
+  const int n = num_dofs();
+  r->setZero(n);
+  // Elastic forces and, when beta is in use, the stiffness-proportional damping beta K(q) v.
+  const bool stiffness_damping = !is_exactly_zero(p.beta_s);
+  Vector8<T> qe;
+  Matrix8<T> ke;
+  for (int k = 0; k < spec_.elements; ++k) {
+    const Vector8<T> e = element_coordinates(q, k);
+    element_.elastic_forces(e, &qe, stiffness_damping ? &ke : nullptr);
+    const int first = k == 0 ? 4 : 0;
+    const int offset = 4 * (k - 1);
+    Vector8<T> f = p.stiffness_factor * qe;
+    if (stiffness_damping) {
+      Vector8<T> ve = Vector8<T>::Zero();
+      ve.template tail<4>() = v.template segment<4>(4 * k);
+      if (k > 0) ve.template head<4>() = v.template segment<4>(4 * (k - 1));
+      f += (p.beta_s * p.stiffness_factor) * (ke * ve);
+    }
+    for (int i = first; i < 8; ++i) (*r)[offset + i] += f[i];
+  }
+  // Beam inertia and mass-proportional damping: M (a + alpha v); gravity.
+  const bool mass_damping = !is_exactly_zero(p.alpha_per_s);
+  for (int j = 0; j < n; ++j) {
+    const T wj = mass_damping ? T(a[j] + p.alpha_per_s * v[j]) : a[j];
+    const int i0 = std::max(0, j - kBandwidth), i1 = std::min(n - 1, j + kBandwidth);
+    for (int i = i0; i <= i1; ++i) {
+      const double mij = mass_(i, j);
+      if (mij != 0.0) (*r)[i] += mij * wj;
+    }
+    (*r)[j] -= load_factor * gravity_[j];
+  }
+  r->template tail<4>().template head<2>() -= (load_factor * tip_force_n).cast<T>();
+  if (tip_) {
+    const Vector4<T> qt = q.template tail<4>(), vt = v.template tail<4>(), at = a.template tail<4>();
+    Vector4<T> ft = tip_->inertia_forces<T>(qt, vt, at, p.tip_mass_factor);
+    if (!is_exactly_zero(p.alpha_per_s))
+      ft += p.alpha_per_s * tip_->inertia_forces<T>(qt, Vector4<T>::Zero(), vt, p.tip_mass_factor);
+    ft -= load_factor * tip_->gravity_forces<T>(qt, spec_.gravity_m_s2, p.tip_mass_factor);
+    r->template tail<4>() += ft;
+  }
+}
+
+#define FLEXID_INSTANTIATE(T)                                                                             \
+  template void CantileverModel::elastic_forces<T>(const VectorX<T>&, VectorX<T>*, BandedMatrix*) const;   \
+  template void CantileverModel::residual<T>(const VectorX<T>&, const VectorX<T>&, const VectorX<T>&,      \
+                                             const Parameters<T>&, double, const Eigen::Vector2d&, VectorX<T>*) const;
+FLEXID_ANCF_FOR_EACH_SCALAR(FLEXID_INSTANTIATE)
+#undef FLEXID_INSTANTIATE
 
 }  // namespace flexid::ancf

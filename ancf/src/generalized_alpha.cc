@@ -2,7 +2,6 @@
 
 #include <stdexcept>
 
-#include "flexid/ancf/cantilever_model.h"
 
 namespace flexid::ancf {
 
@@ -24,7 +23,5 @@ std::string IntegratorSummary::brief_report() const {
     << " factorisations, " << residual_evaluations << " residual evaluations";
   return s.str();
 }
-
-template class GeneralizedAlpha<CantileverModel, double>;
 
 }  // namespace flexid::ancf

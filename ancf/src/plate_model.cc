@@ -7,14 +7,10 @@
 #include <Eigen/Eigenvalues>
 
 #include "flexid/ancf/errors.h"
-#include "flexid/ancf/generalized_alpha.h"
 
 namespace flexid::ancf {
 
 namespace {
-void require(bool ok, const std::string& what) {
-  if (!ok) throw ModelError("plate: " + what);
-}
 
 PlateElement make_element(const PlateSpec& s) {
   s.validate();
@@ -30,135 +26,6 @@ Eigen::Matrix3d twn(const Eigen::Matrix3d& J) {
   return P * J * P.transpose();
 }
 }  // namespace
-
-void PlateSpec::validate() const {
-  require(length_m > 0.0 && std::isfinite(length_m), "length_m must be positive");
-  require(width_m > 0.0 && std::isfinite(width_m), "width_m must be positive");
-  require(thickness_m > 0.0 && thickness_m <= 0.1 * std::min(length_m, width_m) * (1 + 1e-12),
-          "thickness_m must be positive and at most a tenth of the plate's length and width (Kirchhoff theory)");
-  require(density_kg_m3 > 0.0, "density_kg_m3 must be positive");
-  try {
-    material.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ModelError(e.what());
-  }
-  require(elements_x >= 1 && elements_x <= 64 && elements_y >= 1 && elements_y <= 64, "mesh must be 1..64 elements each way");
-  for (int n : {integration.membrane_along, integration.membrane_across, integration.shear_points,
-                integration.bending_points})
-    require(n >= 1 && n <= 5, "Gauss points must be 1..5 per direction");
-  require(std::abs(marker_attachment_m) <= 0.5 * width_m * (1 + 1e-12), "the marker must be on the free edge");
-  if (tip_body) {
-    require(tip_body->mass_kg > 0.0, "tip_body mass_kg must be positive");
-    require(std::abs(tip_body->attachment_m) <= 0.5 * width_m * (1 + 1e-12), "the tip body must be on the free edge");
-    const Eigen::Matrix3d& J = tip_body->inertia_kg_m2;
-    require(J.allFinite() && (J - J.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * (1 + J.cwiseAbs().maxCoeff()),
-            "tip_body inertia must be symmetric");
-    // int rho xi xi^T = tr(J)/2 I - J must be positive semidefinite (the triangle inequalities).
-    const Eigen::Matrix3d S = 0.5 * J.trace() * Eigen::Matrix3d::Identity() - J;
-    const double tol = 1e-12 * (1 + J.cwiseAbs().maxCoeff());
-    require(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(S).eigenvalues().minCoeff() >= -tol,
-            "tip_body inertia is not that of a body (its principal moments violate the triangle inequality)");
-  }
-  require(gravity_m_s2.allFinite(), "gravity must be finite");
-  require(damping.alpha_per_s >= 0.0 && damping.beta_s >= 0.0, "damping must not be negative");
-}
-
-bool PlateSolver::factorize(const Eigen::SparseMatrix<double>& a) {
-  if (!analysed_) {
-    analysed_ = true;
-    // The smallest block size b (a divisor of n) for which every entry lies in a diagonal or a
-    // neighbouring block.
-    const int n = static_cast<int>(a.rows());
-    for (int b = 1; b < n && !use_blocks_; ++b) {
-      if (n % b != 0 || 3 * b > 2 * n) continue;  // at least 2 blocks, and fewer than a dense matrix
-      bool ok = true;
-      for (int j = 0; j < a.outerSize() && ok; ++j)
-        for (Eigen::SparseMatrix<double>::InnerIterator it(a, j); it; ++it)
-          if (std::abs(static_cast<int>(it.row()) / b - j / b) > 1) {
-            ok = false;
-            break;
-          }
-      if (ok) {
-        use_blocks_ = true;
-        block_ = b;
-        blocks_ = n / b;
-      }
-    }
-  }
-  if (use_blocks_ && factorize_blocks(a)) {
-    blocks_valid_ = true;
-    return true;
-  }
-  blocks_valid_ = false;
-  if (!ldlt_analysed_) {
-    ldlt_.analyzePattern(a);
-    ldlt_analysed_ = true;
-  }
-  ldlt_.factorize(a);
-  return ldlt_.info() == Eigen::Success;
-}
-
-bool PlateSolver::factorize_blocks(const Eigen::SparseMatrix<double>& a) {
-  const int b = block_;
-  diag_.resize(blocks_);
-  sub_.resize(blocks_ - 1);
-  for (Eigen::MatrixXd& d : diag_) d.setZero(b, b);
-  for (Eigen::MatrixXd& d : sub_) d.setZero(b, b);
-  // The lower triangle of A into its blocks.
-  for (int j = 0; j < a.outerSize(); ++j) {
-    const int kj = j / b, jl = j - kj * b;
-    for (Eigen::SparseMatrix<double>::InnerIterator it(a, j); it; ++it) {
-      const int i = static_cast<int>(it.row());
-      if (i < j) continue;
-      const int ki = i / b;
-      if (ki == kj) {
-        diag_[kj](i - ki * b, jl) = it.value();
-      } else {
-        sub_[kj](i - ki * b, jl) = it.value();
-      }
-    }
-  }
-  // A_kk - L_k(k-1) L_k(k-1)^T = L_kk L_kk^T,  L_(k+1)k = A_(k+1)k L_kk^-T.
-  for (int k = 0; k < blocks_; ++k) {
-    if (k > 0) diag_[k].selfadjointView<Eigen::Lower>().rankUpdate(sub_[k - 1], -1.0);
-    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(diag_[k]);
-    if (llt.info() != Eigen::Success) return false;
-    if (k + 1 < blocks_)
-      diag_[k].triangularView<Eigen::Lower>().transpose().solveInPlace<Eigen::OnTheRight>(sub_[k]);
-  }
-  return true;
-}
-
-template <typename Rhs>
-void PlateSolver::solve_blocks(Rhs& x) const {
-  const int b = block_;
-  // L y = x, then L^T x = y, block by block.
-  for (int k = 0; k < blocks_; ++k) {
-    auto xk = x.middleRows(k * b, b);
-    if (k > 0) xk.noalias() -= sub_[k - 1] * x.middleRows((k - 1) * b, b);
-    diag_[k].triangularView<Eigen::Lower>().solveInPlace(xk);
-  }
-  for (int k = blocks_ - 1; k >= 0; --k) {
-    auto xk = x.middleRows(k * b, b);
-    if (k + 1 < blocks_) xk.noalias() -= sub_[k].transpose() * x.middleRows((k + 1) * b, b);
-    diag_[k].triangularView<Eigen::Lower>().transpose().solveInPlace(xk);
-  }
-}
-
-void PlateSolver::solve_in_place(Eigen::VectorXd& b) const {
-  if (blocks_valid_) {
-    solve_blocks(b);
-  } else {
-    b = ldlt_.solve(b).eval();
-  }
-}
-void PlateSolver::solve_in_place(Eigen::MatrixXd& b) const {
-  if (blocks_valid_) {
-    solve_blocks(b);
-  } else {
-    b = ldlt_.solve(b).eval();
-  }
-}
 
 PlateModel::PlateModel(const PlateSpec& spec)
     : spec_(spec), nx_(spec.elements_x), ny_(spec.elements_y), element_(make_element(spec)) {
@@ -251,6 +118,56 @@ PlateModel::PlateModel(const PlateSpec& spec)
     edge_weights_[j] += 0.5 / ny_;
     edge_weights_[j + 1] += 0.5 / ny_;
   }
+}
+
+SimulationSettings PlateModel::default_simulation() {
+  SimulationSettings s;
+  s.integrator.refactor_every_step = true;
+  s.integrator.tangent_reuse_steps = 20;
+  s.statics.tolerance = 1e-8;
+  return s;
+}
+
+Eigen::MatrixXd PlateModel::tip_force_directions() const {
+  Eigen::MatrixXd G(num_dofs(), 3);
+  for (int c = 0; c < 3; ++c) G.col(c) = point_force(spec_.tip_attachment_m(), Eigen::Vector3d::Unit(c));
+  return G;
+}
+
+namespace {
+// The tip frame (t, n, w) at a point with coordinates y = (r, r_1, r_2), at world position origin.
+Frame frame_at(const Vector9<double>& y, const Eigen::Vector3d& origin) {
+  const Eigen::Vector3d r1 = y.segment<3>(3), r2 = y.segment<3>(6);
+  Frame f;
+  f.origin_m = origin;
+  f.t = r1.normalized();
+  f.n = r2.cross(r1).normalized();
+  f.w = f.t.cross(f.n);
+  return f;
+}
+}  // namespace
+
+Frame PlateModel::tip_frame(const Eigen::VectorXd& q) const {
+  const PlateEdgePoint p = free_edge_point(spec_.tip_attachment_m());
+  const Vector9<double> y = point_coordinates(q, p);
+  return frame_at(y, y.head<3>());
+}
+
+Frame PlateModel::marker_frame(const Eigen::VectorXd& q) const {
+  return frame_at(point_coordinates(q, marker_), marker_position<double>(q));
+}
+
+std::vector<Eigen::Vector3d> PlateModel::surface_points(const Eigen::VectorXd& q, int per_element) const {
+  const int nu = nx_ * per_element + 1, nv = ny_ * per_element + 1;
+  std::vector<Eigen::Vector3d> pts(static_cast<size_t>(nu) * nv);
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const int ei = std::min(i / per_element, nx_ - 1), ej = std::min(j / per_element, ny_ - 1);
+      const double xi = static_cast<double>(i - ei * per_element) / per_element;
+      const double eta = static_cast<double>(j - ej * per_element) / per_element;
+      pts[static_cast<size_t>(i) * nv + j] = element_.position<double>(element_coordinates(q, ei * ny_ + ej), xi, eta);
+    }
+  return pts;
 }
 
 Parameters<double> PlateModel::nominal_parameters() const {
@@ -450,7 +367,5 @@ double PlateModel::potential_energy(const Eigen::VectorXd& q, double stiffness_f
   }
   return u;
 }
-
-template class GeneralizedAlpha<PlateModel, double>;
 
 }  // namespace flexid::ancf

@@ -1,243 +1,199 @@
+// The fit (fit.h): its stages (fit_stages.h) one after the other, and the continuation in time.
 #include "flexid/identify/fit.h"
 
-#include <algorithm>
+#include <chrono>
 #include <cmath>
-#include <limits>
 #include <sstream>
-#include <stdexcept>
 
-#include <ceres/ceres.h>
-
-#include "fit_problem.h"
-#include "flexid/ancf/experiment.h"
+#include "fit_stages.h"
 
 namespace flexid::identify {
 
 namespace detail {
-
-Layout make_layout(const FitOptions& o) {
-  Layout L;
-  L.s = L.n++;
-  L.alpha = L.n++;
-  L.column_of_slot = {L.s, L.alpha};
-  if (o.fit_beta) {
-    L.beta = L.n++;
-    L.slot_beta = static_cast<int>(L.column_of_slot.size());
-    L.column_of_slot.push_back(L.beta);
-  }
-  if (o.fit_time_shift) L.t0 = L.n++;
-  if (o.fit_calibration) {
-    L.rot = L.n++;
-    L.cx = L.n++;
-    L.cy = L.n++;
-  }
-  if (o.fit_tip_mass) {
-    L.mass = L.n++;
-    L.slot_mass = static_cast<int>(L.column_of_slot.size());
-    L.column_of_slot.push_back(L.mass);
-  }
-  L.physical = static_cast<int>(L.column_of_slot.size());
-  return L;
-}
-
-HermiteWeights hermite_at(const std::vector<double>& t, double time) {
-  HermiteWeights hw;
-  const int n = static_cast<int>(t.size());
-  if (n < 2 || time <= t[0]) {
-    hw.before = true;
-    return hw;
-  }
-  const double h0 = t[1] - t[0];
-  int i = static_cast<int>(std::floor((time - t[0]) / h0));
-  i = std::clamp(i, 0, n - 2);
-  while (i > 0 && t[i] > time) --i;
-  while (i < n - 2 && t[i + 1] < time) ++i;
-  const double h = t[i + 1] - t[i];
-  const double u = std::clamp((time - t[i]) / h, 0.0, 1.0);
-  const double u2 = u * u, u3 = u2 * u;
-  hw.i = i;
-  hw.w[0] = 2 * u3 - 3 * u2 + 1;
-  hw.w[1] = (u3 - 2 * u2 + u) * h;
-  hw.w[2] = -2 * u3 + 3 * u2;
-  hw.w[3] = (u3 - u2) * h;
-  hw.dw[0] = (6 * u2 - 6 * u) / h;
-  hw.dw[1] = 3 * u2 - 4 * u + 1;
-  hw.dw[2] = (-6 * u2 + 6 * u) / h;
-  hw.dw[3] = 3 * u2 - 2 * u;
-  return hw;
-}
-
 namespace {
-struct Crossings {
-  std::vector<double> t;    // interpolated upward crossing times of the mean
-  std::vector<size_t> idx;  // the sample index just after each
-};
 
-Crossings upward_crossings(const std::vector<double>& t, const std::vector<double>& v) {
-  Crossings c;
-  const size_t n = v.size();
-  if (n < 4) return c;
-  double mean = 0.0, var = 0.0;
-  for (double x : v) mean += x;
-  mean /= static_cast<double>(n);
-  for (double x : v) var += (x - mean) * (x - mean);
-  const double hys = 0.1 * std::sqrt(var / static_cast<double>(n));
-  if (!(hys > 0.0)) return c;
-  bool armed = false;  // went below -hys since the last crossing
-  for (size_t i = 1; i < n; ++i) {
-    const double a = v[i - 1] - mean, b = v[i] - mean;
-    if (b < -hys) armed = true;
-    if (armed && a < 0.0 && b >= 0.0) {
-      c.t.push_back(t[i - 1] + (t[i] - t[i - 1]) * (-a) / (b - a));
-      c.idx.push_back(i);
-      armed = false;
-    }
-  }
-  return c;
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+template <class Model>
+bool has_tip_body(const ancf::Experiment<Model>& ex) {
+  return ex.structure.tip_body.has_value();
 }
+template <class Model>
+double tip_mass(const ancf::Experiment<Model>& ex) {
+  return has_tip_body(ex) ? ex.structure.tip_body->mass_kg : 0.0;
+}
+
+// The observation given, or the world coordinates the track has.
+std::unique_ptr<Observation> default_observation(const MeasuredPath& track) {
+  return world_observation(track.z_m.empty() ? 2 : 3);
+}
+
+// The starting point of the least squares in internal units: E and tip mass factors 1, the
+// experiment's damping, the options' t0, no calibration correction.
+template <class Model>
+std::vector<double> starting_point(const ancf::Experiment<Model>& ex, const FitOptions& o, const Layout& L) {
+  std::vector<double> x(static_cast<size_t>(L.n), 0.0);
+  x[L.at(FitUnknown::kYoungsModulus)] = 1.0;
+  x[L.at(FitUnknown::kAlpha)] = std::max(ex.structure.damping.alpha_per_s, 0.0);
+  if (L.has(FitUnknown::kBeta)) x[L.at(FitUnknown::kBeta)] = std::max(ex.structure.damping.beta_s, 0.0) / 1.0e-3;
+  if (L.has(FitUnknown::kTimeShift)) x[L.at(FitUnknown::kTimeShift)] = o.initial_time_shift_s;
+  if (L.has(FitUnknown::kTipMass)) x[L.at(FitUnknown::kTipMass)] = 1.0;
+  return x;
+}
+
+/// One fit of the whole track: the four stages.
+template <class Model>
+FitSummary fit_whole_track(const ancf::Experiment<Model>& ex, const MeasuredPath& track, const FitOptions& o,
+                           const Observation& obs) {
+  const auto t_start = Clock::now();
+  const Layout L = make_layout(o);
+  check_fit_inputs(track, o, obs, L, Model::kDim, has_tip_body(ex), Model::kName);
+  ex.structure.validate();
+  FitSummary sum;
+  sum.model = Model::kName;
+  std::vector<double> x = starting_point(ex, o, L);
+  const std::vector<double> x_start = x;
+  const EstimationWindow window = estimation_window(track, obs);
+  const MeasuredPath head = samples_until(track, window.head_end_s);
+  const std::unique_ptr<FitModel> estimates = make_fit_model(ex, head, o, L, obs);
+  estimate_starting_values(*estimates, o, window, ex.simulation.integrator.step_s, &x, &sum.estimate_log);
+  const std::vector<double> x_initial = x;
+  sum.seconds_estimates = seconds_since(t_start);
+
+  const auto t_ls = Clock::now();
+  const std::unique_ptr<FitModel> model = make_fit_model(ex, track, o, L, obs);
+  LeastSquares solver(*model, o, &x);
+  solver.solve();
+  summarise_solution(*model, solver, o, x, x_start, x_initial,
+                     internal_units(L, ex.structure.reference_youngs_modulus_pa(), tip_mass(ex)), &sum);
+  if (model->failed_simulations > 0)
+    sum.estimate_log.push_back(std::to_string(model->failed_simulations) +
+                               " trial steps were rejected because the simulation failed: " + model->first_failure);
+  sum.double_simulations = model->double_simulations + estimates->double_simulations;
+  sum.jet_simulations = model->jet_simulations + estimates->jet_simulations;
+  sum.failed_simulations = model->failed_simulations;
+  sum.seconds_least_squares = seconds_since(t_ls);
+  sum.seconds_total = seconds_since(t_start);
+  return sum;
+}
+
+// The experiment a continuation stage starts the next from: the fitted values in place of the start.
+template <class Model>
+void take_fitted_values(const FitSummary& s, ancf::Experiment<Model>* ex, FitOptions* stage) {
+  ex->structure.set_youngs_modulus_pa(s.youngs_modulus_pa);
+  ex->structure.damping.alpha_per_s = s.alpha_per_s;
+  if (const FitParameter* b = s.find("beta_s")) ex->structure.damping.beta_s = b->value;
+  if (const FitParameter* m = s.find("tip_mass_kg"); m && has_tip_body(*ex)) ex->structure.tip_body->mass_kg = m->value;
+  stage->initial_time_shift_s = s.time_shift_s;
+  stage->estimate_youngs_modulus = stage->estimate_alpha = stage->estimate_time_shift = false;
+}
+
+// The last stage reports the user's starting values and the work of every stage.
+template <class Model>
+void report_whole_continuation(const ancf::Experiment<Model>& ex, const FitOptions& o, std::vector<std::string> log,
+                               int doubles, int jets, int failed, FitSummary* out) {
+  for (FitParameter& p : out->parameters) {
+    if (p.name == "youngs_modulus_pa") p.start = ex.structure.reference_youngs_modulus_pa();
+    if (p.name == "alpha_per_s") p.start = ex.structure.damping.alpha_per_s;
+    if (p.name == "beta_s") p.start = ex.structure.damping.beta_s;
+    if (p.name == "time_shift_s") p.start = o.initial_time_shift_s;
+    if (p.name == "tip_mass_kg" && has_tip_body(ex)) p.start = tip_mass(ex);
+  }
+  log.insert(log.end(), out->estimate_log.begin(), out->estimate_log.end());
+  out->estimate_log = log;
+  out->double_simulations += doubles;
+  out->jet_simulations += jets;
+  out->failed_simulations += failed;
+}
+
+/// The fit with continuation in time (FitOptions::continuation_window_s).
+template <class Model>
+FitSummary fit_with_continuation(const ancf::Experiment<Model>& ex, const MeasuredPath& track, const FitOptions& o,
+                                 const Observation& obs) {
+  o.validate();
+  const double window = o.continuation_window_s;
+  const double span = track.size() > 1 ? track.t_s.back() - track.t_s.front() : 0.0;
+  if (!(window > 0.0) || span <= 1.5 * window) return fit_whole_track(ex, track, o, obs);
+  const auto t_start = Clock::now();
+  ancf::Experiment<Model> start = ex;
+  FitOptions stage = o;
+  stage.continuation_window_s = 0.0;
+  std::vector<std::string> log;
+  int doubles = 0, jets = 0, failed = 0;
+  for (double w = window; w < span / 1.5; w *= 2.0) {
+    FitSummary s;
+    try {
+      s = fit_whole_track(start, samples_until(track, track.t_s[0] + w), stage, obs);
+    } catch (const std::exception& e) {
+      log.push_back("continuation: the first " + std::to_string(w) + " s could not be fitted (" + e.what() +
+                    "); going on from the last start");
+      continue;
+    }
+    doubles += s.double_simulations;
+    jets += s.jet_simulations;
+    failed += s.failed_simulations;
+    log.insert(log.end(), s.estimate_log.begin(), s.estimate_log.end());
+    std::ostringstream m;
+    m << "continuation: first " << w << " s of the track: E " << s.youngs_modulus_pa << " Pa, alpha " << s.alpha_per_s
+      << " 1/s, t0 " << s.time_shift_s << " s";
+    log.push_back(m.str());
+    take_fitted_values(s, &start, &stage);
+  }
+  FitSummary out = fit_whole_track(start, track, stage, obs);
+  report_whole_continuation(ex, o, std::move(log), doubles, jets, failed, &out);
+  out.seconds_total = seconds_since(t_start);
+  return out;
+}
+
 }  // namespace
-
-double amplitude_decay_rate(const std::vector<double>& t, const std::vector<double>& v) {
-  const Crossings c = upward_crossings(t, v);
-  if (c.idx.size() < 4) return std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> tm, la;
-  for (size_t j = 0; j + 1 < c.idx.size(); ++j) {
-    double lo = v[c.idx[j]], hi = lo;
-    for (size_t i = c.idx[j]; i < c.idx[j + 1]; ++i) {
-      lo = std::min(lo, v[i]);
-      hi = std::max(hi, v[i]);
-    }
-    if (!(hi > lo)) continue;
-    tm.push_back(0.5 * (c.t[j] + c.t[j + 1]));
-    la.push_back(std::log(hi - lo));
-  }
-  if (tm.size() < 3) return std::numeric_limits<double>::quiet_NaN();
-  double mt = 0, ml = 0;
-  for (size_t j = 0; j < tm.size(); ++j) mt += tm[j], ml += la[j];
-  mt /= static_cast<double>(tm.size());
-  ml /= static_cast<double>(tm.size());
-  double sxy = 0, sxx = 0;
-  for (size_t j = 0; j < tm.size(); ++j) sxy += (tm[j] - mt) * (la[j] - ml), sxx += (tm[j] - mt) * (tm[j] - mt);
-  return sxy / sxx;
-}
-
-std::string format_number(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
-
-std::string termination_name(ceres::TerminationType t) {
-  switch (t) {
-    case ceres::CONVERGENCE: return "CONVERGENCE";
-    case ceres::NO_CONVERGENCE: return "NO_CONVERGENCE";
-    case ceres::FAILURE: return "FAILURE";
-    case ceres::USER_SUCCESS: return "USER_SUCCESS";
-    case ceres::USER_FAILURE: return "USER_FAILURE";
-  }
-  return "UNKNOWN";
-}
-
 }  // namespace detail
 
-namespace {
+template <class Model>
+FitSummary fit(const ancf::Experiment<Model>& experiment, const MeasuredPath& track, const FitOptions& options,
+               const Observation* observation) {
+  const std::unique_ptr<Observation> own = observation ? nullptr : detail::default_observation(track);
+  return detail::fit_with_continuation(experiment, track, options, observation ? *observation : *own);
+}
 
-using detail::upward_crossings;
-using detail::Crossings;
+FitSummary fit(const ancf::AnyExperiment& experiment, const MeasuredPath& track, const FitOptions& options,
+               const Observation* observation) {
+  return std::visit([&](const auto& ex) { return fit(ex, track, options, observation); }, experiment);
+}
 
-/// The beam for fit_problem.h: planar (x, y), ancf::simulate_marker, E in beam.youngs_modulus_pa.
-struct BeamTraits {
-  using Experiment = ancf::CantileverExperiment;
-  using Model = ancf::CantileverModel;
-  template <typename T>
-  using Path = ancf::MarkerPath<T>;
-  static constexpr int kDim = 2;
-  static constexpr const char* kName = "beam";
-  static const ancf::CantileverSpec& spec(const Experiment& ex) { return ex.beam; }
-  template <typename T>
-  static Path<T> simulate(const Model& model, const Experiment& ex, const ancf::Parameters<T>& p) {
-    return ancf::simulate_marker<T>(model, ex, p);
+template <class Model>
+void fit_residuals(const ancf::Experiment<Model>& ex, const MeasuredPath& track, const FitOptions& options,
+                   const Eigen::VectorXd& unknowns, Eigen::VectorXd* r, Eigen::MatrixXd* J,
+                   const Observation* observation) {
+  const std::unique_ptr<Observation> own = observation ? nullptr : detail::default_observation(track);
+  const Observation& obs = observation ? *observation : *own;
+  const detail::Layout L = detail::make_layout(options);
+  if (unknowns.size() != L.n) throw std::invalid_argument("fit_residuals: wrong number of unknowns");
+  detail::check_fit_inputs(track, options, obs, L, Model::kDim, detail::has_tip_body(ex), Model::kName);
+  const Eigen::VectorXd unit =
+      detail::internal_units(L, ex.structure.reference_youngs_modulus_pa(), detail::tip_mass(ex));
+  const Eigen::VectorXd x = unknowns.cwiseQuotient(unit);
+  FitOptions o = options;
+  o.derivatives_on_trial_steps = J != nullptr;
+  const std::unique_ptr<detail::FitModel> model = detail::make_fit_model(ex, track, o, L, obs);
+  const int m = model->num_residuals();
+  r->resize(m);
+  if (J) {
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Jr(m, L.n);
+    model->evaluate(x.data(), r->data(), Jr.data());
+    *J = Jr * unit.cwiseInverse().asDiagonal();
+  } else {
+    model->evaluate(x.data(), r->data(), nullptr, true);
   }
-  static double youngs_modulus(const Experiment& ex) { return ex.beam.youngs_modulus_pa; }
-  static void set_youngs_modulus(Experiment& ex, double e) { ex.beam.youngs_modulus_pa = e; }
-  static const ancf::RayleighDamping& damping(const Experiment& ex) { return ex.beam.damping; }
-  static ancf::RayleighDamping& damping(Experiment& ex) { return ex.beam.damping; }
-  static bool has_tip_body(const Experiment& ex) { return ex.beam.tip_body.has_value(); }
-  static double tip_mass(const Experiment& ex) { return ex.beam.tip_body->mass_kg; }
-  static void set_tip_mass(Experiment& ex, double m) { ex.beam.tip_body->mass_kg = m; }
-  static void validate(const Experiment& ex) { ex.beam.validate(); }
-};
-
-}  // namespace
-
-// ------------------------------------------------------------------------------------------------
-
-void FitOptions::validate() const {
-  auto bad = [](const std::string& what) { throw std::invalid_argument("FitOptions: " + what); };
-  if (!std::isfinite(initial_time_shift_s)) bad("initial_time_shift_s must be finite");
-  if (!(max_time_shift_s >= 0.0 && std::isfinite(max_time_shift_s))) bad("max_time_shift_s must be >= 0");
-  if (fit_time_shift && std::abs(initial_time_shift_s) > max_time_shift_s)
-    bad("|initial_time_shift_s| must be at most max_time_shift_s");
-  if (!(loss_scale_m > 0.0)) bad("loss_scale_m must be positive");
-  if (max_iterations < 1) bad("max_iterations must be at least 1");
-  if (!(function_tolerance >= 0.0) || !(gradient_tolerance >= 0.0) || !(parameter_tolerance >= 0.0))
-    bad("tolerances must be >= 0");
-  if (!(min_reciprocal_condition > 0.0 && min_reciprocal_condition < 1.0))
-    bad("min_reciprocal_condition must be in (0, 1)");
-  if (!(max_relative_std > 0.0) || !(alpha_std_floor_per_s > 0.0))
-    bad("max_relative_std and alpha_std_floor_per_s must be positive");
 }
 
-const FitParameter* FitSummary::find(const std::string& name) const {
-  for (const FitParameter& p : parameters)
-    if (p.name == name) return &p;
-  return nullptr;
-}
-
-std::string FitSummary::brief_report() const {
-  std::ostringstream s;
-  s.precision(6);
-  s << "fit " << (converged ? "converged" : "NOT converged") << " (" << termination << "), " << iterations
-    << " iterations, " << residuals << " residuals, rms " << rms_residual_m << " m\n";
-  for (const FitParameter& p : parameters)
-    s << "  " << p.name << ": start " << p.start << ", initial " << p.initial << ", fitted " << p.value << " +- "
-      << p.std << "\n";
-  s << "  correlation(E, alpha) " << correlation_e_alpha << ", reciprocal condition " << reciprocal_condition << "\n";
-  s << "  simulations: " << double_simulations << " double, " << jet_simulations << " jet, " << failed_simulations
-    << " failed; " << seconds_estimates << " s estimates + " << seconds_least_squares << " s least squares = "
-    << seconds_total << " s";
-  if (!warning.empty()) s << "\n  warning: " << warning;
-  return s.str();
-}
-
-double mean_crossing_period(const std::vector<double>& t_s, const std::vector<double>& value) {
-  const Crossings c = upward_crossings(t_s, value);
-  if (c.t.size() < 2) return 0.0;
-  return (c.t.back() - c.t.front()) / static_cast<double>(c.t.size() - 1);
-}
-
-std::vector<std::string> fit_unknown_names(const FitOptions& options) {
-  std::vector<std::string> names = {"youngs_modulus_pa", "alpha_per_s"};
-  if (options.fit_beta) names.push_back("beta_s");
-  if (options.fit_time_shift) names.push_back("time_shift_s");
-  if (options.fit_calibration) {
-    names.push_back("rotation_rad");
-    names.push_back("offset_x_m");
-    names.push_back("offset_y_m");
-  }
-  if (options.fit_tip_mass) names.push_back("tip_mass_kg");
-  return names;
-}
-
-void fit_residuals(const ancf::CantileverExperiment& experiment, const MeasuredPath& track, const FitOptions& options,
-                   const Eigen::VectorXd& unknowns, Eigen::VectorXd* r, Eigen::MatrixXd* J) {
-  detail::fit_residuals_impl<BeamTraits>(experiment, track, options, unknowns, r, J);
-}
-
-FitSummary fit_cantilever(const ancf::CantileverExperiment& experiment, const MeasuredPath& track,
-                          const FitOptions& options) {
-  return detail::fit_with_continuation<BeamTraits>(experiment, track, options);
-}
+#define FLEXID_INSTANTIATE(Model)                                                                               \
+  template FitSummary fit<Model>(const ancf::Experiment<Model>&, const MeasuredPath&, const FitOptions&,        \
+                                 const Observation*);                                                           \
+  template void fit_residuals<Model>(const ancf::Experiment<Model>&, const MeasuredPath&, const FitOptions&,    \
+                                     const Eigen::VectorXd&, Eigen::VectorXd*, Eigen::MatrixXd*, const Observation*);
+FLEXID_INSTANTIATE(ancf::CantileverModel)
+FLEXID_INSTANTIATE(ancf::PlateModel)
+#undef FLEXID_INSTANTIATE
 
 }  // namespace flexid::identify

@@ -5,8 +5,7 @@
 #include <stdexcept>
 
 #include "flexid/ancf/cantilever_model.h"
-#include "flexid/ancf/modal.h"
-#include "flexid/ancf/statics.h"
+#include "flexid/identify/ancf_modulus.h"
 #include "flexid/identify/cantilever_frequency.h"
 #include "flexid/identify/material.h"
 
@@ -30,51 +29,6 @@ double youngs_modulus_tip_body(const ancf::CantileverSpec& s, double f1_hz) {
   const double mu = t.mass_kg / m_beam;
   const double j = (t.inertia_kg_m2 + t.mass_kg * t.com_offset_m.squaredNorm()) / (m_beam * s.length_m * s.length_m);
   return eq2(s, f1_hz, cantilever_frequency_parameters(mu, j, 1).front());
-}
-
-namespace {
-double first_frequency(const ancf::CantileverSpec& spec, double E, double* sag) {
-  ancf::CantileverSpec s = spec;
-  s.youngs_modulus_pa = E;
-  const ancf::CantileverModel model(s);
-  const ancf::Parameters<double> p = model.nominal_parameters();
-  const Eigen::VectorXd q =
-      ancf::solve_static<ancf::CantileverModel, double>(model, p, Eigen::Vector2d::Zero(), model.straight_configuration());
-  if (sag) *sag = -model.tip_coordinates<double>(q)[1];
-  return ancf::linearized_modes(model, q, p, 1).front().f_hz;
-}
-}  // namespace
-
-double first_frequency_gravity_aware(const ancf::CantileverSpec& spec, double E) {
-  return first_frequency(spec, E, nullptr);
-}
-
-GravityAwareModulus youngs_modulus_gravity_aware(const ancf::CantileverSpec& spec, double f1, double e0) {
-  if (!(f1 > 0 && e0 > 0)) throw std::invalid_argument("gravity-aware E: positive frequency and start");
-  GravityAwareModulus r;
-  const double lf = std::log(f1);
-  double x0 = std::log(e0);
-  double g0 = std::log(first_frequency(spec, e0, nullptr)) - lf;
-  ++r.evaluations;
-  double slope = 0.5;  // f ~ sqrt(E) without gravity
-  double x1 = x0 - g0 / slope;
-  for (int it = 0; it < 40; ++it) {
-    double sag = 0;
-    const double g1 = std::log(first_frequency(spec, std::exp(x1), &sag)) - lf;
-    ++r.evaluations;
-    if (x1 != x0 && g1 != g0) slope = (g1 - g0) / (x1 - x0);
-    if (std::abs(g1) < 1e-8) {  // the static solve (tolerance 1e-11) leaves ~1e-9 of noise in ln f
-      r.youngs_modulus_pa = std::exp(x1);
-      r.log_slope = slope;
-      r.tip_sag_m = sag;
-      return r;
-    }
-    if (!(slope > 0.01 && slope < 10)) slope = 0.5;
-    x0 = x1;
-    g0 = g1;
-    x1 = x1 - g1 / slope;
-  }
-  throw std::runtime_error("gravity-aware E: the root find did not converge");
 }
 
 std::vector<ModulusEstimate> youngs_modulus_estimates(const ancf::CantileverSpec& spec, double f1, double f1_std,
@@ -120,10 +74,9 @@ std::vector<ModulusEstimate> youngs_modulus_estimates(const ancf::CantileverSpec
         "exact clamped-free frequency equation with the tip mass and its rotary inertia about the beam end; no gravity",
         youngs_modulus_tip_body, 0.5);
   if (spec.gravity_m_s2.norm() > 0) {
-    const double e_start = youngs_modulus_tip_body(spec, f1);
-    const GravityAwareModulus g = youngs_modulus_gravity_aware(spec, f1, e_start);
-    auto method = [e_start](const ancf::CantileverSpec& s, double f) {
-      return youngs_modulus_gravity_aware(s, f, e_start).youngs_modulus_pa;
+    const AncfModulus g = ancf_youngs_modulus<ancf::CantileverModel>(spec, f1);
+    auto method = [](const ancf::CantileverSpec& s, double f) {
+      return ancf_youngs_modulus<ancf::CantileverModel>(s, f).youngs_modulus_pa;
     };
     add("ancf_gravity_equilibrium",
         "first eigenfrequency of the ANCF model linearised about its static equilibrium under gravity, solved for E",

@@ -25,10 +25,10 @@ using testing::sanitized;
 // [-1.6e-6, +7e-12] J of the start over 10 s (3e-5 of the scale; a loss, no gain beyond round-off),
 // so the bound is E(0) - 1e-5 J <= E(t) <= E(0) + 1e-8 J (2e-4 of the scale; same under 2 s).
 TEST(Dynamics, EnergyDriftOfTheUndampedReleaseIsBounded) {
-  const CantileverExperiment ex = paper_release(sanitized() ? 2.0 : 10.0);
-  const CantileverModel model(ex.beam);
+  const BeamExperiment ex = paper_release(sanitized() ? 2.0 : 10.0);
+  const CantileverModel model(ex.structure);
   GeneralizedAlpha<CantileverModel, double> ga(model, model.nominal_parameters(), ex.simulation.integrator);
-  ga.initialize(initial_state<double>(model, ex.initial, model.nominal_parameters()));
+  ga.initialize(initial_state(model, ex.initial, model.nominal_parameters(), ex.simulation));
   const double e0 = model.kinetic_energy(ga.state().q, ga.state().v) + model.potential_energy(ga.state().q);
   double lo = 0, hi = 0, kmax = 0;
   ga.run_until(ex.simulation.duration_s, [&](const State<double>& s, const Eigen::VectorXd&) {
@@ -47,14 +47,14 @@ TEST(Dynamics, EnergyDriftOfTheUndampedReleaseIsBounded) {
 // (4 periods of 0.74 Hz) fitted by log-linear least squares give the rate within 1 % of alpha / 2
 // (generalized-alpha's own damping at omega h = 0.005 is ~1e-8, the peak sampling error ~1e-4).
 TEST(Dynamics, MassProportionalDampingDecaysAtHalfAlpha) {
-  CantileverExperiment ex;
-  ex.beam = paper_beam(8, 0.020, 0.0);
-  ex.beam.damping.alpha_per_s = 0.4;
-  ex.initial.shape = InitialCondition::Shape::kTipVelocity;
+  BeamExperiment ex;
+  ex.structure = paper_beam(8, 0.020, 0.0);
+  ex.structure.damping.alpha_per_s = 0.4;
+  ex.initial.shape = InitialShape::kTipVelocity;
   ex.initial.tip_velocity_m_s = Eigen::Vector2d(0, 0.05);
   ex.simulation.duration_s = 6.0;
-  const CantileverModel model(ex.beam);
-  const MarkerPath<double> p = simulate_marker<double>(model, ex, model.nominal_parameters());
+  const CantileverModel model(ex.structure);
+  const MarkerPath<double, 2> p = simulate_marker(model, ex, model.nominal_parameters());
   std::vector<double> t, ln;
   for (size_t i = 1; i + 1 < p.t_s.size(); ++i) {
     const double y0 = p.position_m[i - 1].y(), y1 = p.position_m[i].y(), y2 = p.position_m[i + 1].y();
@@ -80,7 +80,7 @@ TEST(Dynamics, ConvergenceOrderInElements) {
   auto sag = [](int n, double* f1) {
     const CantileverModel model(paper_beam(n));
     const Eigen::VectorXd q = solve_static<CantileverModel, double>(model, model.nominal_parameters(),
-                                                                    Eigen::Vector2d::Zero(), model.straight_configuration());
+                                                                    Eigen::Vector2d::Zero(), model.reference_configuration());
     *f1 = linearized_modes(model, q, model.nominal_parameters(), 1)[0].f_hz;
     return q[4 * n - 3];
   };
@@ -102,8 +102,8 @@ TEST(Dynamics, ConvergenceOrderInElements) {
 // against 0.125 ms. Generalized-alpha is second order: measured ~2. Bound: between 1.7 and 2.5.
 TEST(Dynamics, ConvergenceOrderInTimeStep) {
   auto uy = [](double h) {
-    const CantileverExperiment ex = paper_release(0.5, h);
-    const MarkerPath<double> p = simulate_marker(ex);
+    const BeamExperiment ex = paper_release(0.5, h);
+    const MarkerPath<double, 2> p = simulate_marker(ex);
     return p.position_m[index_at(p, 0.5)].y();
   };
   const double ref = uy(0.125e-3), a = uy(4e-3), b = uy(2e-3), c = uy(1e-3);
@@ -121,8 +121,8 @@ TEST(Dynamics, ConvergenceOrderInTimeStep) {
 // membrane locking: with the axial term fully integrated (4 Gauss points) flexid reproduces
 // Exudyn's uy(0.5 s) and trough to 1e-4 m (-0.32981, -0.33439 at 0.404 s).
 TEST(Dynamics, ExudynReleaseRun) {
-  const CantileverExperiment ex = paper_release(sanitized() ? 1.0 : 10.0);
-  const MarkerPath<double> p = simulate_marker(ex);
+  const BeamExperiment ex = paper_release(sanitized() ? 1.0 : 10.0);
+  const MarkerPath<double, 2> p = simulate_marker(ex);
   EXPECT_NEAR(p.position_m[index_at(p, 0.25)].y(), -0.24241, 1.5e-3);
   EXPECT_NEAR(p.position_m[index_at(p, 0.5)].y(), -0.32982, 1.5e-3);
   size_t trough = 0;
@@ -132,9 +132,9 @@ TEST(Dynamics, ExudynReleaseRun) {
   EXPECT_NEAR(p.t_s[trough], 0.404, 0.005 * 0.404);
   std::printf("trough %.5f m at %.4f s\n", p.position_m[trough].y(), p.t_s[trough]);
   {
-    CantileverExperiment locked = paper_release(0.7);
+    BeamExperiment locked = paper_release(0.7);
     locked.beam.integration.axial_points = 4;
-    const MarkerPath<double> q = simulate_marker(locked);
+    const MarkerPath<double, 2> q = simulate_marker(locked);
     EXPECT_NEAR(q.position_m[index_at(q, 0.5)].y(), -0.32982, 1e-4);
     size_t tr = 0;
     for (size_t i = 0; i < q.t_s.size(); ++i)

@@ -5,7 +5,8 @@
 #include <cstdlib>
 #include <vector>
 
-#include "flexid/ancf/experiment.h"
+#include "flexid/ancf/experiments.h"
+#include "flexid/ancf/simulate.h"
 
 namespace flexid::ancf::testing {
 
@@ -30,9 +31,9 @@ inline CantileverSpec paper_beam(int elements = 8, double tip_mass_kg = 0.020, d
 }
 
 /// The paper's case released straight at rest: duration [s], step [s], generalized-alpha rho_inf 0.9.
-inline CantileverExperiment paper_release(double duration_s, double step_s = 1e-3, int elements = 8) {
-  CantileverExperiment ex;
-  ex.beam = paper_beam(elements);
+inline BeamExperiment paper_release(double duration_s, double step_s = 1e-3, int elements = 8) {
+  BeamExperiment ex;
+  ex.structure = paper_beam(elements);
   ex.simulation.duration_s = duration_s;
   ex.simulation.integrator.step_s = step_s;
   return ex;
@@ -40,7 +41,7 @@ inline CantileverExperiment paper_release(double duration_s, double step_s = 1e-
 
 /// Index of the sample at time t (the path is sampled every step from t = 0).
 template <typename T>
-size_t index_at(const MarkerPath<T>& p, double t) {
+size_t index_at(const MarkerPath<T, 2>& p, double t) {
   size_t best = 0;
   for (size_t i = 0; i < p.t_s.size(); ++i)
     if (std::abs(p.t_s[i] - t) < std::abs(p.t_s[best] - t)) best = i;

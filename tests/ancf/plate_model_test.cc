@@ -10,8 +10,9 @@
 #include <gtest/gtest.h>
 
 #include "flexid/ancf/generalized_alpha.h"
-#include "flexid/ancf/plate_experiment.h"
-#include "flexid/ancf/plate_modal.h"
+#include "flexid/ancf/experiments.h"
+#include "flexid/ancf/simulate.h"
+#include "flexid/ancf/modal.h"
 #include "flexid/ancf/plate_model.h"
 #include "flexid/ancf/statics.h"
 
@@ -36,7 +37,7 @@ PlateSpec steel_plate(double a, double b, int nx, int ny, double nu = 0.3) {
 // lambda = omega a^2 sqrt(rho h / D) of the first `count` modes of the flat plate.
 std::vector<double> lambdas(const PlateSpec& s, int count) {
   const PlateModel model(s);
-  const auto modes = linearized_modes(model, model.flat_configuration(), model.nominal_parameters(), count);
+  const auto modes = linearized_modes(model, model.reference_configuration(), model.nominal_parameters(), count);
   const double nu = s.material.nu12;
   const double D = s.material.E11_pa * std::pow(s.thickness_m, 3) / (12 * (1 - nu * nu));
   std::vector<double> out;
@@ -110,7 +111,7 @@ TEST(PlateModel, SzeStripUnderEndShear) {
       StaticOptions opt;
       opt.initial_load_steps = 8;
       const Eigen::VectorXd q =
-          solve_static<PlateModel, double>(model, model.nominal_parameters(), load, model.flat_configuration(), opt);
+          solve_static<PlateModel, double>(model, model.nominal_parameters(), load, model.reference_configuration(), opt);
       const double mu = -(q[tip] - 10.0), w = q[tip + 1];
       std::printf("Sze shear, %s integration, P = %.0f: -u = %.4f, w = %.4f\n", full ? "full" : "default", P, mu, w);
       if (!full) {
@@ -135,7 +136,7 @@ TEST(PlateModel, SzeStripUnderEndMomentRollsIntoACircle) {
     if (sanitized() && frac != 0.5) continue;
     PlateLoad load;
     load.edge_moment_nm = frac * Mmax;
-    Eigen::VectorXd q = model.flat_configuration(), r;
+    Eigen::VectorXd q = model.reference_configuration(), r;
     PlateModel::Matrix S = model.make_matrix();
     PlateSolver solver;
     const int steps = 16;
@@ -216,7 +217,7 @@ TEST(PlateModel, IterationMatrixIsTheResidualsJacobian) {
   s.tip_body->com_offset_m = Eigen::Vector3d(0.01, 0.02, -0.01);
   s.gravity_m_s2 = Eigen::Vector3d(1.0, -9.81, 2.0);
   const PlateModel model(s);
-  Eigen::VectorXd q = model.flat_configuration();
+  Eigen::VectorXd q = model.reference_configuration();
   for (int i = 0; i < q.size(); ++i) q[i] += 0.01 * std::sin(1.3 * i) * model.coordinate_scale()[i];
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q.size());
   Parameters<double> p = model.nominal_parameters();
@@ -248,12 +249,12 @@ TEST(PlateModel, PaperPlateFrequencies) {
   PlateSpec bare = paper_plate(4, 2, false);
   bare.tip_body.reset();
   const PlateModel mb(bare);
-  const double f0 = linearized_modes(mb, mb.flat_configuration(), mb.nominal_parameters(), 1)[0].f_hz;
+  const double f0 = linearized_modes(mb, mb.reference_configuration(), mb.nominal_parameters(), 1)[0].f_hz;
   const PlateModel mt(paper_plate(4, 2, false));
-  const double f1 = linearized_modes(mt, mt.flat_configuration(), mt.nominal_parameters(), 1)[0].f_hz;
+  const double f1 = linearized_modes(mt, mt.reference_configuration(), mt.nominal_parameters(), 1)[0].f_hz;
   const PlateModel mg(paper_plate(4, 2, true));
   const Eigen::VectorXd qs =
-      solve_static<PlateModel, double>(mg, mg.nominal_parameters(), PlateLoad{}, mg.flat_configuration());
+      solve_static<PlateModel, double>(mg, mg.nominal_parameters(), PlateLoad{}, mg.reference_configuration());
   const auto modes = linearized_modes(mg, qs, mg.nominal_parameters(), 3);
   const Eigen::Vector3d tip = mg.marker_position<double>(qs);
   std::printf("paper plate: bare f1 %.4f Hz (Ritz %.4f), 400 g no gravity %.4f Hz, sagging %.4f Hz (f2 %.3f, f3 %.3f)"
@@ -274,9 +275,9 @@ TEST(PlateModel, UndampedMotionKeepsItsEnergy) {
   PlateLoad load;
   load.force = model.point_force(0.0, Eigen::Vector3d(0.0, -1.0, 0.3));
   State<double> s0;
-  s0.q = solve_static<PlateModel, double>(model, p, load, model.flat_configuration());
+  s0.q = solve_static<PlateModel, double>(model, p, load, model.reference_configuration());
   s0.v = Eigen::VectorXd::Zero(model.num_dofs());
-  const Eigen::VectorXd qeq = solve_static<PlateModel, double>(model, p, PlateLoad{}, model.flat_configuration());
+  const Eigen::VectorXd qeq = solve_static<PlateModel, double>(model, p, PlateLoad{}, model.reference_configuration());
   IntegratorOptions opt;
   opt.step_s = 1e-3;
   opt.spectral_radius = 1.0;
@@ -307,7 +308,7 @@ TEST(PlateModel, AssumedMembraneStrainsRemoveLocking) {
     s.integration = integ;
     const PlateModel m(s);
     const Eigen::VectorXd q =
-        solve_static<PlateModel, double>(m, m.nominal_parameters(), PlateLoad{}, m.flat_configuration());
+        solve_static<PlateModel, double>(m, m.nominal_parameters(), PlateLoad{}, m.reference_configuration());
     return Run{-m.marker_position<double>(q).y(), linearized_modes(m, q, m.nominal_parameters(), 1)[0].f_hz};
   };
   const Run ref = run(8, 4, PlateIntegration{});
@@ -329,14 +330,14 @@ TEST(PlateModel, JetDerivativesOfTheMotionMatchFiniteDifferences) {
   using J = ceres::Jet<double, 2>;
   const PlateModel model(paper_plate(2, 1, true));
   PlateExperiment ex;
-  ex.plate = model.spec();
-  ex.initial.shape = PlateInitialCondition::Shape::kStaticTipForce;
+  ex.structure = model.spec();
+  ex.initial.shape = InitialShape::kStaticTipForce;
   ex.initial.tip_force_n = Eigen::Vector3d(0.0, -0.5, 0.05);
   ex.simulation.duration_s = sanitized() ? 0.01 : 0.1;
   Parameters<J> pj;
   pj.stiffness_factor = J(1.0, 0);
   pj.alpha_per_s = J(0.5, 1);
-  const PlateMarkerPath<J> path = simulate_plate_marker<J>(model, ex, pj);
+  const MarkerPath<J, 3> path = simulate_marker(model, ex, pj);
   const Vec3<J> end = path.position_m.back();
   for (int k = 0; k < 2; ++k) {
     const double h = 1e-4;
@@ -344,8 +345,8 @@ TEST(PlateModel, JetDerivativesOfTheMotionMatchFiniteDifferences) {
     pp.alpha_per_s = pm.alpha_per_s = 0.5;
     (k == 0 ? pp.stiffness_factor : pp.alpha_per_s) += h;
     (k == 0 ? pm.stiffness_factor : pm.alpha_per_s) -= h;
-    const Eigen::Vector3d yp = simulate_plate_marker<double>(model, ex, pp).position_m.back();
-    const Eigen::Vector3d ym = simulate_plate_marker<double>(model, ex, pm).position_m.back();
+    const Eigen::Vector3d yp = simulate_marker(model, ex, pp).position_m.back();
+    const Eigen::Vector3d ym = simulate_marker(model, ex, pm).position_m.back();
     const Eigen::Vector3d fd = (yp - ym) / (2 * h);
     for (int c = 0; c < 2; ++c) {
       std::printf("d marker[%d] / d p%d: jet %.6e fd %.6e\n", c, k, end[c].v[k], fd[c]);

@@ -30,7 +30,7 @@ PlateSpec paper_plate(int nx, int ny) {
 
 // A deformed, non-symmetric state: every coordinate moved by ~1 % of its scale.
 Eigen::VectorXd deformed(const PlateModel& model, double amount = 0.01) {
-  Eigen::VectorXd q = model.flat_configuration();
+  Eigen::VectorXd q = model.reference_configuration();
   for (int i = 0; i < q.size(); ++i) q[i] += amount * std::sin(1.7 * i + 0.3) * model.coordinate_scale()[i];
   return q;
 }
@@ -55,7 +55,7 @@ TEST(PlateSolver, BlockCholeskySolvesTheIterationMatrix) {
     // membrane prestress makes K indefinite, and the dense LLT of the check would fail).
     PlateLoad load;
     load.force = model.point_force(0.02, Eigen::Vector3d(0.0, -1.0, 0.3));
-    const Eigen::VectorXd q = solve_static<PlateModel, double>(model, p, load, model.flat_configuration());
+    const Eigen::VectorXd q = solve_static<PlateModel, double>(model, p, load, model.reference_configuration());
     model.iteration_matrix(q, 1.0, 5.3e-4, 2.6e-7, p, 1.0, &S);
     PlateSolver solver;
     ASSERT_TRUE(solver.factorize(S));
@@ -81,8 +81,8 @@ TEST(PlateSolver, IndefiniteMatrixFallsBackToSparseLDLT) {
   // solved, by the sparse LDL^T, and a positive definite one afterwards by the blocks again.
   const PlateModel model(paper_plate(4, 2));
   PlateModel::Matrix S = model.make_matrix(), P = model.make_matrix();
-  model.iteration_matrix(model.flat_configuration(), 1.0, 0.0, -1e-3, model.nominal_parameters(), 1.0, &S);
-  model.iteration_matrix(model.flat_configuration(), 1.0, 0.0, 1e-6, model.nominal_parameters(), 1.0, &P);
+  model.iteration_matrix(model.reference_configuration(), 1.0, 0.0, -1e-3, model.nominal_parameters(), 1.0, &S);
+  model.iteration_matrix(model.reference_configuration(), 1.0, 0.0, 1e-6, model.nominal_parameters(), 1.0, &P);
   PlateSolver solver;
   ASSERT_TRUE(solver.factorize(S));
   EXPECT_EQ(solver.block_size(), 0);
@@ -121,7 +121,7 @@ TEST(PlateModel, ResidualInertiaIsTheMassMatrixTimesTheAcceleration) {
   PlateSpec s = paper_plate(3, 2);
   s.tip_body.reset();
   const PlateModel model(s);
-  const Eigen::VectorXd q = model.flat_configuration(), zero = Eigen::VectorXd::Zero(model.num_dofs());
+  const Eigen::VectorXd q = model.reference_configuration(), zero = Eigen::VectorXd::Zero(model.num_dofs());
   const Eigen::VectorXd a = Eigen::VectorXd::LinSpaced(model.num_dofs(), -3.0, 5.0).array().cos();
   Eigen::VectorXd r1, r0;
   model.residual<double>(q, zero, a, model.nominal_parameters(), &r1);
@@ -171,9 +171,9 @@ TEST(PlateModel, CheckStateRejectsLargeMembraneStrainsAndNaN) {
   // The largest strain must equal the one from the element's generic sample path (combine(), the
   // T-templated code, not the stacked products check_state uses), and 0.05 separates the two.
   const PlateModel model(paper_plate(2, 1));
-  EXPECT_EQ(model.check_state(model.flat_configuration()), "");
+  EXPECT_EQ(model.check_state(model.reference_configuration()), "");
   auto stretched = [&](double f) {
-    Eigen::VectorXd q = model.flat_configuration();
+    Eigen::VectorXd q = model.reference_configuration();
     for (int i = 1; i <= 2; ++i)
       for (int j = 0; j <= 1; ++j) {
         q[model.node_dof(i, j)] *= f;
@@ -191,7 +191,7 @@ TEST(PlateModel, CheckStateRejectsLargeMembraneStrainsAndNaN) {
   }
   EXPECT_EQ(model.check_state(stretched(1.01)), "");
   EXPECT_NE(model.check_state(stretched(1.1)).find("membrane strain"), std::string::npos);
-  Eigen::VectorXd bad = model.flat_configuration();
+  Eigen::VectorXd bad = model.reference_configuration();
   bad[5] = std::nan("");
   EXPECT_NE(model.check_state(bad).find("not finite"), std::string::npos);
 }
@@ -222,7 +222,7 @@ TEST(PlateModel, ReusedBendingTangentChangesOnlyTheNewtonMatrix) {
   PlateLoad load;
   load.force = model.point_force(0.02, Eigen::Vector3d(0.0, -1.0, 0.2));
   State<double> s0;
-  s0.q = solve_static<PlateModel, double>(model, p, load, model.flat_configuration());
+  s0.q = solve_static<PlateModel, double>(model, p, load, model.reference_configuration());
   s0.v = Eigen::VectorXd::Zero(model.num_dofs());
   auto run = [&](int reuse) {
     IntegratorOptions opt;

@@ -24,7 +24,7 @@ double beam_omega(const CantileverSpec& b, double lambda) {
 
 std::vector<Mode> modes_about_straight(const CantileverSpec& b, int count) {
   const CantileverModel model(b);
-  return linearized_modes(model, model.straight_configuration(), model.nominal_parameters(), count);
+  return linearized_modes(model, model.reference_configuration(), model.nominal_parameters(), count);
 }
 
 // (1) Bare cantilever, no gravity, linearised about straight: beta L = 1.87510, 4.69409, 7.85476
@@ -69,7 +69,7 @@ struct TipResult { Eigen::Vector2d u; double rotation; };
 TipResult static_tip(const CantileverSpec& b, const Eigen::Vector2d& force) {
   const CantileverModel model(b);
   const Eigen::VectorXd q =
-      solve_static<CantileverModel, double>(model, model.nominal_parameters(), force, model.straight_configuration());
+      solve_static<CantileverModel, double>(model, model.nominal_parameters(), force, model.reference_configuration());
   const Eigen::Vector4d tip = q.tail<4>();
   return {tip.head<2>() - Eigen::Vector2d(b.length_m, 0), std::atan2(tip[3], tip[2])};
 }
@@ -162,7 +162,7 @@ SagResult sag(int elements, int axial_points) {
   b.integration.axial_points = axial_points;
   const CantileverModel model(b);
   const Eigen::VectorXd q = solve_static<CantileverModel, double>(model, model.nominal_parameters(),
-                                                                  Eigen::Vector2d::Zero(), model.straight_configuration());
+                                                                  Eigen::Vector2d::Zero(), model.reference_configuration());
   return {q.tail<4>().head<2>() - Eigen::Vector2d(0.4, 0), linearized_modes(model, q, model.nominal_parameters(), 3)};
 }
 

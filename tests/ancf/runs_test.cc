@@ -18,12 +18,12 @@ using Jet2 = ceres::Jet<double, 2>;
 
 // The tip's position at the end of a run, as a function of (stiffness_factor, alpha).
 template <typename T>
-Vector2<T> tip_at_end(const CantileverExperiment& ex, const T& stiffness, const T& alpha) {
-  const CantileverModel model(ex.beam);
+Vector2<T> tip_at_end(const BeamExperiment& ex, const T& stiffness, const T& alpha) {
+  const CantileverModel model(ex.structure);
   Parameters<T> p;
   p.stiffness_factor = stiffness;
   p.alpha_per_s = alpha;
-  return simulate_marker<T>(model, ex, p).position_m.back();
+  return simulate_marker(model, ex, p).position_m.back();
 }
 
 // d(tip)/d(stiffness_factor, alpha) of 0.3 s runs, from the straight release and from a static
@@ -31,8 +31,8 @@ Vector2<T> tip_at_end(const CantileverExperiment& ex, const T& stiffness, const 
 // 1e-12 for both; central differences with steps 1e-4 (truncation ~1e-8 relative, Newton noise
 // ~1e-12 * L / 1e-4 ~ 4e-9 m): agreement within 1e-5 relative to the largest derivative.
 TEST(Runs, JetDerivativesOfAWholeRunMatchCentralDifferences) {
-  for (InitialCondition::Shape shape : {InitialCondition::Shape::kStraight, InitialCondition::Shape::kStaticTipForce}) {
-    CantileverExperiment ex = paper_release(0.3);
+  for (InitialShape shape : {InitialShape::kStraight, InitialShape::kStaticTipForce}) {
+    BeamExperiment ex = paper_release(0.3);
     ex.initial.shape = shape;
     ex.initial.tip_force_n = Eigen::Vector2d(0.0, -0.05);
     ex.simulation.integrator.tolerance = 1e-12;
@@ -56,8 +56,8 @@ TEST(Runs, JetDerivativesOfAWholeRunMatchCentralDifferences) {
 // A step that blows up raises SimulationError naming the time, never a NaN path.
 TEST(Runs, ADivergingRunRaisesSimulationError) {
   // 1000 m/s on the tip: the tension m v^2 / L would strain the wire by ~30 %, beyond the model.
-  CantileverExperiment ex = paper_release(0.05);
-  ex.initial.shape = InitialCondition::Shape::kTipVelocity;
+  BeamExperiment ex = paper_release(0.05);
+  ex.initial.shape = InitialShape::kTipVelocity;
   ex.initial.tip_velocity_m_s = Eigen::Vector2d(0, -1000);
   try {
     simulate_marker(ex);
@@ -68,15 +68,15 @@ TEST(Runs, ADivergingRunRaisesSimulationError) {
     EXPECT_NE(std::string(e.what()).find("simulation failed at t ="), std::string::npos) << e.what();
   }
   // A NaN parameter is caught at the first force evaluation.
-  const CantileverModel model(ex.beam);
+  const CantileverModel model(ex.structure);
   Parameters<double> p;
   p.stiffness_factor = std::nan("");
   GeneralizedAlpha<CantileverModel, double> ga(model, p, ex.simulation.integrator);
-  EXPECT_THROW(ga.initialize(initial_state<double>(model, InitialCondition{}, p)), SimulationError);
+  EXPECT_THROW(ga.initialize(initial_state(model, InitialCondition<2>{}, p, ex.simulation)), SimulationError);
   // A NaN appearing mid-run (alpha = NaN multiplies a nonzero velocity only after the first step).
   Parameters<double> pa;
   pa.alpha_per_s = std::nan("");
-  EXPECT_THROW(simulate_marker<double>(model, paper_release(0.05), pa), SimulationError);
+  EXPECT_THROW(simulate_marker(model, paper_release(0.05), pa), SimulationError);
 }
 
 // The paper case with the paper's alpha = 0.02 1/s: at 7.6 s one 1 ms step defeats Newton (full
@@ -84,10 +84,10 @@ TEST(Runs, ADivergingRunRaisesSimulationError) {
 // SimulationError). The integrator takes that step as substeps and the run completes; the rest of
 // the run is rough (measured: 37 substepped steps, 4.2 Newton iterations per step against 2.2).
 TEST(Runs, PaperCaseWithAlphaRunsTenSeconds) {
-  CantileverExperiment ex = paper_release(10.0);
-  ex.beam.damping.alpha_per_s = 0.02;
+  BeamExperiment ex = paper_release(10.0);
+  ex.structure.damping.alpha_per_s = 0.02;
   IntegratorSummary summary;
-  const MarkerPath<double> p = simulate_marker(ex, &summary);
+  const MarkerPath<double, 2> p = simulate_marker(ex, &summary);
   EXPECT_EQ(summary.steps, 10000);
   EXPECT_GE(summary.substepped_steps, 1);
   EXPECT_LE(summary.substepped_steps, 100);
@@ -98,20 +98,20 @@ TEST(Runs, PaperCaseWithAlphaRunsTenSeconds) {
 
 // interface.md's three initial shapes.
 TEST(Runs, InitialShapes) {
-  CantileverExperiment ex = paper_release(0.01);
-  const CantileverModel model(ex.beam);
+  BeamExperiment ex = paper_release(0.01);
+  const CantileverModel model(ex.structure);
   const Parameters<double> p = model.nominal_parameters();
   // straight: along +x at rest.
-  const MarkerPath<double> s = simulate_marker(ex);
+  const MarkerPath<double, 2> s = simulate_marker(ex);
   EXPECT_NEAR(s.position_m[0].x(), 0.4, 1e-15);
   EXPECT_NEAR(s.position_m[0].y(), 0.0, 1e-15);
   EXPECT_EQ(s.velocity_m_s[0].norm(), 0.0);
   // static_tip_force: the equilibrium under gravity and the force (static residual ~ 0), at rest;
   // released, the tip accelerates against the removed force.
-  InitialCondition f;
-  f.shape = InitialCondition::Shape::kStaticTipForce;
+  InitialCondition<2> f;
+  f.shape = InitialShape::kStaticTipForce;
   f.tip_force_n = Eigen::Vector2d(0, -0.05);
-  const State<double> sf = initial_state<double>(model, f, p);
+  const State<double> sf = initial_state(model, f, p, ex.simulation);
   Eigen::VectorXd r;
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.num_dofs());
   model.residual<double>(sf.q, zero, zero, p, 1.0, f.tip_force_n, &r);
@@ -124,12 +124,12 @@ TEST(Runs, InitialShapes) {
   // the tip node moves at the given velocity, the first node (5 cm from the clamp) slower, and the run
   // of 0.5 m/s under gravity goes through 0.2 s (giving the velocity to the tip node alone made Newton
   // fail within 3 steps).
-  InitialCondition v;
-  v.shape = InitialCondition::Shape::kTipVelocity;
+  InitialCondition<2> v;
+  v.shape = InitialShape::kTipVelocity;
   v.tip_velocity_m_s = Eigen::Vector2d(0.1, -0.5);
-  const State<double> sv = initial_state<double>(model, v, p);
+  const State<double> sv = initial_state(model, v, p, ex.simulation);
   const Eigen::VectorXd qg =
-      solve_static<CantileverModel, double>(model, p, Eigen::Vector2d::Zero(), model.straight_configuration());
+      solve_static<CantileverModel, double>(model, p, Eigen::Vector2d::Zero(), model.reference_configuration());
   EXPECT_LT((sv.q - qg).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((model.marker_velocity<double>(sv.q, sv.v) - v.tip_velocity_m_s).norm(), 1e-15);
   const int n = model.num_dofs();
@@ -138,7 +138,7 @@ TEST(Runs, InitialShapes) {
   EXPECT_LT(sf.q[model.num_dofs() - 3], qg[model.num_dofs() - 3]);
   ex.initial = v;
   ex.simulation.duration_s = 0.2;
-  const MarkerPath<double> pv = simulate_marker(ex);
+  const MarkerPath<double, 2> pv = simulate_marker(ex);
   EXPECT_LT((pv.velocity_m_s[0] - v.tip_velocity_m_s).norm(), 1e-12);
   EXPECT_LT(pv.position_m[index_at(pv, 0.005)].y(), qg[n - 3] - 1e-3);  // it moved down, by ~2.5 mm
   for (const auto& r : pv.position_m) ASSERT_TRUE(r.allFinite());

@@ -67,11 +67,11 @@ TEST(PlateCli, SimulateWritesTheThreeDimensionalPath) {
 TEST(PlateCli, SampleExperimentReads) {
   const flexid::ancf::PlateExperiment ex =
       flexid::app::read_plate_experiment(std::string(FLEXID_SOURCE_DIR) + "/videos/plate/plate.yaml");
-  EXPECT_EQ(ex.plate.elements_x, 4);
-  EXPECT_EQ(ex.plate.elements_y, 2);
-  ASSERT_TRUE(ex.plate.tip_body.has_value());
-  EXPECT_DOUBLE_EQ(ex.plate.tip_body->mass_kg, 0.4);
-  EXPECT_DOUBLE_EQ(ex.plate.gravity_m_s2.y(), -9.81);
+  EXPECT_EQ(ex.structure.elements_x, 4);
+  EXPECT_EQ(ex.structure.elements_y, 2);
+  ASSERT_TRUE(ex.structure.tip_body.has_value());
+  EXPECT_DOUBLE_EQ(ex.structure.tip_body->mass_kg, 0.4);
+  EXPECT_DOUBLE_EQ(ex.structure.gravity_m_s2.y(), -9.81);
 }
 
 TEST(PlateCli, BadPlateKeyIsAOneLineError) {

@@ -5,20 +5,21 @@
 
 #include <Eigen/LU>
 
-#include "flexid/ancf/experiment.h"
+#include "flexid/ancf/experiments.h"
+#include "flexid/ancf/simulate.h"
 
 namespace {
 
 using namespace flexid::ancf;
 
-CantileverExperiment paper_case() {
-  CantileverExperiment ex;
-  ex.beam.length_m = 0.4;
-  ex.beam.section = CrossSection::circle(1e-3);
-  ex.beam.density_kg_m3 = 7850;
-  ex.beam.youngs_modulus_pa = 2e11;
-  ex.beam.elements = 8;
-  ex.beam.tip_body = TipBodySpec{0.020, {0, 0}, 0.0};
+BeamExperiment paper_case() {
+  BeamExperiment ex;
+  ex.structure.length_m = 0.4;
+  ex.structure.section = CrossSection::circle(1e-3);
+  ex.structure.density_kg_m3 = 7850;
+  ex.structure.youngs_modulus_pa = 2e11;
+  ex.structure.elements = 8;
+  ex.structure.tip_body = TipBodySpec{0.020, {0, 0}, 0.0};
   ex.simulation.duration_s = 10.0;
   ex.simulation.integrator.step_s = 1e-3;
   return ex;
@@ -26,7 +27,7 @@ CantileverExperiment paper_case() {
 
 // The paper's beam (L = 0.4 m, d = 1 mm, 20 g tip mass) released straight: 10 s at 1 ms, 8 elements.
 void BM_PaperCaseRelease10s(benchmark::State& state) {
-  const CantileverExperiment ex = paper_case();
+  const BeamExperiment ex = paper_case();
   IntegratorSummary summary;
   for (auto _ : state) {
     auto path = simulate_marker(ex, &summary);
@@ -54,7 +55,7 @@ BENCHMARK(BM_ElementForcesAndJacobian)->Unit(benchmark::kNanosecond);
 // The iteration matrix M + c_v D + c_q K of the paper case at its static sag (1 ms step).
 BandedMatrix sag_iteration_matrix(const CantileverModel& model) {
   const Eigen::VectorXd q = solve_static<CantileverModel, double>(model, model.nominal_parameters(),
-                                                                  Eigen::Vector2d::Zero(), model.straight_configuration());
+                                                                  Eigen::Vector2d::Zero(), model.reference_configuration());
   BandedMatrix S = model.make_matrix();
   model.iteration_matrix(q, 1.0, 5.3e-4, 2.6e-7, model.nominal_parameters(), 1.0, &S);
   return S;
@@ -63,7 +64,7 @@ BandedMatrix sag_iteration_matrix(const CantileverModel& model) {
 // Forming the iteration matrix (8 element Jacobians, assembly, tip body).
 void BM_IterationMatrix8(benchmark::State& state) {
   const CantileverModel model(paper_case().beam);
-  const Eigen::VectorXd q = model.straight_configuration();
+  const Eigen::VectorXd q = model.reference_configuration();
   BandedMatrix S = model.make_matrix();
   for (auto _ : state) {
     model.iteration_matrix(q, 1.0, 5.3e-4, 2.6e-7, model.nominal_parameters(), 1.0, &S);
@@ -94,7 +95,7 @@ BENCHMARK(BM_FactorDense32)->Unit(benchmark::kNanosecond);
 
 void BM_ResidualEvaluation8(benchmark::State& state) {
   const CantileverModel model(paper_case().beam);
-  const Eigen::VectorXd q = model.straight_configuration(), v = Eigen::VectorXd::Constant(q.size(), 0.1);
+  const Eigen::VectorXd q = model.reference_configuration(), v = Eigen::VectorXd::Constant(q.size(), 0.1);
   Eigen::VectorXd r;
   for (auto _ : state) {
     model.residual<double>(q, v, v, model.nominal_parameters(), &r);

@@ -18,10 +18,10 @@ namespace {
 using namespace flexid;
 
 void BM_Simulation6sDouble(benchmark::State& state) {
-  const ancf::CantileverExperiment ex = identify::testing::paper_case(8, 6.0);
-  const ancf::CantileverModel model(ex.beam);
+  const ancf::BeamExperiment ex = identify::testing::paper_case(8, 6.0);
+  const ancf::CantileverModel model(ex.structure);
   for (auto _ : state) {
-    auto path = ancf::simulate_marker<double>(model, ex, model.nominal_parameters());
+    auto path = ancf::simulate_marker(model, ex, model.nominal_parameters());
     benchmark::DoNotOptimize(path.position_m.back());
   }
   state.counters["simulations_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
@@ -31,8 +31,8 @@ BENCHMARK(BM_Simulation6sDouble)->Unit(benchmark::kMillisecond);
 template <int N>
 void BM_Simulation6sJet(benchmark::State& state) {
   using Jet = ceres::Jet<double, N>;
-  const ancf::CantileverExperiment ex = identify::testing::paper_case(8, 6.0);
-  const ancf::CantileverModel model(ex.beam);
+  const ancf::BeamExperiment ex = identify::testing::paper_case(8, 6.0);
+  const ancf::CantileverModel model(ex.structure);
   ancf::Parameters<Jet> p;
   // Seeded with 1e-2 as the fit does (identify/src/fit.cc, kSeed): with unit seeds the derivative
   // parts (metres per unit E factor) can miss the integrator's absolute Newton tolerance.
@@ -52,9 +52,9 @@ BENCHMARK_TEMPLATE(BM_Simulation6sJet, 4)->Unit(benchmark::kMillisecond);
 // The whole fit (E and alpha; estimates, least squares, covariance), 0.1 mm noise, start E +20 %,
 // alpha 0.
 void BM_PaperCaseFit(benchmark::State& state) {
-  const ancf::CantileverExperiment truth = identify::testing::paper_case(8, 6.0);
+  const ancf::BeamExperiment truth = identify::testing::paper_case(8, 6.0);
   const identify::MeasuredPath track = identify::testing::synthetic_track(truth, 250, 6.0, 0.0, 1e-4, 2026);
-  ancf::CantileverExperiment start = truth;
+  ancf::BeamExperiment start = truth;
   start.beam.youngs_modulus_pa *= 1.2;
   start.beam.damping.alpha_per_s = 0.0;
   identify::FitSummary s;

@@ -35,7 +35,7 @@ void BM_PaperPlateRelease10s(benchmark::State& state) {
   PlateLoad load;
   load.force = model.point_force(0.0, Eigen::Vector3d(0.0, -1.0, 0.0));
   State<double> s0;
-  s0.q = solve_static<PlateModel, double>(model, p, load, model.flat_configuration());
+  s0.q = solve_static<PlateModel, double>(model, p, load, model.reference_configuration());
   s0.v = Eigen::VectorXd::Zero(model.num_dofs());
   IntegratorOptions opt;
   opt.step_s = 1e-3;
@@ -92,7 +92,7 @@ BENCHMARK(BM_PlateElementForcesAndJacobian)->Unit(benchmark::kMicrosecond);
 
 void BM_PlateIterationMatrixAndFactorization(benchmark::State& state) {
   const PlateModel model(paper_plate(static_cast<int>(state.range(0)), static_cast<int>(state.range(1))));
-  const Eigen::VectorXd q = model.flat_configuration();
+  const Eigen::VectorXd q = model.reference_configuration();
   PlateModel::Matrix S = model.make_matrix();
   PlateSolver solver;
   for (auto _ : state) {
@@ -106,7 +106,7 @@ BENCHMARK(BM_PlateIterationMatrixAndFactorization)->Args({4, 2})->Args({8, 4})->
 void BM_PlateDenseFactorization(benchmark::State& state) {
   const PlateModel model(paper_plate(static_cast<int>(state.range(0)), static_cast<int>(state.range(1))));
   PlateModel::Matrix S = model.make_matrix();
-  model.iteration_matrix(model.flat_configuration(), 1.0, 0.0, 2.5e-7, model.nominal_parameters(), 1.0, &S);
+  model.iteration_matrix(model.reference_configuration(), 1.0, 0.0, 2.5e-7, model.nominal_parameters(), 1.0, &S);
   PlateSolver solver;
   Eigen::MatrixXd D(S);
   for (auto _ : state) {
@@ -122,7 +122,7 @@ BENCHMARK(BM_PlateDenseFactorization)->Args({4, 2, 0})->Args({4, 2, 1})->Args({8
 
 void BM_PlateResidual(benchmark::State& state) {
   const PlateModel model(paper_plate(4, 2));
-  const Eigen::VectorXd q = model.flat_configuration(), z = Eigen::VectorXd::Zero(model.num_dofs());
+  const Eigen::VectorXd q = model.reference_configuration(), z = Eigen::VectorXd::Zero(model.num_dofs());
   Eigen::VectorXd r;
   for (auto _ : state) {
     model.residual<double>(q, z, z, model.nominal_parameters(), &r);

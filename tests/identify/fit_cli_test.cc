@@ -75,7 +75,7 @@ simulation: {duration_s: 1.0, step_s: 1.0e-3}
 )";
 
 MeasuredPath truth_track(double duration) {
-  ancf::CantileverExperiment ex = testing::paper_case(2, duration);
+  ancf::BeamExperiment ex = testing::paper_case(2, duration);
   return testing::synthetic_track(ex, 250, duration, 0.0, 1e-4, 9);
 }
 

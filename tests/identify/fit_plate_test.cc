@@ -129,7 +129,7 @@ TEST(PlateFitOptions, BadTracksAreInvalidArguments) {
   nan_z.z_m[3] = std::nan("");
   EXPECT_THROW(fit_plate(ex, nan_z), std::invalid_argument);
   // The beam takes no z.
-  const ancf::CantileverExperiment beam = testing::paper_case(2, 0.1);
+  const ancf::BeamExperiment beam = testing::paper_case(2, 0.1);
   MeasuredPath beam_track = testing::synthetic_track(beam, 250, 0.05, 0, 0, 0);
   beam_track.z_m.assign(beam_track.size(), 0.0);
   EXPECT_THROW(fit_cantilever(beam, beam_track), std::invalid_argument);

@@ -26,7 +26,7 @@ using testing::synthetic_track;
 // 1e-8 would put ~4e-9 m of solver noise into differences of the smallest steps) adds <= 1e-6
 // relative, so columns must agree to 1e-4 of their norm.
 TEST(FitDerivatives, JacobianMatchesCentralDifferencesOfDoubleSimulations) {
-  ancf::CantileverExperiment ex = paper_case(4);
+  ancf::BeamExperiment ex = paper_case(4);
   ex.simulation.integrator.tolerance = 1e-11;
   const double duration = sanitized() ? 0.3 : 1.0;
   const MeasuredPath track = synthetic_track(ex, 250, duration, 0.0, 1e-4, 7);
@@ -56,7 +56,7 @@ TEST(FitDerivatives, JacobianMatchesCentralDifferencesOfDoubleSimulations) {
 // The residuals themselves, at a time shift on the step grid, against the simulated marker minus
 // the measured one computed here.
 TEST(FitDerivatives, ResidualsAreSimulatedMinusMeasured) {
-  ancf::CantileverExperiment ex = paper_case(4, 0.5);
+  ancf::BeamExperiment ex = paper_case(4, 0.5);
   const MeasuredPath track = synthetic_track(ex, 250, 0.4, 0.0, 1e-4, 3);
   FitOptions o;
   o.fit_time_shift = true;
@@ -75,10 +75,10 @@ TEST(FitDerivatives, ResidualsAreSimulatedMinusMeasured) {
 // simulated at half the fit's step (0.5 ms), so the fit does not see its own discretisation.
 TEST(FitRecovery, PaperCaseFromTwentyPercentOff) {
   if (sanitized()) GTEST_SKIP() << "the whole 6 s fit is for the Release build";
-  ancf::CantileverExperiment truth = paper_case(8);
+  ancf::BeamExperiment truth = paper_case(8);
   truth.simulation.integrator.step_s = 0.5e-3;
   const MeasuredPath track = synthetic_track(truth, 250, 6.0, 0.0, 1e-4, 2026);
-  ancf::CantileverExperiment start = paper_case(8);
+  ancf::BeamExperiment start = paper_case(8);
   start.beam.youngs_modulus_pa = 1.2 * 2e11;
   start.beam.damping.alpha_per_s = 0.0;
   const FitSummary s = fit_cantilever(start, track);
@@ -93,9 +93,9 @@ TEST(FitRecovery, PaperCaseFromTwentyPercentOff) {
 // Without the period matching the least squares alone must still get there from 20 % off.
 TEST(FitRecovery, LeastSquaresAloneFromTwentyPercentOffOnAShortTrack) {
   if (sanitized()) GTEST_SKIP() << "Release only";
-  ancf::CantileverExperiment truth = paper_case(4, 2.0);
+  ancf::BeamExperiment truth = paper_case(4, 2.0);
   const MeasuredPath track = synthetic_track(truth, 250, 2.0, 0.0, 1e-4, 11);
-  ancf::CantileverExperiment start = truth;
+  ancf::BeamExperiment start = truth;
   start.beam.youngs_modulus_pa = 1.2 * 2e11;
   start.beam.damping.alpha_per_s = 0.0;
   FitOptions o;
@@ -111,9 +111,9 @@ TEST(FitRecovery, LeastSquaresAloneFromTwentyPercentOffOnAShortTrack) {
 // same model as the truth: E to 0.3 %, alpha to 5 %.
 TEST(FitRecovery, TwentyPercentLowStart) {
   if (sanitized()) GTEST_SKIP() << "Release only";
-  ancf::CantileverExperiment truth = paper_case(8, 3.0);
+  ancf::BeamExperiment truth = paper_case(8, 3.0);
   const MeasuredPath track = synthetic_track(truth, 250, 3.0, 0.0, 1e-4, 80);
-  ancf::CantileverExperiment start = truth;
+  ancf::BeamExperiment start = truth;
   start.beam.youngs_modulus_pa = 0.8 * 2e11;
   start.beam.damping.alpha_per_s = 0.0;
   const FitSummary s = fit_cantilever(start, track);
@@ -128,9 +128,9 @@ TEST(FitRecovery, TwentyPercentLowStart) {
 TEST(FitRecovery, TimeShiftOf37msWithinOneFrame) {
   const bool light = sanitized();
   const double duration = light ? 0.6 : 3.0;
-  ancf::CantileverExperiment truth = paper_case(light ? 2 : 8);
+  ancf::BeamExperiment truth = paper_case(light ? 2 : 8);
   const MeasuredPath track = synthetic_track(truth, 250, duration, 0.037, 1e-4, 37);
-  ancf::CantileverExperiment start = truth;
+  ancf::BeamExperiment start = truth;
   start.beam.youngs_modulus_pa = 1.1 * 2e11;
   start.beam.damping.alpha_per_s = 0.0;
   FitOptions o;
@@ -150,9 +150,9 @@ TEST(FitRecovery, TimeShiftOf37msWithinOneFrame) {
 // ~1.4 %; inside +-1 std Binomial(40, 0.68): between 18 and 36. Both E and alpha.
 TEST(FitCovariance, StandardDeviationsCoverTheTrueErrorIn95PercentOfTrials) {
   const int trials = sanitized() ? 3 : 40;
-  ancf::CantileverExperiment truth = paper_case(4, 1.5);
+  ancf::BeamExperiment truth = paper_case(4, 1.5);
   const MeasuredPath clean = synthetic_track(truth, 250, 1.5, 0.0, 0.0, 0);
-  ancf::CantileverExperiment start = truth;
+  ancf::BeamExperiment start = truth;
   start.beam.youngs_modulus_pa = 2e11 * 1.002;
   start.beam.damping.alpha_per_s = 0.015;
   FitOptions o;
@@ -205,23 +205,23 @@ double period_of(const std::vector<double>& t, const std::vector<double>& v) {
 // period estimate's resolution are both far below it).
 TEST(FitRecovery, SmallAmplitudeAgreesWithGravityAwareLinearE) {
   if (sanitized()) GTEST_SKIP() << "Release only";
-  ancf::CantileverExperiment truth = paper_case(8, 4.0);
-  truth.initial.shape = ancf::InitialCondition::Shape::kStaticTipForce;
+  ancf::BeamExperiment truth = paper_case(8, 4.0);
+  truth.initial.shape = ancf::InitialShape::kStaticTipForce;
   truth.initial.tip_force_n = Eigen::Vector2d(0.0, -0.005);
   const MeasuredPath track = synthetic_track(truth, 250, 4.0, 0.0, 2e-5, 5);
-  ancf::CantileverExperiment start = truth;
+  ancf::BeamExperiment start = truth;
   start.beam.youngs_modulus_pa = 2.2e11;
   start.beam.damping.alpha_per_s = 0.0;
   const FitSummary s = fit_cantilever(start, track);
   EXPECT_TRUE(s.converged) << s.brief_report();
 
   const double f_track = 1.0 / period_of(track.t_s, track.y_m);
-  const ancf::CantileverModel model(truth.beam);
+  const ancf::CantileverModel model(truth.structure);
   auto f1 = [&](double factor) {
     ancf::Parameters<double> p = model.nominal_parameters();
     p.stiffness_factor = factor;
     const Eigen::VectorXd q = ancf::solve_static<ancf::CantileverModel, double>(model, p, Eigen::Vector2d::Zero(),
-                                                                                 model.straight_configuration());
+                                                                                 model.reference_configuration());
     return ancf::linearized_modes(model, q, p, 1)[0].f_hz;
   };
   double lo = 0.5, hi = 2.0;
@@ -231,7 +231,7 @@ TEST(FitRecovery, SmallAmplitudeAgreesWithGravityAwareLinearE) {
     const double mid = 0.5 * (lo + hi);
     (f1(mid) < f_track ? lo : hi) = mid;
   }
-  const double E_linear = 0.5 * (lo + hi) * truth.beam.youngs_modulus_pa;
+  const double E_linear = 0.5 * (lo + hi) * truth.structure.youngs_modulus_pa;
   std::printf("small amplitude: f %.5f Hz, E linear %.5g Pa, E fit %.5g Pa\n", f_track, E_linear, s.youngs_modulus_pa);
   EXPECT_NEAR(s.youngs_modulus_pa, E_linear, 0.005 * E_linear);
 }
@@ -239,7 +239,7 @@ TEST(FitRecovery, SmallAmplitudeAgreesWithGravityAwareLinearE) {
 // A track of 0.1 s (the first part of the fall): alpha is not determined (std ~ its value);
 // converged false and a one-line warning naming it.
 TEST(FitRankDeficiency, AlphaOnAVeryShortTrackIsFlagged) {
-  ancf::CantileverExperiment truth = paper_case(4, 0.3);
+  ancf::BeamExperiment truth = paper_case(4, 0.3);
   const MeasuredPath track = synthetic_track(truth, 250, 0.1, 0.0, 1e-4, 1);
   FitOptions o;
   o.estimate_youngs_modulus = o.estimate_alpha = false;
@@ -266,13 +266,13 @@ TEST(FitOptionsTest, Validate) {
 }
 
 TEST(FitOptionsTest, TooFewSamplesAndNoTipBody) {
-  ancf::CantileverExperiment ex = paper_case(2, 0.1);
+  ancf::BeamExperiment ex = paper_case(2, 0.1);
   MeasuredPath one;
   one.t_s = {0.0};
   one.x_m = {0.4};
   one.y_m = {0.0};
   EXPECT_THROW(fit_cantilever(ex, one), std::invalid_argument);
-  ex.beam.tip_body.reset();
+  ex.structure.tip_body.reset();
   FitOptions o;
   o.fit_tip_mass = true;
   EXPECT_THROW(fit_cantilever(ex, synthetic_track(ex, 250, 0.05, 0, 0, 0), o), std::invalid_argument);

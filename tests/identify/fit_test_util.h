@@ -12,21 +12,22 @@
 
 #include <gtest/gtest.h>
 
-#include "flexid/ancf/experiment.h"
+#include "flexid/ancf/experiments.h"
+#include "flexid/ancf/simulate.h"
 #include "flexid/identify/fit.h"
 
 namespace flexid::identify::testing {
 
 /// The paper's beam: L = 0.4 m, d = 1 mm, steel, a 20 g tip mass, released straight, at 1 ms.
-inline ancf::CantileverExperiment paper_case(int elements = 8, double duration_s = 6.0) {
-  ancf::CantileverExperiment ex;
-  ex.beam.length_m = 0.4;
-  ex.beam.section = ancf::CrossSection::circle(1e-3);
-  ex.beam.density_kg_m3 = 7850;
-  ex.beam.youngs_modulus_pa = 2e11;
-  ex.beam.elements = elements;
-  ex.beam.tip_body = ancf::TipBodySpec{0.020, {0, 0}, 0.0};
-  ex.beam.damping.alpha_per_s = 0.02;
+inline ancf::BeamExperiment paper_case(int elements = 8, double duration_s = 6.0) {
+  ancf::BeamExperiment ex;
+  ex.structure.length_m = 0.4;
+  ex.structure.section = ancf::CrossSection::circle(1e-3);
+  ex.structure.density_kg_m3 = 7850;
+  ex.structure.youngs_modulus_pa = 2e11;
+  ex.structure.elements = elements;
+  ex.structure.tip_body = ancf::TipBodySpec{0.020, {0, 0}, 0.0};
+  ex.structure.damping.alpha_per_s = 0.02;
   ex.simulation.duration_s = duration_s;
   ex.simulation.integrator.step_s = 1e-3;
   return ex;
@@ -34,12 +35,12 @@ inline ancf::CantileverExperiment paper_case(int elements = 8, double duration_s
 
 /// Frames k / fps for k = 0 .. duration * fps, the marker at simulated time k / fps + t0 (which
 /// must lie on the simulator's step grid), plus N(0, noise^2) on x and y.
-inline MeasuredPath synthetic_track(const ancf::CantileverExperiment& truth, double fps, double duration_s,
+inline MeasuredPath synthetic_track(const ancf::BeamExperiment& truth, double fps, double duration_s,
                                     double t0_s, double noise_m, unsigned seed) {
-  ancf::CantileverExperiment ex = truth;
+  ancf::BeamExperiment ex = truth;
   const double h = ex.simulation.integrator.step_s;
   ex.simulation.duration_s = duration_s + std::max(t0_s, 0.0) + 2 * h;
-  const ancf::MarkerPath<double> path = ancf::simulate_marker(ex);
+  const ancf::MarkerPath<double, 2> path = ancf::simulate_marker(ex);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, noise_m);
   MeasuredPath m;

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "flexid/ancf/plate_modal.h"
+#include "flexid/ancf/modal.h"
 #include "flexid/ancf/statics.h"
 #include "plate_test_util.h"
 
@@ -51,14 +51,14 @@ TEST(PlateModulus, NoGravityScalesExactlyAsFrequencySquared) {
 TEST(PlateModulus, GravityAwareRecoversAKnownModulus) {
   const ancf::PlateExperiment ex = testing::paper_plate(4, 2);
   const double E_true = 2.15e11;
-  ancf::PlateSpec truth = ex.plate;
+  ancf::PlateSpec truth = ex.structure;
   truth.material = ancf::PlateMaterial::isotropic(E_true, 0.3);
   const ancf::PlateModel model(truth);
   const ancf::Parameters<double> p = model.nominal_parameters();
   const Eigen::VectorXd q = ancf::solve_static<ancf::PlateModel, double>(model, p, ancf::PlateLoad{},
-                                                                        model.flat_configuration(), ex.simulation.statics);
+                                                                        model.reference_configuration(), ex.simulation.statics);
   const double f1 = ancf::linearized_modes(model, q, p, 1).front().f_hz;
-  const PlateModulus m = plate_youngs_modulus(ex.plate, f1, ex.simulation.statics);
+  const PlateModulus m = plate_youngs_modulus(ex.structure, f1, ex.simulation.statics);
   std::printf("  f1 %.6f Hz at E %.4e: E %.8e Pa, no-gravity step %.4e Pa, slope %.4f, %d evaluations, sag %.4f m\n", f1,
               E_true, m.youngs_modulus_pa, m.no_gravity_pa, m.log_slope, m.evaluations, m.marker_sag_m);
   EXPECT_NEAR(m.youngs_modulus_pa, E_true, 1e-5 * E_true);
@@ -67,7 +67,7 @@ TEST(PlateModulus, GravityAwareRecoversAKnownModulus) {
   EXPECT_LT(m.log_slope, 0.5);     // gravity's stiffening makes f1 less sensitive to E
   // The gravity-free step is far off for this plate (gravity raises f1 by ~45 %).
   EXPECT_GT(std::abs(m.no_gravity_pa / E_true - 1), 0.2);
-  const std::vector<ModulusEstimate> est = plate_youngs_modulus_estimates(ex.plate, f1, 0.001 * f1, ex.simulation.statics);
+  const std::vector<ModulusEstimate> est = plate_youngs_modulus_estimates(ex.structure, f1, 0.001 * f1, ex.simulation.statics);
   ASSERT_EQ(est.size(), 2u);
   EXPECT_EQ(est.back().method, "ancf_plate_gravity_equilibrium");
   EXPECT_DOUBLE_EQ(est.back().youngs_modulus_pa, m.youngs_modulus_pa);

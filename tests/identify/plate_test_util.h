@@ -7,7 +7,8 @@
 #include <random>
 #include <stdexcept>
 
-#include "flexid/ancf/plate_experiment.h"
+#include "flexid/ancf/experiments.h"
+#include "flexid/ancf/simulate.h"
 #include "flexid/identify/fit.h"
 
 namespace flexid::identify::testing {
@@ -18,7 +19,7 @@ namespace flexid::identify::testing {
 /// keep the tests cheap (truth and fit use the same settings, so this is no model error).
 inline ancf::PlateExperiment paper_plate(int nx = 2, int ny = 1, double step_s = 2e-3) {
   ancf::PlateExperiment ex;
-  ancf::PlateSpec& p = ex.plate;
+  ancf::PlateSpec& p = ex.structure;
   p.length_m = 0.400;
   p.width_m = 0.204;
   p.thickness_m = 0.0004;
@@ -31,7 +32,7 @@ inline ancf::PlateExperiment paper_plate(int nx = 2, int ny = 1, double step_s =
   p.tip_body = tip;
   p.gravity_m_s2 = Eigen::Vector3d(0.0, -9.81, 0.0);
   p.damping.alpha_per_s = 0.05;
-  ex.initial.shape = ancf::PlateInitialCondition::Shape::kStaticTipForce;
+  ex.initial.shape = ancf::InitialShape::kStaticTipForce;
   ex.initial.tip_force_n = Eigen::Vector3d(0.0, -0.5, 0.05);
   ex.simulation.integrator.step_s = step_s;
   ex.simulation.duration_s = 1.0;
@@ -46,7 +47,7 @@ inline MeasuredPath synthetic_plate_track(const ancf::PlateExperiment& truth, do
   ancf::PlateExperiment ex = truth;
   const double h = ex.simulation.integrator.step_s;
   ex.simulation.duration_s = duration_s + 2 * h;
-  const ancf::PlateMarkerPath<double> path = ancf::simulate_plate_marker(ex);
+  const ancf::MarkerPath<double, 3> path = ancf::simulate_marker(ex);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, noise_m);
   MeasuredPath m;

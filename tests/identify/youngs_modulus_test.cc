@@ -7,7 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "flexid/ancf/experiment.h"
+#include "flexid/ancf/experiments.h"
+#include "flexid/ancf/simulate.h"
 #include "flexid/identify/modal_identification.h"
 
 namespace flexid::identify {
@@ -61,15 +62,15 @@ TEST(YoungsModulusEstimate, GravityAwareRecoversTheSimulatedModulus) {
   // gravity-aware estimate uses the same mesh, so its error is the integrator's period error
   // (~(w dt)^2/12 < 1e-5) and the identification's: within 0.2 %. The formulas, blind to the sag,
   // are off by more than 10 %.
-  ancf::CantileverExperiment ex;
-  ex.beam = paper_beam();
-  ex.beam.tip_body = ancf::TipBodySpec{0.005, Eigen::Vector2d::Zero(), 0.0};
-  ex.initial.shape = ancf::InitialCondition::Shape::kStaticTipForce;
+  ancf::BeamExperiment ex;
+  ex.structure = paper_beam();
+  ex.structure.tip_body = ancf::TipBodySpec{0.005, Eigen::Vector2d::Zero(), 0.0};
+  ex.initial.shape = ancf::InitialShape::kStaticTipForce;
   ex.initial.tip_force_n = Eigen::Vector2d(0.0, -5e-4);
   ex.simulation.duration_s = 8.0;
   ex.simulation.integrator.step_s = 1e-3;
   ex.simulation.integrator.tolerance = 1e-10;  // Newton's error well below the period error
-  const ancf::MarkerPath<double> path = ancf::simulate_marker(ex);
+  const ancf::MarkerPath<double, 2> path = ancf::simulate_marker(ex);
   Signal sig;
   for (size_t i = 0; i < path.t_s.size(); ++i) {
     sig.t_s.push_back(path.t_s[i]);
@@ -81,9 +82,9 @@ TEST(YoungsModulusEstimate, GravityAwareRecoversTheSimulatedModulus) {
   ASSERT_FALSE(r.modes.empty());
   const double f1 = r.modes[0].fit.f_hz;
   // The model's own first frequency at E = 200 GPa (what the simulation oscillates at).
-  const double f_model = first_frequency_gravity_aware(ex.beam, 2e11);
+  const double f_model = first_frequency_gravity_aware(ex.structure, 2e11);
   EXPECT_NEAR(f1 / f_model, 1.0, 1e-4);
-  const auto est = youngs_modulus_estimates(ex.beam, f1, r.modes[0].fit.f_std_hz);
+  const auto est = youngs_modulus_estimates(ex.structure, f1, r.modes[0].fit.f_std_hz);
   ASSERT_EQ(est.size(), 3u);
   for (const auto& e : est) std::printf("%-28s E = %.2f GPa (%+.4f %%)\n", e.method.c_str(), e.youngs_modulus_pa / 1e9, 100 * (e.youngs_modulus_pa / 2e11 - 1));
   EXPECT_EQ(est[2].method, "ancf_gravity_equilibrium");
@@ -91,7 +92,7 @@ TEST(YoungsModulusEstimate, GravityAwareRecoversTheSimulatedModulus) {
   EXPECT_GT(std::abs(est[0].youngs_modulus_pa / 2e11 - 1), 0.10);
   EXPECT_GT(std::abs(est[1].youngs_modulus_pa / 2e11 - 1), 0.10);
   // The gravity-aware root find itself: exact inversion of the model's frequency.
-  const GravityAwareModulus g = youngs_modulus_gravity_aware(ex.beam, f_model, 1.5e11);
+  const GravityAwareModulus g = youngs_modulus_gravity_aware(ex.structure, f_model, 1.5e11);
   EXPECT_NEAR(g.youngs_modulus_pa / 2e11, 1.0, 1e-7);
   EXPECT_GT(g.tip_sag_m, 0.05);
   EXPECT_LT(g.log_slope, 0.5);  // f grows slower than sqrt(E): gravity's share does not scale with E

@@ -56,6 +56,9 @@ struct CantileverSpec {
   /// Throws ModelError naming the first field out of its range.
   void validate() const;
   double mass_per_length_kg_m() const { return density_kg_m3 * section.area_m2(); }
+  /// E [Pa], the Young's modulus a fit or an identification reports.
+  double reference_youngs_modulus_pa() const { return youngs_modulus_pa; }
+  void set_youngs_modulus_pa(double E) { youngs_modulus_pa = E; }
 };
 
 }  // namespace flexid::ancf

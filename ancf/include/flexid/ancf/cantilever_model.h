@@ -12,8 +12,10 @@
 #include "flexid/ancf/banded_matrix.h"
 #include "flexid/ancf/beam_element.h"
 #include "flexid/ancf/cantilever.h"
+#include "flexid/ancf/frame.h"
 #include "flexid/ancf/parameters.h"
 #include "flexid/ancf/scalar.h"
+#include "flexid/ancf/simulation_settings.h"
 #include "flexid/ancf/tip_body.h"
 
 namespace flexid::ancf {
@@ -23,9 +25,13 @@ namespace flexid::ancf {
 /// Equations of motion (the paper's eq. 7 with the tip body and Rayleigh damping):
 ///   M(q) a + Q_tip,in(q, v, a) + alpha M(q) v + beta K(q) v + s Q^e(q) = lambda (Q^g + Q^g_tip(q) + F)
 /// with s = Parameters::stiffness_factor, lambda a load factor (1 in dynamics), F a tip force.
+/// A model of the structure concept (structure.h): kDim 2, the marker moves in the x-y plane.
 class CantileverModel {
  public:
+  static constexpr int kDim = 2;
+  static constexpr const char* kName = "beam";
   static constexpr int kBandwidth = 7;
+  using Spec = CantileverSpec;
   using Matrix = BandedMatrix;
   using Solver = BandedLU;
   using Load = Eigen::Vector2d;  ///< a force on the free end [N]
@@ -42,9 +48,18 @@ class CantileverModel {
   const std::optional<TipBody>& tip_body() const { return tip_; }
   /// The model's parameters as doubles (E factor 1, the spec's damping, tip mass factor 1).
   Parameters<double> nominal_parameters() const;
+  /// The beam's solver settings: the integrator's and statics' defaults.
+  static SimulationSettings default_simulation() { return {}; }
 
   /// The straight, unstrained configuration along the clamp direction.
-  Eigen::VectorXd straight_configuration() const;
+  Eigen::VectorXd reference_configuration() const { return straight_; }
+  /// A force on the free end node [N]: the load of a static solve.
+  Load tip_load(const Eigen::Vector2d& force_n) const { return force_n; }
+  /// The generalized forces of a unit force on the free end node along x and along y (num_dofs x 2).
+  Eigen::MatrixXd tip_force_directions() const;
+  /// The tip frame at the free end node and at the marker (z = 0, w = +z).
+  Frame tip_frame(const Eigen::VectorXd& q) const;
+  Frame marker_frame(const Eigen::VectorXd& q) const;
   /// Weights of the unit-aware norm: the beam length for positions, 1 for slopes.
   const Eigen::VectorXd& coordinate_scale() const { return scale_; }
 
@@ -127,70 +142,5 @@ class CantileverModel {
   Eigen::VectorXd scale_;
   Eigen::VectorXd straight_;
 };
-
-// ---------------------------------------------------------------------------------------------
-template <typename T>
-void CantileverModel::elastic_forces(const VectorX<T>& q, VectorX<T>* Q, BandedMatrix* K) const {
-  Q->setZero(num_dofs());
-  if (K) K->set_zero();
-  Vector8<T> qe;
-  Matrix8<T> ke;
-  for (int k = 0; k < spec_.elements; ++k) {
-    const Vector8<T> e = element_coordinates(q, k);
-    element_.elastic_forces(e, &qe, K ? &ke : nullptr);
-    const int first = k == 0 ? 4 : 0;  // the clamp's rows are not unknowns
-    const int offset = 4 * (k - 1);
-    for (int i = first; i < 8; ++i) {
-      (*Q)[offset + i] += qe[i];
-      if (K)
-        for (int j = first; j < 8; ++j) (*K)(offset + i, offset + j) += value_of(ke(i, j));
-    }
-  }
-}
-
-template <typename T>
-void CantileverModel::residual(const VectorX<T>& q, const VectorX<T>& v, const VectorX<T>& a, const Parameters<T>& p,
-                               double load_factor, const Eigen::Vector2d& tip_force_n, VectorX<T>* r) const {
-  const int n = num_dofs();
-  r->setZero(n);
-  // Elastic forces and, when beta is in use, the stiffness-proportional damping beta K(q) v.
-  const bool stiffness_damping = !is_exactly_zero(p.beta_s);
-  Vector8<T> qe;
-  Matrix8<T> ke;
-  for (int k = 0; k < spec_.elements; ++k) {
-    const Vector8<T> e = element_coordinates(q, k);
-    element_.elastic_forces(e, &qe, stiffness_damping ? &ke : nullptr);
-    const int first = k == 0 ? 4 : 0;
-    const int offset = 4 * (k - 1);
-    Vector8<T> f = p.stiffness_factor * qe;
-    if (stiffness_damping) {
-      Vector8<T> ve = Vector8<T>::Zero();
-      ve.template tail<4>() = v.template segment<4>(4 * k);
-      if (k > 0) ve.template head<4>() = v.template segment<4>(4 * (k - 1));
-      f += (p.beta_s * p.stiffness_factor) * (ke * ve);
-    }
-    for (int i = first; i < 8; ++i) (*r)[offset + i] += f[i];
-  }
-  // Beam inertia and mass-proportional damping: M (a + alpha v); gravity.
-  const bool mass_damping = !is_exactly_zero(p.alpha_per_s);
-  for (int j = 0; j < n; ++j) {
-    const T wj = mass_damping ? T(a[j] + p.alpha_per_s * v[j]) : a[j];
-    const int i0 = std::max(0, j - kBandwidth), i1 = std::min(n - 1, j + kBandwidth);
-    for (int i = i0; i <= i1; ++i) {
-      const double mij = mass_(i, j);
-      if (mij != 0.0) (*r)[i] += mij * wj;
-    }
-    (*r)[j] -= load_factor * gravity_[j];
-  }
-  r->template tail<4>().template head<2>() -= (load_factor * tip_force_n).cast<T>();
-  if (tip_) {
-    const Vector4<T> qt = q.template tail<4>(), vt = v.template tail<4>(), at = a.template tail<4>();
-    Vector4<T> ft = tip_->inertia_forces<T>(qt, vt, at, p.tip_mass_factor);
-    if (!is_exactly_zero(p.alpha_per_s))
-      ft += p.alpha_per_s * tip_->inertia_forces<T>(qt, Vector4<T>::Zero(), vt, p.tip_mass_factor);
-    ft -= load_factor * tip_->gravity_forces<T>(qt, spec_.gravity_m_s2, p.tip_mass_factor);
-    r->template tail<4>() += ft;
-  }
-}
 
 }  // namespace flexid::ancf

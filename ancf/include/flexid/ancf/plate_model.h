@@ -8,51 +8,18 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
-#include "flexid/ancf/cantilever.h"
+#include "flexid/ancf/frame.h"
 #include "flexid/ancf/parameters.h"
+#include "flexid/ancf/plate.h"
 #include "flexid/ancf/plate_element.h"
+#include "flexid/ancf/plate_solver.h"
 #include "flexid/ancf/plate_tip_body.h"
 #include "flexid/ancf/scalar.h"
+#include "flexid/ancf/simulation_settings.h"
 
 namespace flexid::ancf {
-
-/// The rigid body on the plate's free edge. Offsets and axes are in the tip frame (t, n, w) at the
-/// attachment point: t along the plate's length (dr/dp1), n its normal (+y when the plate lies flat in
-/// the x-z plane), w across its width (dr/dp2, +z when flat): the beam's (t, n) with w = t x n.
-struct PlateTipBodySpec {
-  double mass_kg = 0.0;
-  double attachment_m = 0.0;  ///< where on the free edge, across the width from its centre (world z) [m]
-  Eigen::Vector3d com_offset_m = Eigen::Vector3d::Zero();        ///< centre of mass (t, n, w) [m]
-  Eigen::Matrix3d inertia_kg_m2 = Eigen::Matrix3d::Zero();       ///< about the centre of mass, (t, n, w) axes
-};
-
-/// A rectangular plate clamped along its edge x = 0 (all of its nodes' coordinates fixed: positions,
-/// both slopes and the twist), lying undeformed in the x-z plane: p1 = x in [0, length] towards the
-/// free edge, p2 = z + width / 2, z in [-width/2, width/2], so the world origin is the centre of the
-/// clamped edge (interface.md: +x along the plate, +y up, +z = x cross y). Meshed with nx x ny equal
-/// elements. SI units throughout.
-struct PlateSpec {
-  double length_m = 0.0;       ///< a: clamp to free edge, along x
-  double width_m = 0.0;        ///< b: along z
-  double thickness_m = 0.0;    ///< h
-  double density_kg_m3 = 0.0;
-  PlateMaterial material;
-  int elements_x = 4;          ///< along the length
-  int elements_y = 2;          ///< across the width
-  std::optional<PlateTipBodySpec> tip_body;
-  double marker_attachment_m = 0.0;                             ///< on the free edge, across from its centre
-  Eigen::Vector3d marker_offset_m = Eigen::Vector3d::Zero();    ///< in the tip frame (t, n, w) there
-  Eigen::Vector3d gravity_m_s2 = Eigen::Vector3d(0.0, -9.81, 0.0);
-  RayleighDamping damping;
-  PlateIntegration integration;
-
-  /// Throws ModelError naming the first field out of its range.
-  void validate() const;
-  double mass_per_area_kg_m2() const { return density_kg_m3 * thickness_m; }
-};
 
 /// A constant load for statics: generalized forces (size num_dofs(), or empty for none) and a moment
 /// about world z on the free edge [N m], shared by its nodes like a uniform line moment. The moment is
@@ -61,34 +28,6 @@ struct PlateSpec {
 struct PlateLoad {
   Eigen::VectorXd force;
   double edge_moment_nm = 0.0;
-};
-
-/// The factorisation of a symmetric iteration matrix. A plate's matrix is block tridiagonal (the
-/// nodes of one row across the width form a block: an element couples two neighbouring rows), so
-/// it is factorised as A = L L^T block by block with dense Cholesky kernels (Eigen's LLT): O(n b^2)
-/// for blocks of b = 12 (ny + 1) coordinates, 3-4 times faster than a general sparse LDL^T at the
-/// paper's 4 x 2 mesh. The block size is found from the pattern at the first factorisation (the
-/// smallest divisor of n for which the pattern is block tridiagonal). A matrix that is not positive
-/// definite there (statics near a limit point) or not block tridiagonal falls back to Eigen's
-/// SimplicialLDLT (AMD ordering), whose pattern is analysed once and reused.
-class PlateSolver {
- public:
-  bool factorize(const Eigen::SparseMatrix<double>& a);
-  void solve_in_place(Eigen::VectorXd& b) const;
-  void solve_in_place(Eigen::MatrixXd& b) const;
-  /// The block size in use (0 before the first factorisation or when the sparse LDL^T is in use).
-  int block_size() const { return blocks_valid_ ? block_ : 0; }
-
- private:
-  bool factorize_blocks(const Eigen::SparseMatrix<double>& a);
-  template <typename Rhs>
-  void solve_blocks(Rhs& b) const;
-
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
-  bool analysed_ = false, ldlt_analysed_ = false, use_blocks_ = false, blocks_valid_ = false;
-  int block_ = 0, blocks_ = 0;
-  std::vector<Eigen::MatrixXd> diag_;  // L_kk (lower triangles)
-  std::vector<Eigen::MatrixXd> sub_;   // L_(k+1)k
 };
 
 /// Element bending tangents kept from an earlier configuration (PlateElement::split_forces): the
@@ -122,8 +61,12 @@ struct PlateEdgePoint {
 ///     = lambda (Q^g + Q^g_tip(q) + F + Q_moment(q))
 /// with s = Parameters::stiffness_factor, lambda a load factor (1 in dynamics), F and the moment from a
 /// PlateLoad.
+/// A model of the structure concept (structure.h): kDim 3, the marker moves in x, y and z.
 class PlateModel {
  public:
+  static constexpr int kDim = 3;
+  static constexpr const char* kName = "plate";
+  using Spec = PlateSpec;
   using Matrix = Eigen::SparseMatrix<double>;
   using Solver = PlateSolver;
   using Load = PlateLoad;
@@ -141,10 +84,29 @@ class PlateModel {
   const std::optional<PlateTipBody>& tip_body() const { return tip_; }
   Parameters<double> nominal_parameters() const;
 
+  /// A thin plate's solver settings. Its membrane stiffness turns with it: the iteration matrix is
+  /// refactorised every step. Its bending tangent turns slowly (stiffness ~ h^3 against the
+  /// membrane's ~ h): the elements' bending tangents are reused for 20 iteration matrices (the paper's
+  /// plate still takes 2.0 Newton iterations per step). Statics stop at 1e-8 of the unit-aware norm
+  /// (4 nm on a 0.4 m plate): the round-off of the membrane forces (E h 1e-16 b ~ 1e-9 N) moves the
+  /// soft bending directions by ~1e-10 m, so the default 1e-11 can be out of reach.
+  static SimulationSettings default_simulation();
+
   /// First coordinate of free node (i, j), i = 1..nx, j = 0..ny.
   int node_dof(int i, int j) const { return 12 * ((i - 1) * (ny_ + 1) + j); }
   /// The flat, unstrained configuration.
-  Eigen::VectorXd flat_configuration() const { return flat_; }
+  Eigen::VectorXd reference_configuration() const { return flat_; }
+  /// A force F [N] on the tip (PlateSpec::tip_attachment_m on the free edge): the load of a static solve.
+  PlateLoad tip_load(const Eigen::Vector3d& force_n) const { return {point_force(spec_.tip_attachment_m(), force_n), 0.0}; }
+  /// The generalized forces of a unit force on the tip along x, y and z (num_dofs x 3).
+  Eigen::MatrixXd tip_force_directions() const;
+  /// The tip frame (frame.h) at the tip's attachment and at the marker: t = r_1 / |r_1|,
+  /// n = (r_2 x r_1) / |r_2 x r_1|, w = t x n.
+  Frame tip_frame(const Eigen::VectorXd& q) const;
+  Frame marker_frame(const Eigen::VectorXd& q) const;
+  /// The deformed mid-surface at a grid of (nx per_element + 1) x (ny per_element + 1) points,
+  /// along the length first (index i (ny per_element + 1) + j) [m].
+  std::vector<Eigen::Vector3d> surface_points(const Eigen::VectorXd& q, int per_element = 4) const;
   /// Weights of the unit-aware norm: the length for positions, 1 for slopes, 1 / length for twists.
   const Eigen::VectorXd& coordinate_scale() const { return scale_; }
 
@@ -286,79 +248,5 @@ class PlateModel {
   Eigen::VectorXd gravity_, scale_, flat_;
   PlateLoad no_load_;
 };
-
-// ---------------------------------------------------------------------------------------------
-template <typename T>
-void PlateModel::elastic_forces(const VectorX<T>& q, VectorX<T>* Q) const {
-  Q->setZero(num_dofs());
-  Vector48<T> qe;
-  for (int k = 0; k < num_elements(); ++k) {
-    element_.elastic_forces<T>(element_coordinates(q, k), &qe, nullptr);
-    for (int i = 0; i < 48; ++i)
-      if (dofs_[k][i] >= 0) (*Q)[dofs_[k][i]] += qe[i];
-  }
-}
-
-template <typename T>
-void PlateModel::add_edge_moment(const VectorX<T>& q, double scale, VectorX<T>* r) const {
-  // theta = atan2(r_1y, r_1x): d theta / d r_1 = (-r_1y, r_1x, 0) / (r_1x^2 + r_1y^2).
-  for (int j = 0; j <= ny_; ++j) {
-    const int o = node_dof(nx_, j) + 3;
-    const T x = q[o], y = q[o + 1], rr = x * x + y * y;
-    const double m = scale * edge_weights_[j];
-    (*r)[o] += m * (-y / rr);
-    (*r)[o + 1] += m * (x / rr);
-  }
-}
-
-template <typename T>
-void PlateModel::residual(const VectorX<T>& q, const VectorX<T>& v, const VectorX<T>& a, const Parameters<T>& p,
-                          double load_factor, const PlateLoad& load, VectorX<T>* r) const {
-  r->setZero(num_dofs());
-  const bool stiffness_damping = !is_exactly_zero(p.beta_s);
-  Vector48<T> qe;
-  MatrixXT<T> ke;
-  for (int k = 0; k < num_elements(); ++k) {
-    const Vector48<T> e = element_coordinates(q, k);
-    element_.elastic_forces<T>(e, &qe, stiffness_damping ? &ke : nullptr);
-    const std::array<int, 48>& d = dofs_[k];
-    Vector48<T> f = p.stiffness_factor * qe;
-    if (stiffness_damping) {
-      Vector48<T> ve;
-      for (int i = 0; i < 48; ++i) ve[i] = d[i] >= 0 ? v[d[i]] : T(0.0);
-      f += (p.beta_s * p.stiffness_factor) * (ke * ve);
-    }
-    for (int i = 0; i < 48; ++i)
-      if (d[i] >= 0) (*r)[d[i]] += f[i];
-  }
-  add_nonelastic_residual(q, v, a, p, load_factor, load, r);
-}
-
-template <typename T>
-void PlateModel::add_nonelastic_residual(const VectorX<T>& q, const VectorX<T>& v, const VectorX<T>& a,
-                                         const Parameters<T>& p, double load_factor, const PlateLoad& load,
-                                         VectorX<T>* r) const {
-  const int n = num_dofs();
-  // Plate inertia and mass-proportional damping M (a + alpha v), gravity and the load.
-  const VectorX<T> w = a + p.alpha_per_s * v;
-  for (int j = 0; j + 1 < static_cast<int>(mass_outer_.size()); ++j)
-    for (int k = mass_outer_[j]; k < mass_outer_[j + 1]; ++k) {
-      const int i = mass_inner_[k];
-      const double m = mass_value_[k];
-      for (int c = 0; c < 3; ++c) (*r)[3 * i + c] += m * w[3 * j + c];
-    }
-  for (int i = 0; i < n; ++i) (*r)[i] -= load_factor * gravity_[i];
-  if (load.force.size() == n)
-    for (int i = 0; i < n; ++i) (*r)[i] -= load_factor * load.force[i];
-  if (load.edge_moment_nm != 0.0) add_edge_moment(q, -load_factor * load.edge_moment_nm, r);
-  if (tip_) {
-    const Vector9<T> y = point_coordinates(q, tip_point_), yv = point_rates(v, tip_point_), ya = point_rates(a, tip_point_);
-    Vector9<T> ft = tip_->inertia_forces<T>(y, yv, ya, p.tip_mass_factor);
-    if (!is_exactly_zero(p.alpha_per_s))
-      ft += p.alpha_per_s * tip_->inertia_forces<T>(y, Vector9<T>::Zero(), yv, p.tip_mass_factor);
-    ft -= load_factor * tip_->gravity_forces<T>(y, spec_.gravity_m_s2, p.tip_mass_factor);
-    add_point_forces(tip_point_, ft, r);
-  }
-}
 
 }  // namespace flexid::ancf

@@ -1,0 +1,50 @@
+// The generalized-alpha integrator's options and what it reports.
+#pragma once
+
+#include <string>
+
+namespace flexid::ancf {
+
+struct IntegratorOptions {
+  double step_s = 1.0e-3;
+  /// rho_inf in [0, 1]: the amplification of infinitely fast modes (1: no numerical damping,
+  /// 0: they are annihilated in one step). Low modes are not damped at any rho_inf (second order).
+  double spectral_radius = 0.9;
+  /// Newton stops when the error left in every coordinate is estimated below tolerance * its scale
+  /// (the beam length for positions, 1 for slopes): a unit-aware norm. The estimate is the last
+  /// correction, or, from the second iteration on, the last correction times theta / (1 - theta)
+  /// with theta the observed contraction (Hairer & Wanner's stopping rule for simplified Newton).
+  double tolerance = 1.0e-8;
+  int max_newton_iterations = 8;
+  /// Keep the factorised iteration matrix across iterations and, while it still contracts fast,
+  /// across steps; false: a fresh matrix at every iteration (full Newton).
+  bool reuse_factorization = true;
+  /// Refactorise (at the current iterate) when a Newton iteration contracts the correction by less
+  /// than this.
+  double slow_contraction = 0.3;
+  /// Never carry a factorisation over from an earlier step. For a thin plate, whose membrane
+  /// stiffness turns with it, a factorisation from an earlier step does not contract.
+  bool refactor_every_step = false;
+  /// For systems that can keep the slowly varying part of their tangent from an earlier
+  /// configuration (PlateModel: the elements' bending tangents; its membrane part is always fresh):
+  /// reuse it for up to this many iteration matrices. A matrix formed within a step because Newton
+  /// contracted slowly, and every matrix of a retried step, is exact. Only the Newton matrix
+  /// changes, not the converged solution. 0 or 1: always exact.
+  int tangent_reuse_steps = 0;
+
+  /// Throws std::invalid_argument naming the first bad option.
+  void validate() const;
+};
+
+/// What the integrator did, for benchmarks and logs.
+struct IntegratorSummary {
+  long steps = 0;
+  long newton_iterations = 0;
+  long factorizations = 0;
+  long residual_evaluations = 0;
+  long substepped_steps = 0;  ///< steps taken as 2, 4 or 8 substeps after Newton failed on the full one
+  double max_correction = 0.0;  ///< largest converged correction in the unit-aware norm (<= 1)
+  std::string brief_report() const;
+};
+
+}  // namespace flexid::ancf

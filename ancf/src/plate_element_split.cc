@@ -1,0 +1,189 @@
+// The plate element's double path: elastic forces and the membrane and bending parts of the tangent
+// on stacked shape matrices (no heap allocation). The element's coordinates as E (16 x 3,
+// E(m, c) = e[3m + c]), every sample's and Gauss point's r_i = S_i E in one product each, and the
+// tangent assembled component-major (index 16 c + m), block (d, c), d >= c, as Ctot^T Y with
+// Y = blockdiag(H_dc at each point) Ctot, the membrane part as F^T F with F = U G (Qm = U^T U); the
+// lower triangle is mirrored into the dof-major output.
+#include <array>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+#include "flexid/ancf/plate_element.h"
+#include "plate_element_kernels.h"
+
+namespace flexid::ancf {
+
+using plate_kernels::sample_strain;
+using plate_kernels::to_dof_major;
+
+void PlateElement::setup_stacked() {
+  const int ns = static_cast<int>(samples_.size()), ng = static_cast<int>(bending_.size());
+  ms1_.resize(ns, 16);
+  ms2_.resize(ns, 16);
+  ms1t_.resize(16, ns);
+  ms2t_.resize(16, ns);
+  for (int i = 0; i < ns; ++i) {
+    ms1_.row(i) = samples_[i].s.row(0);
+    ms2_.row(i) = samples_[i].s.row(1);
+    ms1t_.col(i) = samples_[i].s.row(0).transpose();
+    ms2t_.col(i) = samples_[i].s.row(1).transpose();
+  }
+  bend_c_.resize(5 * ng, 16);
+  for (int g = 0; g < ng; ++g) bend_c_.middleRows<5>(5 * g) = bending_[g].s.middleRows<5>(1);
+  const Eigen::LLT<Eigen::MatrixXd> llt(membrane_energy_);
+  membrane_chol_ok_ = llt.info() == Eigen::Success;
+  if (membrane_chol_ok_) membrane_u_ = llt.matrixU();
+}
+
+void PlateElement::split_forces(const Vector48<double>& e, Vector48<double>* forces, Matrix48* membrane_stiffness,
+                                Matrix48* bending_stiffness) const {
+  const Eigen::Matrix<double, 16, 3> E = Eigen::Map<const Eigen::Matrix<double, 3, 16>>(e.data()).transpose();
+  Eigen::Matrix<double, 48, 1> f;  // component-major forces
+  Matrix48 K;                        // component-major tangent, lower triangle
+  const bool km = membrane_stiffness != nullptr, kb = bending_stiffness != nullptr;
+  const bool same = membrane_stiffness == bending_stiffness;
+  if (km || kb) K.setZero();
+  split_membrane(E, forces ? &f : nullptr, km ? &K : nullptr);
+  if (km && !same) {
+    to_dof_major(K, membrane_stiffness);
+    K.setZero();
+  }
+  if (!forces && !kb) return;
+  split_bending(E, forces ? &f : nullptr, kb ? &K : nullptr);
+  if (forces)
+    for (int m = 0; m < 16; ++m)
+      for (int c = 0; c < 3; ++c) (*forces)[3 * m + c] = f[16 * c + m];
+  if (kb) to_dof_major(K, bending_stiffness);
+}
+
+void PlateElement::split_membrane(const Eigen::Matrix<double, 16, 3>& E, Eigen::Matrix<double, 48, 1>* f,
+                                  Matrix48* K) const {
+  const int ns = static_cast<int>(samples_.size());
+  using SampleVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSamples, 1>;
+  using Sample3 = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxSamples, 3>;
+  // Products with 3 columns: coefficient-based (lazyProduct), faster than GEMM's packing here.
+  const Sample3 R1 = ms1_.lazyProduct(E), R2 = ms2_.lazyProduct(E);
+  SampleVec z(ns);
+  for (int i = 0; i < ns; ++i) z[i] = sample_strain<double>(samples_[i].kind, R1.row(i).transpose(), R2.row(i).transpose());
+  const SampleVec sz = membrane_energy_ * z;
+  // Gt(16 c + m, i) = d z_i / d e_(3m + c) = alpha_ic S1_im + beta_ic S2_im (G transposed: its
+  // columns are contiguous).
+  Eigen::Matrix<double, 48, Eigen::Dynamic, 0, 48, kMaxSamples> Gt(48, ns);
+  for (int i = 0; i < ns; ++i) {
+    const int kind = samples_[i].kind;
+    for (int c = 0; c < 3; ++c) {
+      auto g = Gt.col(i).segment<16>(16 * c);
+      if (kind == 0) {
+        g = R1(i, c) * ms1t_.col(i);
+      } else if (kind == 1) {
+        g = R2(i, c) * ms2t_.col(i);
+      } else {
+        g = (0.5 * R2(i, c)) * ms1t_.col(i) + (0.5 * R1(i, c)) * ms2t_.col(i);
+      }
+    }
+  }
+  if (f) f->noalias() = Gt * sz;
+  if (K) {
+    if (membrane_chol_ok_) {
+      // G^T Qm G = (U G)^T (U G) with Qm = U^T U.
+      const Eigen::Matrix<double, 48, Eigen::Dynamic, 0, 48, kMaxSamples> Ft =
+          Gt * membrane_u_.transpose().triangularView<Eigen::Lower>();
+      K->selfadjointView<Eigen::Lower>().rankUpdate(Ft);
+    } else {
+      const Eigen::Matrix<double, 48, Eigen::Dynamic, 0, 48, kMaxSamples> QGt = Gt * membrane_energy_;
+      K->noalias() += QGt * Gt.transpose();
+    }
+    // sum_i sz_i d2 z_i on the three diagonal blocks: Hs = X + X^T, X = S1^T W1 + S2^T W2 with
+    // W1 = sz/2 S1 (eps_11), sz/2 S2 (eps_12); W2 = sz/2 S2 (eps_22) row by row.
+    Eigen::Matrix<double, 16, Eigen::Dynamic, 0, 16, kMaxSamples> W1t(16, ns), W2t(16, ns);
+    for (int i = 0; i < ns; ++i) {
+      const int kind = samples_[i].kind;
+      const double h = 0.5 * sz[i];
+      if (kind == 0) {
+        W1t.col(i) = h * ms1t_.col(i);
+        W2t.col(i).setZero();
+      } else if (kind == 1) {
+        W1t.col(i).setZero();
+        W2t.col(i) = h * ms2t_.col(i);
+      } else {
+        W1t.col(i) = h * ms2t_.col(i);
+        W2t.col(i).setZero();
+      }
+    }
+    Eigen::Matrix<double, 16, 16> X;
+    X.noalias() = ms1t_ * W1t.transpose();
+    X.noalias() += ms2t_ * W2t.transpose();
+    const Eigen::Matrix<double, 16, 16> Hs = X + X.transpose();
+    for (int c = 0; c < 3; ++c) K->block<16, 16>(16 * c, 16 * c) += Hs;
+  }
+}
+
+void PlateElement::split_bending(const Eigen::Matrix<double, 16, 3>& E, Eigen::Matrix<double, 48, 1>* f,
+                                 Matrix48* K) const {
+  using V3 = Eigen::Vector3d;
+  using M3 = Eigen::Matrix3d;
+  const int ng = static_cast<int>(bending_.size());
+  const Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxBendingRows, 3> X = bend_c_.lazyProduct(E);  // row 5 g + k: x_k at point g
+  Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxBendingRows, 3> grad(5 * ng, 3);
+  std::array<BendingMatrix, 6> Y;  // pairs (d, c), d >= c: (0,0) (1,0) (2,0) (1,1) (2,1) (2,2)
+  static constexpr int kPairD[6] = {0, 1, 2, 1, 2, 2}, kPairC[6] = {0, 0, 0, 1, 1, 2};
+  if (K)
+    for (BendingMatrix& y : Y) y.resize(5 * ng, 16);
+  for (int g = 0; g < ng; ++g) {
+    const double w = bending_[g].w;
+    V3 x[5];
+    for (int k = 0; k < 5; ++k) x[k] = X.row(5 * g + k).transpose();
+    const V3& r1 = x[0];
+    const V3& r2 = x[1];
+    const V3 n = cross(r1, r2);
+    const double nn = n.squaredNorm(), inv3 = 1.0 / (nn * std::sqrt(nn)), inv5 = inv3 / nn;
+    V3 kappa;
+    for (int c = 0; c < 3; ++c) kappa[c] = x[2 + c].dot(n) * inv3;
+    const V3 Mv = w * (bend_ * kappa);
+    Eigen::Matrix<double, 15, 3> Gb = Eigen::Matrix<double, 15, 3>::Zero();
+    for (int c = 0; c < 3; ++c) {
+      const V3 phi = inv3 * x[2 + c] - (3.0 * kappa[c] / nn) * n;
+      Gb.block<3, 1>(0, c) = cross(r2, phi);
+      Gb.block<3, 1>(3, c) = cross(phi, r1);
+      Gb.block<3, 1>(6 + 3 * c, c) = inv3 * n;
+    }
+    const Eigen::Matrix<double, 15, 1> gr = Gb * Mv;
+    for (int k = 0; k < 5; ++k) grad.row(5 * g + k) = gr.segment<3>(3 * k).transpose();
+    if (!K) continue;
+    Eigen::Matrix<double, 15, 15> H = (Gb * (w * bend_)) * Gb.transpose();
+    const V3 B = Mv[0] * x[2] + Mv[1] * x[3] + Mv[2] * x[4];
+    const double s = B.dot(n), inv7 = inv5 / nn;
+    M3 Phi = (-3.0 * inv5) * (B * n.transpose() + n * B.transpose()) + (15.0 * s * inv7) * (n * n.transpose());
+    Phi.diagonal().array() -= 3.0 * s * inv5;
+    const V3 gn = inv3 * B - (3.0 * s * inv5) * n;
+    M3 P = (-3.0 * inv5) * (n * n.transpose());
+    P.diagonal().array() += inv3;
+    const M3 D1 = -skew(r2), D2 = skew(r1);
+    const M3 PD1 = P * D1, PD2 = P * D2;
+    H.block<3, 3>(0, 0) += D1.transpose() * Phi * D1;
+    H.block<3, 3>(3, 3) += D2.transpose() * Phi * D2;
+    const M3 h12 = D1.transpose() * Phi * D2 - skew(gn);
+    H.block<3, 3>(0, 3) += h12;
+    H.block<3, 3>(3, 0) += h12.transpose();
+    for (int c = 0; c < 3; ++c) {
+      const M3 hb1 = Mv[c] * PD1, hb2 = Mv[c] * PD2;
+      H.block<3, 3>(6 + 3 * c, 0) += hb1;
+      H.block<3, 3>(0, 6 + 3 * c) += hb1.transpose();
+      H.block<3, 3>(6 + 3 * c, 3) += hb2;
+      H.block<3, 3>(3, 6 + 3 * c) += hb2.transpose();
+    }
+    const auto C = bend_c_.middleRows<5>(5 * g);
+    for (int p = 0; p < 6; ++p) {
+      Eigen::Matrix<double, 5, 5> Hdc;
+      for (int a = 0; a < 5; ++a)
+        for (int b = 0; b < 5; ++b) Hdc(a, b) = H(3 * a + kPairD[p], 3 * b + kPairC[p]);
+      Y[p].middleRows<5>(5 * g).noalias() = Hdc * C;
+    }
+  }
+  if (f) Eigen::Map<Eigen::Matrix<double, 16, 3>>(f->data()).noalias() += bend_c_.transpose().lazyProduct(grad);
+  if (!K) return;
+  for (int p = 0; p < 6; ++p) K->block<16, 16>(16 * kPairD[p], 16 * kPairC[p]).noalias() += bend_c_.transpose() * Y[p];
+}
+
+}  // namespace flexid::ancf

@@ -1,0 +1,56 @@
+// What a fit varies and how: Ceres-style options that validate themselves.
+#pragma once
+
+namespace flexid::identify {
+
+/// Fill in, then validate() (the fit calls it). The unknowns and their order are fit_unknowns.h's
+/// table: E and alpha always, the others when their flag here is set.
+struct FitOptions {
+  bool fit_beta = false;         ///< beta_s, Rayleigh's stiffness-proportional coefficient
+  bool fit_time_shift = false;   ///< time_shift_s: t0, the simulated time of frame time 0
+  bool fit_calibration = false;  ///< rotation_rad, offset_x_m, offset_y_m: a small error of the world frame
+  bool fit_tip_mass = false;     ///< tip_mass_kg (needs a tip body)
+
+  /// Starting t0 [s]; with fit_time_shift and estimate_time_shift it is searched first by a
+  /// least-squares lag search ("cross-correlation") over [-max_time_shift_s, max_time_shift_s].
+  double initial_time_shift_s = 0.0;
+  bool estimate_time_shift = true;
+  double max_time_shift_s = 0.5;
+  /// Before the least squares: match the oscillation period of simulation and track by scaling E
+  /// (a few double simulations), which puts a start 20 % off in E inside the basin of convergence.
+  bool estimate_youngs_modulus = true;
+  /// Before the least squares: alpha from the decay of the cycle amplitudes (track against simulation).
+  bool estimate_alpha = true;
+
+  enum class Loss { kSquared, kHuber, kCauchy };
+  Loss loss = Loss::kSquared;
+  double loss_scale_m = 1.0e-3;  ///< the residual size where a robust loss starts to bend
+
+  /// Continuation in time: a track longer than 1.5 windows is fitted first on its first
+  /// continuation_window_s, then on windows twice as long, each stage starting where the last one
+  /// ended, and last on the whole track. A long oscillating record has many local minima in E (a
+  /// phase lag of whole periods); a short one has one. 0 fits the whole track at once.
+  double continuation_window_s = 3.0;
+
+  int max_iterations = 50;
+  double function_tolerance = 1.0e-8;
+  double gradient_tolerance = 1.0e-12;
+  double parameter_tolerance = 1.0e-8;
+  /// The fit counts as rank-deficient (converged false) when the reciprocal condition number of
+  /// J^T J, columns scaled to unit norm, is below this.
+  double min_reciprocal_condition = 1.0e-12;
+  /// ... or when an unknown is not determined by the track: E (and the tip mass) with a std above
+  /// max_relative_std of its value; alpha with a std above max(max_relative_std |alpha|,
+  /// alpha_std_floor_per_s) (the floor keeps a well-determined alpha near 0 from being flagged).
+  double max_relative_std = 0.5;
+  double alpha_std_floor_per_s = 0.01;
+  /// Evaluate trial steps with derivatives too (one Jet simulation per trial instead of a double
+  /// one plus a Jet one when the step is accepted): faster when few steps are rejected.
+  bool derivatives_on_trial_steps = true;
+  bool verbose = false;  ///< Ceres's per-iteration log on stdout
+
+  /// Throws std::invalid_argument naming the first bad option.
+  void validate() const;
+};
+
+}  // namespace flexid::identify

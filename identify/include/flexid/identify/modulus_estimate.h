@@ -1,0 +1,17 @@
+// One estimate of Young's modulus, with its method and standard uncertainty.
+#pragma once
+
+#include <string>
+
+namespace flexid::identify {
+
+struct ModulusEstimate {
+  std::string method;                  ///< "eq2_bare_cantilever", "frequency_equation_tip_body", "ancf_gravity_equilibrium"
+  std::string description;
+  double youngs_modulus_pa = 0.0;
+  double std_pa = 0.0;                 ///< the two below in quadrature
+  double std_from_frequency_pa = 0.0;  ///< from f1's standard error
+  double std_from_geometry_pa = 0.0;   ///< from the tolerances, by central differences of the method
+};
+
+}  // namespace flexid::identify

@@ -3,6 +3,7 @@ flexid_library(tracker
     src/calibration.cc
     src/camera_model.cc
     src/checkerboard.cc
+    src/perspective_camera.cc
     src/footage.cc
     src/photron.cc
     src/target.cc

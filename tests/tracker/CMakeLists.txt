@@ -1,6 +1,7 @@
 flexid_test(test_tracker SOURCES
   calibration_test.cc
   camera_model_test.cc
+  perspective_camera_test.cc
   footage_test.cc
   track_cli_test.cc
   tracking_test.cc

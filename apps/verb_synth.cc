@@ -25,6 +25,9 @@ namespace flexid::app {
 
 tracker::PlanarCalibration read_planar_calibration(const std::string& file) {
   const tracker::CameraCalibration c = read_calibration(file);
+  if (c.is_perspective())
+    throw InputError(file, "synth renders through the planar form (origin_px, metres_per_px, x_axis_deg); "
+                           "a calibration with 'cameras:' is not supported by synth yet");
   if (c.lens)
     throw InputError(file, "synth renders lens distortion from --k1/--k2 (and prints the camera_matrix and "
                            "dist_coeffs to put here); give it a calibration without camera_matrix/dist_coeffs");

@@ -1,6 +1,7 @@
 flexid_test(test_apps SOURCES
   cli_test.cc
   track_csv_test.cc
+  calibration_yaml_test.cc
   plate_cli_test.cc
   synth_test.cc
   report_test.cc

@@ -15,7 +15,7 @@
 #include "atomic_file.h"
 #include "calibration_yaml.h"
 #include "flexid/tracker/footage.h"
-#include "flexid/tracker/tracker.h"
+#include "flexid/tracker/track_footage.h"
 #include "input_error.h"
 #include "verbs.h"
 
@@ -67,42 +67,42 @@ class Progress {
   std::chrono::steady_clock::time_point last_;
 };
 
-class AnyTracker {
- public:
-  explicit AnyTracker(tracker::TargetTracker t) : target_(std::move(t)) {}
-  explicit AnyTracker(tracker::PatchTracker p) : patch_(std::move(p)) {}
-  tracker::TrackPoint track(const cv::Mat& f) { return target_ ? target_->track(f) : patch_->track(f); }
+// World (x, y) of every found point (camera 1's ray meeting z = 0 for a perspective calibration);
+// a ray that misses the plane is an InputError on the calibration, before anything is written.
+std::vector<std::vector<cv::Point2d>> world_points(const tracker::Track& t, const tracker::CameraCalibration& cal, const std::string& file) {
+  std::vector<std::vector<cv::Point2d>> w(t.rows.size());
+  for (size_t i = 0; i < t.rows.size(); ++i)
+    for (size_t k = 0; k < t.rows[i].size(); ++k) {
+      const tracker::TrackPoint& p = t.rows[i][k];
+      try {
+        w[i].push_back(p.found ? cal.image_to_world(p.uv) : cv::Point2d());
+      } catch (const std::invalid_argument& e) {
+        throw InputError(file, "target " + std::to_string(k + 1) + " in frame " + std::to_string(i) + ": " + e.what());
+      }
+    }
+  return w;
+}
 
- private:
-  std::optional<tracker::TargetTracker> target_;
-  std::optional<tracker::PatchTracker> patch_;
-};
-
-struct Summary {
-  long found = 0, low = 0;
-  double qmin = 1.0;
-  std::vector<std::pair<long, long>> lost;  // ranges [first, last]
-};
-
-void write_csv(std::ostream& out, const std::vector<std::vector<tracker::TrackPoint>>& rows, double fps,
-               const std::optional<tracker::CameraCalibration>& cal, int n) {
+void write_csv(std::ostream& out, const tracker::Track& t, const std::vector<std::vector<cv::Point2d>>* world) {
+  const int n = t.target_count();
   out << "frame,t_s,u_px,v_px,x_m,y_m,quality";
   for (int k = 2; k <= n; ++k) out << ",u" << k << "_px,v" << k << "_px,x" << k << "_m,y" << k << "_m,quality" << k;
   out << "\n";
   std::string line;
   char b[160];
-  for (size_t i = 0; i < rows.size(); ++i) {
-    std::snprintf(b, sizeof b, "%zu,%.9f", i, static_cast<double>(i) / fps);
+  for (size_t i = 0; i < t.rows.size(); ++i) {
+    std::snprintf(b, sizeof b, "%zu,%.9f", i, static_cast<double>(i) / t.fps);
     line = b;
-    for (const tracker::TrackPoint& p : rows[i]) {
+    for (size_t k = 0; k < t.rows[i].size(); ++k) {
+      const tracker::TrackPoint& p = t.rows[i][k];
       if (!p.found) {
         line += ",,,,,0";
         continue;
       }
       std::snprintf(b, sizeof b, ",%.5f,%.5f", p.uv.x, p.uv.y);
       line += b;
-      if (cal) {
-        const cv::Point2d w = cal->image_to_world(p.uv);
+      if (world) {
+        const cv::Point2d w = (*world)[i][k];
         std::snprintf(b, sizeof b, ",%.9f,%.9f", w.x == 0 ? 0.0 : w.x, w.y == 0 ? 0.0 : w.y);
       } else {
         std::snprintf(b, sizeof b, ",,");
@@ -116,20 +116,19 @@ void write_csv(std::ostream& out, const std::vector<std::vector<tracker::TrackPo
   }
 }
 
-}  // namespace
-
-void run_track(const TrackArgs& a) {
+// The command line's options as the library's; InputError naming the option otherwise.
+tracker::TrackingOptions tracking_options(const TrackArgs& a) {
   using namespace tracker;
   if (a.method != "target" && a.method != "template")
     throw InputError("--method", "'" + a.method + "' must be 'target' or 'template'");
-  Polarity pol = Polarity::automatic;
-  if (a.polarity == "light") pol = Polarity::light;
-  else if (a.polarity == "dark") pol = Polarity::dark;
+  TrackingOptions o;
+  o.method = a.method == "template" ? TrackingMethod::patch : TrackingMethod::target;
+  DetectOptions& det = o.detect;
+  if (a.polarity == "light") det.polarity = Polarity::light;
+  else if (a.polarity == "dark") det.polarity = Polarity::dark;
   else if (a.polarity != "auto") throw InputError("--polarity", "'" + a.polarity + "' must be auto, light or dark");
   if (a.fps < 0 || !std::isfinite(a.fps)) throw InputError("--fps", "must be a positive number of frames per second");
   if (!(a.min_quality >= 0 && a.min_quality < 1)) throw InputError("--min-quality", "must be in [0, 1)");
-  DetectOptions det;
-  det.polarity = pol;
   for (const std::string& s : a.seeds) {
     const auto v = parse_numbers(s, 2, "--seed", "U,V (pixels)");
     det.seeds.emplace_back(v[0], v[1]);
@@ -142,105 +141,70 @@ void run_track(const TrackArgs& a) {
   if (a.targets < 1) throw InputError("--targets", "must be at least 1");
   if (!det.seeds.empty() && a.targets != 1 && static_cast<int>(det.seeds.size()) != a.targets)
     throw InputError("--seed", "give one --seed per target (" + std::to_string(a.targets) + ")");
-  const int n = det.seeds.empty() ? a.targets : static_cast<int>(det.seeds.size());
-  det.count = n;
+  det.count = a.targets;
   if (a.method == "template" && det.seeds.empty()) throw InputError("--method template", "needs --seed U,V (one per patch)");
+  o.tracker.min_quality = a.min_quality;
+  o.patch_px = a.patch_px;
+  o.partial = a.partial;
+  return o;
+}
 
-  std::optional<CameraCalibration> cal;
-  if (!a.calibration.empty()) cal = read_calibration(a.calibration);
-
-  std::unique_ptr<FootageReader> reader;
+// The library's errors as the command line tells them.
+tracker::Track track_or_explain(const TrackArgs& a, const tracker::TrackingOptions& o) {
+  using namespace tracker;
+  FootageOptions fo;
+  fo.fps_override = a.fps;
+  fo.keep_colour = true;  // the tracker converts only what it looks at
+  std::optional<Progress> progress;
+  const auto on_frame = [&](long frame, long total) {
+    if (!progress) progress.emplace(a.progress, total);
+    progress->update(frame);
+  };
   try {
-    FootageOptions fo;
-    fo.fps_override = a.fps;
-    fo.keep_colour = true;  // the tracker converts only what it looks at
-    reader = open_footage(a.video, fo);
+    Track t = track_footage(a.video, fo, o, on_frame);
+    if (progress) progress->done();
+    return t;
   } catch (const FootageError& e) {
-    throw InputError(a.video, e.what());
+    if (progress) progress->done();
+    throw InputError(a.video, std::string(e.what()) + (e.frames_read() > 0 ? "; --partial writes the frames before the damage" : ""));
+  } catch (const TrackingError& e) {
+    if (e.reason() == TrackingError::Reason::no_frame_rate) throw InputError(a.video, "the footage carries no frame rate: give --fps F");
+    throw InputError(a.video, o.detect.seeds.empty()
+                                  ? "found " + std::to_string(e.found()) + " of " + std::to_string(e.wanted()) +
+                                        " circular targets in the first frame (try --seed U,V, --roi X,Y,W,H or --polarity)"
+                                  : "no circular target near a --seed point in the first frame (try --polarity or --method template)");
   } catch (const std::invalid_argument& e) {
     throw InputError(a.video, e.what());
   }
-  const FootageInfo info = reader->info();
-  if (!(info.fps > 0)) throw InputError(a.video, "the footage carries no frame rate: give --fps F");
-  reader = prefetch(std::move(reader));
+}
 
-  TrackerOptions topt;
-  topt.min_quality = a.min_quality;
-  std::vector<AnyTracker> trackers;
-  std::vector<std::vector<TrackPoint>> rows;
-  if (info.frame_count > 0) rows.reserve(static_cast<size_t>(info.frame_count));
-  Progress progress(a.progress, info.frame_count);
-  std::string damage;
-  cv::Mat frame;
-  try {
-    while (reader->read(frame)) {
-      if (trackers.empty()) {
-        try {
-          if (a.method == "template") {
-            for (const cv::Point2d& s : det.seeds) trackers.emplace_back(PatchTracker(frame, s, a.patch_px, topt));
-          } else {
-            const auto found = detect_targets(frame, det);
-            if (found.size() < static_cast<size_t>(n))
-              throw InputError(a.video, det.seeds.empty()
-                                            ? "found " + std::to_string(found.size()) + " of " + std::to_string(n) +
-                                                  " circular targets in the first frame (try --seed U,V, --roi X,Y,W,H or --polarity)"
-                                            : "no circular target near a --seed point in the first frame (try --polarity or --method template)");
-            for (const Detection& d : found) trackers.emplace_back(TargetTracker(d, topt));
-          }
-        } catch (const std::invalid_argument& e) {
-          throw InputError(a.video, e.what());
-        }
-      }
-      std::vector<TrackPoint> row;
-      for (AnyTracker& t : trackers) row.push_back(t.track(frame));
-      rows.push_back(std::move(row));
-      progress.update(static_cast<long>(rows.size()));
-    }
-  } catch (const FootageError& e) {
-    progress.done();
-    if (!a.partial || rows.empty())
-      throw InputError(a.video, std::string(e.what()) + (rows.empty() ? "" : "; --partial writes the frames before the damage"));
-    damage = e.what();
+}  // namespace
+
+void run_track(const TrackArgs& a) {
+  const tracker::TrackingOptions options = tracking_options(a);
+  std::optional<tracker::CameraCalibration> cal;
+  if (!a.calibration.empty()) {
+    cal = read_calibration(a.calibration);
+    if (cal->cameras.size() == 2)
+      throw InputError(a.calibration, "holds two cameras (a stereo pair): stereo tracking needs two footage paths, one per camera, "
+                                      "and `flexid track` was given one; use a calibration with one camera for one video");
   }
-  progress.done();
-  if (rows.empty()) throw InputError(a.video, "holds no frames");
-
+  const tracker::Track t = track_or_explain(a, options);
+  std::vector<std::vector<cv::Point2d>> world;
+  if (cal) world = world_points(t, *cal, a.calibration);
   if (a.output.empty()) {
-    write_csv(std::cout, rows, info.fps, cal, n);
+    write_csv(std::cout, t, cal ? &world : nullptr);
     std::cout.flush();
   } else {
     AtomicFile f(a.output);
-    write_csv(f.stream(), rows, info.fps, cal, n);
+    write_csv(f.stream(), t, cal ? &world : nullptr);
     f.commit();
   }
   if (a.quiet) return;
   std::ostringstream msg;
-  msg << "flexid track: " << rows.size() << " frames at " << info.fps << " fps (" << info.fps_source << "), " << info.format;
-  for (const std::string& note : info.notes) msg << "\nflexid track: note: " << note;
-  for (int k = 0; k < n; ++k) {
-    Summary s;
-    for (size_t i = 0; i < rows.size(); ++i) {
-      const TrackPoint& p = rows[i][static_cast<size_t>(k)];
-      if (p.found) {
-        ++s.found;
-        s.qmin = std::min(s.qmin, p.quality);
-        if (p.quality < 0.9) ++s.low;
-      } else if (!s.lost.empty() && s.lost.back().second + 1 == static_cast<long>(i)) {
-        s.lost.back().second = static_cast<long>(i);
-      } else {
-        s.lost.emplace_back(static_cast<long>(i), static_cast<long>(i));
-      }
-    }
-    msg << "\nflexid track: target " << k + 1 << ": found in " << s.found << " of " << rows.size() << " frames";
-    if (s.found) msg << ", lowest quality " << s.qmin << ", " << s.low << " frames below 0.9";
-    if (!s.lost.empty()) {
-      msg << "; lost in frames";
-      for (size_t j = 0; j < s.lost.size() && j < 8; ++j)
-        msg << (j ? ", " : " ") << s.lost[j].first << (s.lost[j].second > s.lost[j].first ? "-" + std::to_string(s.lost[j].second) : "");
-      if (s.lost.size() > 8) msg << ", ... (" << s.lost.size() << " runs)";
-    }
-  }
-  if (!damage.empty()) msg << "\nflexid track: warning: " << a.video << ": " << damage << "; wrote the " << rows.size() << " frames before it (--partial)";
+  msg << t.brief_report("flexid track: ");
+  if (!t.damage.empty())
+    msg << "\nflexid track: warning: " << a.video << ": " << t.damage << "; wrote the " << t.rows.size() << " frames before it (--partial)";
   if (!a.output.empty()) msg << "\nflexid track: wrote " << a.output;
   std::cerr << msg.str() << std::endl;
 }
@@ -252,7 +216,9 @@ Verb add_track(CLI::App& app) {
                   "a video file (.avi, .mp4, .mkv, ... via FFmpeg), a folder of numbered .png/.tif images (8 or 16 bit), "
                   "or a Photron .cih (+ .mraw)")
       ->required();
-  cmd->add_option("--calibration", a->calibration, "calibration.yaml (planar, optionally with camera_matrix/dist_coeffs)");
+  cmd->add_option("--calibration", a->calibration,
+                  "calibration.yaml (planar, optionally with camera_matrix/dist_coeffs; or one perspective camera under "
+                  "'cameras:', x_m, y_m then where the pixel's ray meets the world plane z = 0)");
   cmd->add_option("--fps", a->fps, "frame rate, overriding the footage's (an image folder needs it, or a file 'fps' in the folder)");
   cmd->add_option("-o,--output", a->output, "TRACK.csv (frame,t_s,u_px,v_px,x_m,y_m,quality); default: stdout");
   cmd->add_flag("--partial", a->partial, "on damaged footage, still write the frames read before the damage");

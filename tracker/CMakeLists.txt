@@ -7,6 +7,7 @@ flexid_library(tracker
     src/footage.cc
     src/photron.cc
     src/target.cc
+    src/track_footage.cc
     src/tracker.cc
   PUBLIC_DEPENDS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d)
 # Synthetic footage: the renderer and the footage writer (issue 6).

@@ -5,6 +5,8 @@ flexid_test(test_tracker SOURCES
   footage_test.cc
   track_cli_test.cc
   tracking_test.cc
+  track_footage_test.cc
+  track_camera_cli_test.cc
   render_test.cc
   LIBS flexid::tracker)
 add_dependencies(test_tracker flexid)

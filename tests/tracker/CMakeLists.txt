@@ -1,9 +1,12 @@
 flexid_test(test_tracker SOURCES
   calibration_test.cc
   camera_model_test.cc
+  perspective_camera_test.cc
   footage_test.cc
   track_cli_test.cc
   tracking_test.cc
+  track_footage_test.cc
+  track_camera_cli_test.cc
   render_test.cc
   LIBS flexid::tracker)
 add_dependencies(test_tracker flexid)

@@ -1,17 +1,20 @@
 # The verbs' code as an internal library (tests/apps link it), and the thin flexid executable.
 add_library(flexid_cli STATIC
   atomic_file.cc
+  beam_yaml.cc
   calibration_yaml.cc
+  camera_observation.cc
   experiment_yaml.cc
   fit_yaml.cc
+  plate_yaml.cc
+  scene_camera.cc
+  structure_geometry.cc
   track_csv.cc
   verb_calibrate.cc
-  plate_yaml.cc
   verb_fit.cc
   verb_simulate.cc
   verb_track.cc
   verb_identify.cc
-  experiment_tolerances.cc
   verb_synth.cc
   report/report.cc
   report/verb_report.cc

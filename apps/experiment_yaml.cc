@@ -1,9 +1,7 @@
 #include "experiment_yaml.h"
 
-#include <cmath>
-
+#include "experiment_sections.h"
 #include "input_error.h"
-#include "yaml_section.h"
 
 namespace flexid::app {
 
@@ -27,67 +25,62 @@ void read_damping_section(const YamlSection& top, ancf::RayleighDamping* damping
   }
 }
 
-ancf::CantileverExperiment read_experiment(const std::string& file) {
-  const YAML::Node root = load_yaml_file(file);
-  const YamlSection top(file, root, "",
-                        {"beam", "plate", "tip_body", "marker_offset_m", "gravity_m_s2", "damping", "initial",
-                         "simulation", "description", "fit"});
-  if (top.has("plate")) top.fail("plate", "plate experiments are not supported by this build yet");
-  ancf::CantileverExperiment ex;
-  ancf::CantileverSpec& b = ex.beam;
-
-  const YamlSection beam = top.section("beam", {"length_m", "cross_section", "density_kg_m3", "youngs_modulus_pa",
-                                                "elements", "clamp_angle_deg",
-                                                "length_tolerance_m", "density_tolerance_kg_m3"});
-  b.length_m = beam.number("length_m");
-  const YamlSection cs = beam.section("cross_section", {"shape", "diameter_m", "width_m", "thickness_m",
-                                                        "diameter_tolerance_m", "width_tolerance_m",
-                                                        "thickness_tolerance_m"});
-  const std::string shape = cs.text("shape");
-  if (shape == "circle") {
-    b.section = ancf::CrossSection::circle(cs.number("diameter_m"));
-  } else if (shape == "rectangle") {
-    b.section = ancf::CrossSection::rectangle(cs.number("width_m"), cs.number("thickness_m"));
+template <int D>
+ancf::InitialCondition<D> read_initial_section(const YamlSection& top) {
+  ancf::InitialCondition<D> ic;
+  auto in = top.optional_section("initial", {"shape", "tip_force_n", "tip_velocity_m_s"});
+  if (!in) return ic;
+  const std::string s = in->text("shape");
+  if (s == "straight" || (D == 3 && s == "flat")) {
+    ic.shape = ancf::InitialShape::kStraight;
+  } else if (s == "static_tip_force") {
+    ic.shape = ancf::InitialShape::kStaticTipForce;
+    ic.tip_force_n = in->numbers("tip_force_n", D);
+  } else if (s == "tip_velocity") {
+    ic.shape = ancf::InitialShape::kTipVelocity;
+    ic.tip_velocity_m_s = in->numbers("tip_velocity_m_s", D);
   } else {
-    cs.fail("shape", "'beam.cross_section.shape' must be circle or rectangle, not '" + shape + "'");
+    in->fail("shape", std::string("'initial.shape' must be straight") + (D == 3 ? " (or flat)" : "") +
+                          ", static_tip_force or tip_velocity, not '" + s + "'");
   }
-  b.density_kg_m3 = beam.number("density_kg_m3");
-  b.youngs_modulus_pa = beam.number("youngs_modulus_pa");
-  b.elements = beam.integer_or("elements", 8);
-  b.clamp_angle_rad = beam.number_or("clamp_angle_deg", 0.0) * M_PI / 180.0;
+  return ic;
+}
+template ancf::InitialCondition<2> read_initial_section<2>(const YamlSection&);
+template ancf::InitialCondition<3> read_initial_section<3>(const YamlSection&);
 
-  if (auto tip = top.optional_section("tip_body", {"mass_kg", "com_offset_m", "inertia_kg_m2",
-                                                   "mass_tolerance_kg"})) {
-    ancf::TipBodySpec t;
-    t.mass_kg = tip->number("mass_kg");
-    t.com_offset_m = tip->vector2_or("com_offset_m", Eigen::Vector2d::Zero());
-    t.inertia_kg_m2 = tip->number_or("inertia_kg_m2", 0.0);
-    b.tip_body = t;
-  }
-  b.marker_offset_m = top.vector2_or("marker_offset_m", Eigen::Vector2d::Zero());
-  b.gravity_m_s2 = Eigen::Vector2d(0.0, -top.number_or("gravity_m_s2", 9.81));
-  read_damping_section(top, &b.damping);
-  if (auto in = top.optional_section("initial", {"shape", "tip_force_n", "tip_velocity_m_s"})) {
-    const std::string s = in->text("shape");
-    if (s == "straight") {
-      ex.initial.shape = ancf::InitialCondition::Shape::kStraight;
-    } else if (s == "static_tip_force") {
-      ex.initial.shape = ancf::InitialCondition::Shape::kStaticTipForce;
-      ex.initial.tip_force_n = in->numbers("tip_force_n", 2);
-    } else if (s == "tip_velocity") {
-      ex.initial.shape = ancf::InitialCondition::Shape::kTipVelocity;
-      ex.initial.tip_velocity_m_s = in->numbers("tip_velocity_m_s", 2);
-    } else {
-      in->fail("shape", "'initial.shape' must be straight, static_tip_force or tip_velocity, not '" + s + "'");
-    }
-  }
+namespace {
+
+template <class Model>
+ancf::Experiment<Model> read_common(const YamlSection& top, typename Model::Spec spec) {
+  ancf::Experiment<Model> ex;
+  ex.structure = std::move(spec);
+  read_damping_section(top, &ex.structure.damping);
+  ex.initial = read_initial_section<Model::kDim>(top);
   read_simulation_section(top, &ex.simulation);
   try {
-    b.validate();
+    ex.structure.validate();
   } catch (const std::exception& e) {
-    throw InputError(file, e.what());
+    throw InputError(top.file(), e.what());
   }
   return ex;
+}
+
+}  // namespace
+
+ExperimentFile read_experiment_file(const std::string& path) {
+  const YAML::Node root = load_yaml_file(path);
+  const bool plate = root.IsMap() && root["plate"];
+  const YamlSection top(path, root, "", plate ? kPlateTopKeys : kBeamTopKeys);
+  ExperimentFile f;
+  f.path = path;
+  f.description = top.text_or("description", "");
+  if (plate) {
+    f.experiment = read_common<ancf::PlateModel>(top, read_plate_spec(top));
+  } else {
+    f.experiment = read_common<ancf::CantileverModel>(top, read_beam_spec(top, &f.tolerances));
+  }
+  read_fit_section(top, &f.fit);
+  return f;
 }
 
 }  // namespace flexid::app

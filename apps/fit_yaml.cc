@@ -1,7 +1,22 @@
+// The optional `fit:` section of experiment.yaml (docs/formats.md):
+//   fit:
+//     beta: false              # also fit beta_s            (one key per optional unknown of the
+//     time_shift: false        # also fit t0                 table in identify/fit_unknowns.h)
+//     calibration: false       # a small rotation and offset of the calibration
+//     tip_mass: false          # the tip mass
+//     initial_time_shift_s: 0.0
+//     max_time_shift_s: 0.5
+//     loss: squared            # squared, huber or cauchy
+//     loss_scale_m: 1.0e-3
+//     max_iterations: 50
+//     estimates: true          # period / decay / lag estimates before the least squares
 #include "fit_yaml.h"
 
+#include <algorithm>
+
+#include "experiment_sections.h"
+#include "flexid/identify/fit_unknowns.h"
 #include "input_error.h"
-#include "yaml_section.h"
 
 namespace flexid::app {
 
@@ -18,21 +33,30 @@ bool parse_loss(const std::string& name, identify::FitOptions::Loss* loss) {
   return true;
 }
 
-void read_fit_options(const std::string& file, identify::FitOptions* o) {
-  const YAML::Node root = load_yaml_file(file);
-  if (!root.IsMap() || !root["fit"]) return;
-  // The top level is checked by read_experiment; here only the `fit:` mapping.
-  const YamlSection top(file, root, "", {"beam", "plate", "tip_body", "marker_offset_m", "gravity_m_s2", "damping",
-                                         "initial", "simulation", "description", "fit",
-                                         "marker_attachment_m"});
-  const auto fit = top.optional_section(
-      "fit", {"beta", "time_shift", "calibration", "tip_mass", "initial_time_shift_s", "max_time_shift_s", "loss",
-              "loss_scale_m", "max_iterations", "estimates"});
+std::vector<std::string> fit_unknown_options() {
+  std::vector<std::string> out;
+  for (const identify::FitUnknownInfo& u : identify::fit_unknown_table())
+    if (*u.option && std::find(out.begin(), out.end(), u.option) == out.end()) out.push_back(u.option);
+  return out;
+}
+
+FitFlag fit_option_flag(const std::string& option) {
+  for (const identify::FitUnknownInfo& u : identify::fit_unknown_table())
+    if (option == u.option) return u.enabled;
+  return nullptr;
+}
+
+void read_fit_section(const YamlSection& top, identify::FitOptions* o) {
+  std::vector<std::string> keys = fit_unknown_options();
+  for (const char* k : {"initial_time_shift_s", "max_time_shift_s", "loss", "loss_scale_m", "max_iterations",
+                        "estimates"})
+    keys.push_back(k);
+  const auto fit = top.optional_section("fit", keys);
   if (!fit) return;
-  o->fit_beta = fit->boolean_or("beta", o->fit_beta);
-  o->fit_time_shift = fit->boolean_or("time_shift", o->fit_time_shift);
-  o->fit_calibration = fit->boolean_or("calibration", o->fit_calibration);
-  o->fit_tip_mass = fit->boolean_or("tip_mass", o->fit_tip_mass);
+  for (const std::string& option : fit_unknown_options()) {
+    const FitFlag flag = fit_option_flag(option);
+    o->*flag = fit->boolean_or(option, o->*flag);
+  }
   o->initial_time_shift_s = fit->number_or("initial_time_shift_s", o->initial_time_shift_s);
   o->max_time_shift_s = fit->number_or("max_time_shift_s", o->max_time_shift_s);
   if (fit->has("loss") && !parse_loss(fit->text("loss"), &o->loss))

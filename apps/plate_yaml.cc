@@ -1,16 +1,13 @@
-#include "plate_yaml.h"
-
+// The plate's sections of experiment.yaml: `plate:`, `tip_body:`, the marker, gravity.
 #include <cmath>
-#include <cstdio>
-#include <iostream>
 
-#include "atomic_file.h"
-#include "experiment_yaml.h"
-#include "flexid/ancf/errors.h"
-#include "input_error.h"
-#include "yaml_section.h"
+#include "experiment_sections.h"
 
 namespace flexid::app {
+
+const std::vector<std::string> kPlateTopKeys = {"plate",   "tip_body",   "marker_offset_m", "marker_attachment_m",
+                                                "gravity_m_s2", "damping", "initial", "simulation",
+                                                "description", "fit"};
 
 namespace {
 Eigen::Vector3d vector3_or(const YamlSection& s, const std::string& key, const Eigen::Vector3d& fallback) {
@@ -18,18 +15,8 @@ Eigen::Vector3d vector3_or(const YamlSection& s, const std::string& key, const E
 }
 }  // namespace
 
-bool is_plate_experiment(const std::string& file) {
-  const YAML::Node root = load_yaml_file(file);
-  return root.IsMap() && root["plate"];
-}
-
-ancf::PlateExperiment read_plate_experiment(const std::string& file) {
-  const YAML::Node root = load_yaml_file(file);
-  const YamlSection top(file, root, "",
-                        {"plate", "tip_body", "marker_offset_m", "marker_attachment_m", "gravity_m_s2", "damping",
-                         "initial", "simulation", "description", "fit"});
-  ancf::PlateExperiment ex;
-  ancf::PlateSpec& p = ex.plate;
+ancf::PlateSpec read_plate_spec(const YamlSection& top) {
+  ancf::PlateSpec p;
   const YamlSection plate =
       top.section("plate", {"length_m", "width_m", "thickness_m", "density_kg_m3", "youngs_modulus_pa", "poisson_ratio",
                             "E11_pa", "E22_pa", "E12_pa", "nu12", "mesh", "clamped_edge"});
@@ -79,59 +66,7 @@ ancf::PlateExperiment read_plate_experiment(const std::string& file) {
   } else {
     p.gravity_m_s2 = Eigen::Vector3d(0.0, -top.number_or("gravity_m_s2", 9.81), 0.0);
   }
-  read_damping_section(top, &p.damping);
-  if (auto in = top.optional_section("initial", {"shape", "tip_force_n", "tip_velocity_m_s"})) {
-    const std::string s = in->text("shape");
-    if (s == "flat" || s == "straight") {
-      ex.initial.shape = ancf::PlateInitialCondition::Shape::kFlat;
-    } else if (s == "static_tip_force") {
-      ex.initial.shape = ancf::PlateInitialCondition::Shape::kStaticTipForce;
-      ex.initial.tip_force_n = in->numbers("tip_force_n", 3);
-    } else if (s == "tip_velocity") {
-      ex.initial.shape = ancf::PlateInitialCondition::Shape::kTipVelocity;
-      ex.initial.tip_velocity_m_s = in->numbers("tip_velocity_m_s", 3);
-    } else {
-      in->fail("shape", "'initial.shape' must be flat, static_tip_force or tip_velocity, not '" + s + "'");
-    }
-  }
-  read_simulation_section(top, &ex.simulation);
-  try {
-    p.validate();
-  } catch (const std::exception& e) {
-    throw InputError(file, e.what());
-  }
-  return ex;
-}
-
-void simulate_plate_experiment(const std::string& file, const std::string& output) {
-  const ancf::PlateExperiment ex = read_plate_experiment(file);
-  ancf::IntegratorSummary summary;
-  ancf::PlateMarkerPath<double> path;
-  try {
-    path = ancf::simulate_plate_marker(ex, &summary);
-  } catch (const ancf::SimulationError& e) {
-    throw InputError(file, e.what());
-  }
-  auto write = [&](std::ostream& out) {
-    out << "t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s\n";
-    char line[220];
-    for (size_t i = 0; i < path.t_s.size(); ++i) {
-      const Eigen::Vector3d& x = path.position_m[i];
-      const Eigen::Vector3d& v = path.velocity_m_s[i];
-      std::snprintf(line, sizeof line, "%.6f,%.9e,%.9e,%.9e,%.6e,%.6e,%.6e\n", path.t_s[i], x.x(), x.y(), x.z(), v.x(),
-                    v.y(), v.z());
-      out << line;
-    }
-  };
-  if (output.empty()) {
-    write(std::cout);
-  } else {
-    AtomicFile f(output);
-    write(f.stream());
-    f.commit();
-  }
-  std::cerr << "flexid simulate: plate, " << summary.brief_report() << (output.empty() ? "" : "; wrote " + output)
-            << std::endl;
+  return p;
 }
 
 }  // namespace flexid::app

@@ -44,6 +44,10 @@ TrackTable read_track_csv(const std::string& file) {
   if (!std::filesystem::is_regular_file(file, ec)) throw InputError(file, "no such file");
   std::ifstream in(file);
   if (!in) throw InputError(file, "cannot be read");
+  return parse_track_csv(in, file);
+}
+
+TrackTable parse_track_csv(std::istream& in, const std::string& file) {
   TrackTable t;
   t.file = file;
   std::string line;

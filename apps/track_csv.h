@@ -2,6 +2,7 @@
 // and the column.
 #pragma once
 
+#include <istream>
 #include <map>
 #include <string>
 #include <vector>
@@ -32,6 +33,8 @@ struct Samples {
 /// columns allowed), the same number of cells on every line, numbers or empty cells only (a NaN or
 /// infinity written out is an error), frame numbers and t_s increasing, quality in [0, 1].
 TrackTable read_track_csv(const std::string& file);
+/// The same checks on a TRACK.csv's text (`flexid run` parses the track it wrote); `file` names it in errors.
+TrackTable parse_track_csv(std::istream& in, const std::string& file);
 
 /// The valid samples of `signal` (e.g. "y_m"); an InputError when the column is missing.
 Samples valid_samples(const TrackTable& track, const std::string& signal);

@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "experiment_yaml.h"
 #include "input_error.h"
 #include "report/verb_report.h"
 #include "track_csv.h"
@@ -40,7 +41,7 @@ std::string find_videos_dir() {
     candidates.push_back(exe.parent_path().parent_path().parent_path() / "videos");  // build/<preset>/apps/flexid
   }
   for (const fs::path& c : candidates)
-    if (fs::is_directory(c / "large_release")) return c.string();
+    if (fs::is_directory(c / "large_release") && fs::is_directory(c / "plate")) return c.string();
   return "";
 }
 
@@ -49,20 +50,21 @@ void run_demo(const DemoArgs& a) {
   const std::string videos = find_videos_dir();
   if (videos.empty())
     throw InputError("flexid demo", "cannot find the bundled videos/ folder (set FLEXID_VIDEOS to it)");
-  const fs::path s = fs::path(videos) / a.sample;
+  const std::string sample = a.plate ? "plate" : a.sample;
+  const fs::path s = fs::path(videos) / sample;
   fs::path video;
   for (const char* ext : {".avi", ".mkv", ".mp4"})
-    if (fs::exists(s / (a.sample + ext))) {
-      video = s / (a.sample + ext);
+    if (fs::exists(s / (sample + ext))) {
+      video = s / (sample + ext);
       break;
     }
-  if (video.empty()) throw InputError(s.string(), "holds no " + a.sample + ".avi");
+  if (video.empty()) throw InputError(s.string(), "holds no " + sample + ".avi");
   RunArgs r;
   r.video = video.string();
   r.experiment = (s / "experiment.yaml").string();
   r.calibration = (s / "calibration.yaml").string();
   r.out = a.out;
-  r.title = "flexid demo: " + a.sample + " (synthetic footage, true parameters known)";
+  r.title = "flexid demo: " + sample + " (synthetic footage, true parameters known)";
   r.truth = read_truth((s / "truth.yaml").string());
   r.truth_source = (s / "truth.yaml").string() + " (the parameters the footage was rendered with)";
   const RunResult res = run_pipeline(r);
@@ -82,7 +84,8 @@ void run_demo(const DemoArgs& a) {
     return j.is_object() && j.contains(k) && j[k].is_number() ? j[k].get<double>() : NAN;
   };
   char line[256];
-  std::cout << "flexid demo: " << video.filename().string() << " (synthetic: the paper's 1 mm x 400 mm wire, 20 g tip mass, released straight)\n";
+  std::cout << "flexid demo: " << video.filename().string() << "\n  sample:   "
+            << read_experiment_file((s / "truth.yaml").string()).description << "\n";
   if (fs::exists(fs::path(a.out) / "track.csv")) {
     try {
       const TrackTable t = read_track_csv((fs::path(a.out) / "track.csv").string());
@@ -116,10 +119,11 @@ void run_demo(const DemoArgs& a) {
 
 Verb add_demo(CLI::App& app) {
   auto a = std::make_shared<DemoArgs>();
-  CLI::App* cmd = app.add_subcommand("demo", "Run the whole workflow on the bundled large-release sample");
+  CLI::App* cmd = app.add_subcommand("demo", "Run the whole workflow on a bundled sample (the large release; --plate: the plate)");
   cmd->add_option("--out", a->out, "DIR for the run's files and report")->capture_default_str();
-  cmd->add_option("--sample", a->sample, "the sample in videos/ (large_release, small_release, impact)")
+  cmd->add_option("--sample", a->sample, "the sample in videos/ (large_release, small_release, impact, plate)")
       ->capture_default_str();
+  cmd->add_flag("--plate", a->plate, "the bundled plate sample (videos/plate: the paper's plate, one perspective camera)");
   return {cmd, [a] { run_demo(*a); }};
 }
 

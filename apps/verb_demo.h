@@ -1,4 +1,4 @@
-// flexid demo [--out DIR]: `flexid run` on the bundled large-release sample, and a summary.
+// flexid demo [--out DIR] [--plate]: `flexid run` on a bundled sample, and a summary against its truth.
 #pragma once
 
 #include <string>
@@ -8,6 +8,7 @@ namespace flexid::app {
 struct DemoArgs {
   std::string out = "flexid-demo";
   std::string sample = "large_release";
+  bool plate = false;  ///< the plate sample (videos/plate) instead of `sample`
 };
 
 /// The bundled videos/ folder: $FLEXID_VIDEOS, else the source tree flexid was built from, else

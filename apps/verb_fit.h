@@ -2,17 +2,26 @@
 #pragma once
 
 #include <optional>
+#include <set>
 #include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "experiment_yaml.h"
+#include "flexid/identify/fit.h"
+#include "flexid/tracker/camera_model.h"
+#include "track_csv.h"
 
 namespace flexid::app {
 
 struct FitArgs {
-  std::string experiment;  ///< experiment.yaml (E is the starting value; an optional `fit:` section)
-  std::string track;       ///< TRACK.csv (x_m, y_m; frames with quality 0 left out)
-  std::string output;      ///< FIT.json; empty: stdout
-  std::string trace;       ///< TRACE.csv (t_s,x_m,y_m,x_fit_m,y_fit_m); empty: none
-  // Flags add to the experiment's `fit:` section.
-  bool fit_beta = false, fit_time_shift = false, fit_calibration = false, fit_tip_mass = false;
+  std::string experiment;   ///< experiment.yaml (E is the starting value; an optional `fit:` section)
+  std::string track;        ///< TRACK.csv (frames with quality 0 left out)
+  std::string calibration;  ///< calibration.yaml; with one perspective camera the fit compares pixels
+  std::string output;       ///< FIT.json; empty: stdout
+  std::string trace;        ///< TRACE.csv; empty: none
+  // Flags add to the experiment's `fit:` section: the options of the unknowns table that were given.
+  std::set<std::string> fit_unknowns;
   std::optional<double> initial_time_shift_s, max_time_shift_s;
   std::string loss;  ///< squared, huber, cauchy; empty: the experiment's or squared
   std::optional<double> loss_scale_m;
@@ -21,9 +30,23 @@ struct FitArgs {
   bool verbose = false;
 };
 
+/// A fit's inputs as values, and what it produced (for `flexid run`, which has them in memory).
+struct FitRun {
+  identify::MeasuredPath measured;
+  identify::FitSummary summary;
+  nlohmann::json json;
+};
+
+/// The fit of `track` by `experiment`'s simulation, with the options of the file and the flags of
+/// args; through the calibration's perspective camera when it has one. Throws InputError.
+FitRun fit_track(const ExperimentFile& experiment, const TrackTable& track,
+                 const std::optional<tracker::CameraCalibration>& calibration, const FitArgs& args);
+/// TRACE.csv of a fit (docs/formats.md).
+void write_trace(std::ostream& out, const FitRun& fit);
+
 /// Runs the fit and writes FIT.json (and the trace). A fit that does not converge or whose
 /// covariance is rank-deficient is written with "converged": false and a one-line warning on
-/// stderr (no exception); bad input or a simulation that cannot run throw InputError.
+/// stderr; bad input or a simulation that cannot run throw InputError.
 void run_fit(const FitArgs& args);
 
 }  // namespace flexid::app

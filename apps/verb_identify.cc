@@ -4,19 +4,18 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 #include "atomic_file.h"
-#include "experiment_tolerances.h"
 #include "experiment_yaml.h"
-#include "flexid/identify/material.h"
 #include "flexid/identify/modal_identification.h"
-#include "flexid/identify/plate_modulus.h"
-#include "flexid/identify/youngs_modulus.h"
+#include "flexid/identify/modulus_estimates.h"
+#include "flexid/identify/rayleigh_estimate.h"
 #include "input_error.h"
-#include "plate_yaml.h"
 #include "track_csv.h"
 #include "verbs.h"
 
@@ -55,81 +54,16 @@ json decrement_json(const identify::DecrementResult& d) {
   return j;
 }
 
-/// Rayleigh constants with standard errors propagated (central differences) from the modes'.
-json rayleigh_json(const std::vector<identify::ModeReport>& all) {
-  // Modes flagged as possible harmonics of mode 1 are not structural modes: left out.
-  std::vector<identify::ModeReport> modes;
-  for (const auto& m : all)
-    if (!m.possible_harmonic) modes.push_back(m);
-  json j;
-  if (modes.size() >= 2) {
-    const auto &a = modes[0].fit, &b = modes[1].fit;
-    auto f = [](const std::vector<double>& x) { return identify::rayleigh_from_two_modes(x[0], x[1], x[2], x[3]); };
-    const std::vector<double> x0 = {a.omega_rad_s, a.zeta, b.omega_rad_s, b.zeta};
-    const std::vector<double> sd = {a.omega_std_rad_s, a.zeta_std, b.omega_std_rad_s, b.zeta_std};
-    const identify::Rayleigh r = f(x0);
-    double va = 0, vb = 0;
-    for (size_t i = 0; i < 4; ++i) {
-      if (!(sd[i] > 0)) continue;
-      std::vector<double> p = x0, m = x0;
-      p[i] += sd[i];
-      m[i] -= sd[i];
-      const identify::Rayleigh rp = f(p), rm = f(m);
-      va += std::pow(0.5 * (rp.alpha_per_s - rm.alpha_per_s), 2);
-      vb += std::pow(0.5 * (rp.beta_s - rm.beta_s), 2);
-    }
-    j = {{"alpha_per_s", r.alpha_per_s}, {"beta_s", r.beta_s}, {"alpha_std_per_s", std::sqrt(va)},
-         {"beta_std_s", std::sqrt(vb)},
-         {"method", "eq. (4) from the two lowest modes that are not possible harmonics (omega_n, zeta of the fit)"},
-         {"f_hz", {a.f_hz, b.f_hz}}};
-  } else if (modes.size() == 1) {
-    const auto& a = modes[0].fit;
-    const identify::Rayleigh r = identify::rayleigh_from_one_mode(a.omega_rad_s, a.zeta);
-    j = {{"alpha_per_s", r.alpha_per_s}, {"beta_s", 0.0},
-         {"alpha_std_per_s", 2 * std::hypot(a.zeta * a.omega_std_rad_s, a.omega_rad_s * a.zeta_std)},
-         {"beta_std_s", 0.0}, {"method", "mass-proportional only: alpha = 2 zeta1 omega1 (one mode)"}};
-  }
-  return j;
+json rayleigh_json(const std::vector<identify::ModeReport>& modes) {
+  const std::optional<identify::RayleighEstimate> r = identify::rayleigh_estimate(modes);
+  if (!r) return nullptr;
+  return {{"alpha_per_s", r->alpha_per_s}, {"beta_s", r->beta_s}, {"alpha_std_per_s", r->alpha_std_per_s},
+          {"beta_std_s", r->beta_std_s}, {"method", r->method}, {"f_hz", r->f_hz}};
 }
-}  // namespace
 
-void run_identify(const IdentifyArgs& a) {
-  const TrackTable table = read_track_csv(a.track);
-  const Samples smp = valid_samples(table, a.signal);
-  if (smp.t_s.empty())
-    throw InputError(a.track, "no valid samples of '" + a.signal + "' (every frame has quality 0 or an empty cell)");
-
-  std::unique_ptr<ancf::CantileverExperiment> ex;
-  std::unique_ptr<ancf::PlateExperiment> plate;
-  identify::SpecTolerances tol;
-  if (!a.experiment.empty()) {
-    if (is_plate_experiment(a.experiment)) {
-      plate = std::make_unique<ancf::PlateExperiment>(read_plate_experiment(a.experiment));
-    } else {
-      ex = std::make_unique<ancf::CantileverExperiment>(read_experiment(a.experiment));
-      tol = read_experiment_tolerances(a.experiment);
-    }
-  }
-
-  identify::IdentifyOptions opt;
-  if (ex) opt.reference_length_m = ex->beam.length_m;
-  if (plate) opt.reference_length_m = plate->plate.length_m;
-  identify::Identifier id(opt);
-  identify::Signal sig{smp.t_s, smp.value, smp.frame};
-  identify::Identification r;
-  try {
-    r = id.identify(sig);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(a.track, "'" + a.signal + "': " + e.what());
-  }
-
-  json j;
-  j["signal"] = a.signal;
-  j["samples"] = r.samples;
-  j["sample_rate_hz"] = r.sample_rate_hz;
-  j["duration_s"] = r.duration_s;
+json modes_json(const std::vector<identify::ModeReport>& all) {
   json modes = json::array();
-  for (const auto& m : r.modes) {
+  for (const auto& m : all) {
     const auto& f = m.fit;
     json mj = {{"f_hz", f.f_hz}, {"omega_rad_s", f.omega_rad_s}, {"zeta", f.zeta}, {"log_decrement", f.log_decrement},
                {"f_std_hz", f.f_std_hz}, {"omega_std_rad_s", f.omega_std_rad_s}, {"zeta_std", f.zeta_std},
@@ -141,7 +75,67 @@ void run_identify(const IdentifyArgs& a) {
     if (m.has_decrement) mj["peak_decrement"] = decrement_json(m.decrement);
     modes.push_back(mj);
   }
-  j["modes"] = modes;
+  return modes;
+}
+
+// E from f1 by every method that applies to the experiment (identify/modulus_estimates.h).
+void add_modulus(const ExperimentFile& ex, const identify::FittedMode& m1, json* j, std::vector<std::string>* warnings) {
+  std::vector<identify::ModulusEstimate> est;
+  try {
+    est = identify::youngs_modulus_estimates(ex.experiment, m1.f_hz, m1.f_std_hz, ex.tolerances);
+  } catch (const std::exception& e) {
+    if (ex.is_plate()) {
+      warnings->push_back(std::string("the plate's Young's modulus failed (") + e.what() + ")");
+      return;
+    }
+    warnings->push_back(std::string("gravity-aware Young's modulus failed (") + e.what() +
+                        "); the formula estimates are reported");
+    ancf::BeamExperiment no_g = std::get<ancf::BeamExperiment>(ex.experiment);
+    no_g.structure.gravity_m_s2.setZero();
+    est = identify::youngs_modulus_estimates(no_g.structure, m1.f_hz, m1.f_std_hz, ex.tolerances);
+  }
+  if (est.empty()) return;
+  json ej = json::array();
+  for (const auto& e : est)
+    ej.push_back({{"method", e.method}, {"description", e.description}, {"youngs_modulus_pa", e.youngs_modulus_pa},
+                  {"std_pa", e.std_pa}, {"std_from_frequency_pa", e.std_from_frequency_pa},
+                  {"std_from_geometry_pa", e.std_from_geometry_pa}});
+  const identify::ModulusEstimate& best = est.back();  // gravity-aware when there is gravity
+  (*j)["youngs_modulus_pa"] = best.youngs_modulus_pa;
+  (*j)["youngs_modulus_std_pa"] = best.std_pa;
+  (*j)["youngs_modulus_method"] = best.method;
+  (*j)["youngs_modulus_estimates"] = ej;
+  if (!ex.is_plate()) {
+    const identify::SpecTolerances& t = ex.tolerances;
+    (*j)["tolerances"] = {{"length_m", t.length_m}, {"diameter_m", t.diameter_m}, {"width_m", t.width_m},
+                          {"thickness_m", t.thickness_m}, {"density_kg_m3", t.density_kg_m3},
+                          {"tip_mass_kg", t.tip_mass_kg}};
+  }
+}
+
+}  // namespace
+
+IdentifyResult identify_track(const TrackTable& table, const std::string& signal, const ExperimentFile* ex) {
+  const Samples smp = valid_samples(table, signal);
+  if (smp.t_s.empty())
+    throw InputError(table.file, "no valid samples of '" + signal + "' (every frame has quality 0 or an empty cell)");
+  identify::IdentifyOptions opt;
+  if (ex) opt.reference_length_m = std::visit([](const auto& e) { return e.structure.length_m; }, ex->experiment);
+  identify::Identifier id(opt);
+  const identify::Signal sig{smp.t_s, smp.value, smp.frame};
+  identify::Identification r;
+  try {
+    r = id.identify(sig);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(table.file, "'" + signal + "': " + e.what());
+  }
+  IdentifyResult out;
+  json& j = out.json;
+  j["signal"] = signal;
+  j["samples"] = r.samples;
+  j["sample_rate_hz"] = r.sample_rate_hz;
+  j["duration_s"] = r.duration_s;
+  j["modes"] = modes_json(r.modes);
   j["method"] = {
       {"spectrum", "FFTW r2c, least-squares line removed, Hann window, zero padding to a power of 2 >= 2 N, "
                    "log-parabolic sub-bin peak; peaks 20 dB above the median (noise floor): start values"},
@@ -156,70 +150,31 @@ void run_identify(const IdentifyArgs& a) {
                {"skipped_frames", smp.skipped_frames}, {"spectrum_first_frame", r.gaps.spectrum_first_frame},
                {"spectrum_samples", r.gaps.spectrum_samples}, {"method", r.gaps.method}};
   j["spectrum_bin_hz"] = r.spectrum_bin_hz;
-  std::vector<std::string> warnings = r.warnings;
-
-  if (ex && !r.modes.empty()) {
-    const auto& m1 = r.modes.front().fit;
-    std::vector<identify::ModulusEstimate> est;
-    try {
-      est = identify::youngs_modulus_estimates(ex->beam, m1.f_hz, m1.f_std_hz, tol);
-    } catch (const std::exception& e) {
-      warnings.push_back(std::string("gravity-aware Young's modulus failed (") + e.what() +
-                         "); the formula estimates are reported");
-      ancf::CantileverSpec no_g = ex->beam;
-      no_g.gravity_m_s2.setZero();
-      est = identify::youngs_modulus_estimates(no_g, m1.f_hz, m1.f_std_hz, tol);
-    }
-    json ej = json::array();
-    for (const auto& e : est)
-      ej.push_back({{"method", e.method}, {"description", e.description}, {"youngs_modulus_pa", e.youngs_modulus_pa},
-                    {"std_pa", e.std_pa}, {"std_from_frequency_pa", e.std_from_frequency_pa},
-                    {"std_from_geometry_pa", e.std_from_geometry_pa}});
-    const identify::ModulusEstimate& best = est.back();  // gravity-aware when there is gravity, else the tip body's
-    j["youngs_modulus_pa"] = best.youngs_modulus_pa;
-    j["youngs_modulus_std_pa"] = best.std_pa;
-    j["youngs_modulus_method"] = best.method;
-    j["youngs_modulus_estimates"] = ej;
-    j["tolerances"] = {{"length_m", tol.length_m}, {"diameter_m", tol.diameter_m}, {"width_m", tol.width_m},
-                       {"thickness_m", tol.thickness_m}, {"density_kg_m3", tol.density_kg_m3},
-                       {"tip_mass_kg", tol.tip_mass_kg}};
-  }
-  if (plate && !r.modes.empty()) {
-    // The plate: E from f1 by the ANCF plate linearised about its gravity equilibrium (plate_modulus.h).
-    const auto& m1 = r.modes.front().fit;
-    std::vector<identify::ModulusEstimate> est;
-    try {
-      est = identify::plate_youngs_modulus_estimates(plate->plate, m1.f_hz, m1.f_std_hz, plate->simulation.statics);
-    } catch (const std::exception& e) {
-      warnings.push_back(std::string("the plate's Young's modulus failed (") + e.what() + ")");
-    }
-    if (!est.empty()) {
-      json ej = json::array();
-      for (const auto& e : est)
-        ej.push_back({{"method", e.method}, {"description", e.description}, {"youngs_modulus_pa", e.youngs_modulus_pa},
-                      {"std_pa", e.std_pa}, {"std_from_frequency_pa", e.std_from_frequency_pa},
-                      {"std_from_geometry_pa", e.std_from_geometry_pa}});
-      const identify::ModulusEstimate& best = est.back();  // gravity-aware when there is gravity
-      j["youngs_modulus_pa"] = best.youngs_modulus_pa;
-      j["youngs_modulus_std_pa"] = best.std_pa;
-      j["youngs_modulus_method"] = best.method;
-      j["youngs_modulus_estimates"] = ej;
-    }
-  }
+  out.warnings = r.warnings;
+  if (ex && !r.modes.empty()) add_modulus(*ex, r.modes.front().fit, &j, &out.warnings);
   const json ray = rayleigh_json(r.modes);
   if (!ray.is_null()) j["rayleigh"] = ray;
-  j["warnings"] = warnings;
+  j["warnings"] = out.warnings;
+  std::ostringstream line;
+  line << r.modes.size() << " mode(s)";
+  for (const auto& m : r.modes) line << " " << m.fit.f_hz << " Hz (zeta " << m.fit.zeta << ")";
+  for (const auto& w : out.warnings) line << "; warning: " << w;
+  out.summary = line.str();
+  return out;
+}
 
-  const std::string text = j.dump(1) + "\n";
+void run_identify(const IdentifyArgs& a) {
+  const TrackTable table = read_track_csv(a.track);
+  std::optional<ExperimentFile> ex;
+  if (!a.experiment.empty()) ex = read_experiment_file(a.experiment);
+  const IdentifyResult r = identify_track(table, a.signal, ex ? &*ex : nullptr);
+  const std::string text = r.json.dump(1) + "\n";
   if (a.output.empty()) {
     std::cout << text;
   } else {
     write_file_atomically(a.output, text);
   }
-  std::cerr << "flexid identify: " << r.modes.size() << " mode(s)";
-  for (const auto& m : r.modes) std::cerr << " " << m.fit.f_hz << " Hz (zeta " << m.fit.zeta << ")";
-  for (const auto& w : warnings) std::cerr << "; warning: " << w;
-  std::cerr << (a.output.empty() ? "" : "; wrote " + a.output) << std::endl;
+  std::cerr << "flexid identify: " << r.summary << (a.output.empty() ? "" : "; wrote " + a.output) << std::endl;
 }
 
 Verb add_identify(CLI::App& app) {

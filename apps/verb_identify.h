@@ -2,6 +2,12 @@
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "experiment_yaml.h"
+#include "track_csv.h"
 
 namespace flexid::app {
 
@@ -11,6 +17,15 @@ struct IdentifyArgs {
   std::string experiment;  ///< experiment.yaml; empty: no E, no large-amplitude check against the length
   std::string output;      ///< ID.json; empty: stdout
 };
+
+/// ID.json's content for one signal of a track (in memory: `flexid run` passes the track it made),
+/// the warnings, and the summary line for stderr. Throws InputError naming the track's file.
+struct IdentifyResult {
+  nlohmann::json json;
+  std::vector<std::string> warnings;
+  std::string summary;
+};
+IdentifyResult identify_track(const TrackTable& track, const std::string& signal, const ExperimentFile* experiment);
 
 /// Reads the track, identifies, writes ID.json (interface.md plus extra keys) atomically.
 /// Throws InputError on bad input (no valid samples, a missing column, no oscillation, ...).

@@ -1,5 +1,6 @@
-// flexid run: the paper's workflow in one command. Each stage is the verb of the same name
-// (run_track, run_identify, run_fit), so `run` and the verbs cannot drift apart.
+// flexid run: the paper's workflow in one command, for a beam or a plate. Each stage is the work of
+// the verb of the same name (track_to_csv, identify_track, fit_track), so `run` and the verbs cannot
+// drift apart; the values pass from stage to stage in memory.
 #include "verb_run.h"
 
 #include <chrono>
@@ -8,8 +9,12 @@
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
+#include "atomic_file.h"
+#include "calibration_yaml.h"
+#include "experiment_yaml.h"
 #include "input_error.h"
 #include "verb_fit.h"
 #include "verb_identify.h"
@@ -36,6 +41,15 @@ RunResult run_pipeline(const RunArgs& a) {
     std::string name, doing;
     std::function<void()> run;
   };
+  // The stages hand their values on in memory; each still writes its file. The experiment is read
+  // once, by the first stage that needs it.
+  std::optional<TrackTable> table;
+  std::optional<ExperimentFile> experiment;
+  std::optional<tracker::CameraCalibration> calibration;
+  auto read_experiment_once = [&]() -> const ExperimentFile& {
+    if (!experiment) experiment = read_experiment_file(a.experiment);
+    return *experiment;
+  };
   const std::vector<Stage> stages = {
       {"track", "tracking " + a.video,
        [&] {
@@ -43,26 +57,30 @@ RunResult run_pipeline(const RunArgs& a) {
          t.video = a.video;
          t.calibration = a.calibration;
          t.fps = a.fps;
-         t.output = track_csv;
          t.progress = false;
-         run_track(t);
+         const TrackResult tr = track_to_csv(t);
+         write_file_atomically(track_csv, tr.csv);
+         std::cerr << tr.summary << std::endl;
+         std::istringstream in(tr.csv);
+         table = parse_track_csv(in, track_csv);
        }},
       {"identify", "identifying modes, damping and E",
        [&] {
-         IdentifyArgs i;
-         i.track = track_csv;
-         i.experiment = a.experiment;
-         i.output = id_json;
-         run_identify(i);
+         const IdentifyResult id = identify_track(*table, "y_m", &read_experiment_once());
+         write_file_atomically(id_json, id.json.dump(1) + "\n");
+         std::cerr << "flexid identify: " << id.summary << std::endl;
        }},
       {"fit", "fitting E and alpha (ANCF simulation, Ceres)",
        [&] {
+         calibration = read_calibration(a.calibration);
          FitArgs f;
-         f.experiment = a.experiment;
-         f.track = track_csv;
-         f.output = fit_json;
-         f.trace = trace_csv;
-         run_fit(f);
+         f.calibration = a.calibration;
+         const FitRun fr = fit_track(read_experiment_once(), *table, calibration, f);
+         AtomicFile trace(trace_csv);
+         write_trace(trace.stream(), fr);
+         trace.commit();
+         write_file_atomically(fit_json, fr.json.dump(2) + "\n");
+         if (!fr.summary.warning.empty()) std::cerr << "flexid fit: warning: " << fr.summary.warning << std::endl;
        }},
   };
   const int total = static_cast<int>(stages.size()) + 1;

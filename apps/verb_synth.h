@@ -3,18 +3,18 @@
 
 #include <string>
 
-#include "flexid/tracker/calibration.h"
 
 namespace flexid::app {
 
 struct SynthArgs {
   std::string experiment;   ///< experiment.yaml
-  std::string calibration;  ///< calibration.yaml (planar keys)
+  std::string calibration;  ///< calibration.yaml: planar keys, or one perspective camera (cameras:)
   std::string output;       ///< VIDEO: .avi / .mkv / .mp4 / folder ending in '/'
   std::string truth;        ///< TRUTH.csv (frame,t_s,u_px,v_px,x_m,y_m); empty: none
   // Camera.
   double fps = 200.0;
   int width = 640, height = 480;
+  bool size_given = false;   ///< --width/--height given (else a perspective camera's image_size_px wins)
   double exposure_s = -1.0;  ///< < 0: half the frame interval (a 180-degree shutter)
   int subframes = 5;         ///< instants averaged over the exposure (motion blur)
   int supersample = 4;
@@ -31,12 +31,9 @@ struct SynthArgs {
   double target_ring = 0.3;          ///< ring width as a fraction of the outer radius
   double tip_length_m = 0.020;       ///< the tip body drawn as a rectangle: along the tip tangent
   double tip_height_m = 0.012;       ///<   and along its normal, centred on its centre of mass
+  double tip_depth_m = 0.012;        ///<   and along w (a plate's tip body is drawn as a box)
   bool quiet = false;
 };
-
-/// Reads calibration.yaml (apps/calibration_yaml.h): its planar part; a lens model is refused (synth's
-/// lens comes from --k1/--k2). Throws InputError naming the file and key.
-tracker::PlanarCalibration read_planar_calibration(const std::string& file);
 
 void run_synth(const SynthArgs& args);
 

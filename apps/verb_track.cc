@@ -180,7 +180,7 @@ tracker::Track track_or_explain(const TrackArgs& a, const tracker::TrackingOptio
 
 }  // namespace
 
-void run_track(const TrackArgs& a) {
+TrackResult track_to_csv(const TrackArgs& a) {
   const tracker::TrackingOptions options = tracking_options(a);
   std::optional<tracker::CameraCalibration> cal;
   if (!a.calibration.empty()) {
@@ -192,21 +192,28 @@ void run_track(const TrackArgs& a) {
   const tracker::Track t = track_or_explain(a, options);
   std::vector<std::vector<cv::Point2d>> world;
   if (cal) world = world_points(t, *cal, a.calibration);
-  if (a.output.empty()) {
-    write_csv(std::cout, t, cal ? &world : nullptr);
-    std::cout.flush();
-  } else {
-    AtomicFile f(a.output);
-    write_csv(f.stream(), t, cal ? &world : nullptr);
-    f.commit();
-  }
-  if (a.quiet) return;
+  std::ostringstream csv;
+  write_csv(csv, t, cal ? &world : nullptr);
+  TrackResult r;
+  r.csv = csv.str();
   std::ostringstream msg;
   msg << t.brief_report("flexid track: ");
   if (!t.damage.empty())
     msg << "\nflexid track: warning: " << a.video << ": " << t.damage << "; wrote the " << t.rows.size() << " frames before it (--partial)";
-  if (!a.output.empty()) msg << "\nflexid track: wrote " << a.output;
-  std::cerr << msg.str() << std::endl;
+  r.summary = msg.str();
+  return r;
+}
+
+void run_track(const TrackArgs& a) {
+  const TrackResult r = track_to_csv(a);
+  if (a.output.empty()) {
+    std::cout << r.csv;
+    std::cout.flush();
+  } else {
+    write_file_atomically(a.output, r.csv);
+  }
+  if (a.quiet) return;
+  std::cerr << r.summary << (a.output.empty() ? "" : "\nflexid track: wrote " + a.output) << std::endl;
 }
 
 Verb add_track(CLI::App& app) {

@@ -24,6 +24,14 @@ struct TrackArgs {
   bool quiet = false;               ///< no summary on stderr
 };
 
+/// TRACK.csv's text and the summary for stderr (`flexid run` keeps the text in memory). Throws
+/// InputError (bad footage, calibration or options) naming the file.
+struct TrackResult {
+  std::string csv;
+  std::string summary;
+};
+TrackResult track_to_csv(const TrackArgs& args);
+
 /// Runs the tracker and writes TRACK.csv atomically. Throws InputError (bad footage, calibration or
 /// options) naming the file.
 void run_track(const TrackArgs& args);

@@ -19,7 +19,7 @@
 
 #include "atomic_file.h"
 #include "experiment_yaml.h"
-#include "flexid/ancf/experiment.h"
+#include "flexid/ancf/simulate.h"
 #include "input_error.h"
 #include "report/chart_assets.h"
 #include "track_csv.h"
@@ -665,13 +665,15 @@ ReportOutput write_report(const ReportInput& in) {
     std::string why;
     try {
       if (in.experiment.empty() || in.calibration.empty()) throw std::runtime_error("needs the experiment and calibration");
-      ancf::CantileverExperiment ex = read_experiment(in.experiment);
+      const ExperimentFile file = read_experiment_file(in.experiment);
+      if (file.is_plate()) throw std::runtime_error("the plate's shapes are drawn by the plate figures");
+      ancf::BeamExperiment ex = std::get<ancf::BeamExperiment>(file.experiment);
       const tracker::CameraCalibration cal = read_calibration(in.calibration);
-      ancf::CantileverModel model(ex.beam);
+      ancf::CantileverModel model(ex.structure);
       ancf::Parameters<double> p = model.nominal_parameters();
       std::string which = "the experiment's parameters";
       if (std::isfinite(num(fit, "youngs_modulus_pa"))) {
-        p.stiffness_factor = num(fit, "youngs_modulus_pa") / ex.beam.youngs_modulus_pa;
+        p.stiffness_factor = num(fit, "youngs_modulus_pa") / ex.structure.youngs_modulus_pa;
         which = "the fitted E";
         if (std::isfinite(num(fit, "alpha_per_s"))) {
           p.alpha_per_s = num(fit, "alpha_per_s");
@@ -681,7 +683,7 @@ ReportOutput write_report(const ReportInput& in) {
       const double period = std::isfinite(f1) && f1 > 0 ? 1.0 / f1 : 1.0;
       ex.simulation.duration_s = std::min(ex.simulation.duration_s, period * 1.0001);
       std::vector<Eigen::VectorXd> shapes;
-      const ancf::MarkerPath<double> path = ancf::simulate_marker<double>(model, ex, p, nullptr, &shapes);
+      const ancf::MarkerPath<double, 2> path = ancf::simulate_marker(model, ex, p, nullptr, &shapes);
       cv::Mat frame;
       if (!in.video.empty()) {
         if (fs::is_directory(in.video)) {

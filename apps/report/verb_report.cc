@@ -12,10 +12,14 @@
 namespace flexid::app {
 
 std::map<std::string, double> read_truth(const std::string& file) {
-  const ancf::CantileverExperiment ex = read_experiment(file);
-  return {{"youngs_modulus_pa", ex.beam.youngs_modulus_pa},
-          {"alpha_per_s", ex.beam.damping.alpha_per_s},
-          {"beta_s", ex.beam.damping.beta_s}};
+  const ExperimentFile ex = read_experiment_file(file);
+  return std::visit(
+      [](const auto& e) -> std::map<std::string, double> {
+        return {{"youngs_modulus_pa", e.structure.reference_youngs_modulus_pa()},
+                {"alpha_per_s", e.structure.damping.alpha_per_s},
+                {"beta_s", e.structure.damping.beta_s}};
+      },
+      ex.experiment);
 }
 
 report::ReportOutput run_report(const ReportArgs& a) {

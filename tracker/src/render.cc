@@ -168,16 +168,19 @@ void FrameRenderer::draw_scene(const RenderScene& scene, std::vector<Box>* touch
   };
   auto coverage = [&](double signed_distance_px) { return std::clamp(0.5 - signed_distance_px * S, 0.0, 1.0); };
 
-  for (const RenderPolygon& poly : scene.polygons) {
-    if (poly.points_px.size() < 3) continue;
-    const Box b = clip_box(poly.points_px, 1.0);
-    for (int j = b.y0; j < b.y1; ++j)
-      for (int i = b.x0; i < b.x1; ++i) {
-        const cv::Point2d p = sample_position(i, j);
-        blend(i, j, coverage(polygon_signed_distance(p.x, p.y, poly.points_px)), poly.intensity);
-      }
-    touched->push_back(b);
-  }
+  auto draw_polygons = [&](const std::vector<RenderPolygon>& polygons) {
+    for (const RenderPolygon& poly : polygons) {
+      if (poly.points_px.size() < 3) continue;
+      const Box b = clip_box(poly.points_px, 1.0);
+      for (int j = b.y0; j < b.y1; ++j)
+        for (int i = b.x0; i < b.x1; ++i) {
+          const cv::Point2d p = sample_position(i, j);
+          blend(i, j, coverage(polygon_signed_distance(p.x, p.y, poly.points_px)), poly.intensity);
+        }
+      touched->push_back(b);
+    }
+  };
+  draw_polygons(scene.polygons);
   for (const RenderPolyline& line : scene.polylines) {
     const std::vector<cv::Point2d>& pts = line.points_px;
     const double half = 0.5 * line.width_px;
@@ -218,6 +221,7 @@ void FrameRenderer::draw_scene(const RenderScene& scene, std::vector<Box>* touch
       }
     touched->push_back(b);
   }
+  draw_polygons(scene.overlays);
 }
 
 cv::Mat FrameRenderer::render_exact(const std::vector<RenderScene>& exposure) const {

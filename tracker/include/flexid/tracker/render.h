@@ -34,11 +34,13 @@ struct RenderTarget {
   double ring_intensity = 0.05;
 };
 
-/// One instant: drawn in this order (later over earlier): polygons, polylines, targets.
+/// One instant: drawn in this order (later over earlier): polygons, polylines, targets, overlays
+/// (polygons over everything: a target seen obliquely, whose image is not a circle).
 struct RenderScene {
   std::vector<RenderPolygon> polygons;
   std::vector<RenderPolyline> polylines;
   std::vector<RenderTarget> targets;
+  std::vector<RenderPolygon> overlays;
 };
 
 struct RenderOptions {

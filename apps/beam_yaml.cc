@@ -1,0 +1,61 @@
+// The beam's sections of experiment.yaml: `beam:`, `tip_body:`, the marker, gravity, the tolerances.
+#include <cmath>
+
+#include "experiment_sections.h"
+
+namespace flexid::app {
+
+const std::vector<std::string> kBeamTopKeys = {"beam",    "tip_body",   "marker_offset_m", "gravity_m_s2", "damping",
+                                               "initial", "simulation", "description",     "fit"};
+
+namespace {
+
+// A tolerance key (1 sigma): absent 0, else a non-negative number.
+double tolerance(const YamlSection& s, const std::string& key, const std::string& where) {
+  const double v = s.number_or(key, 0.0);
+  if (!(v >= 0.0)) s.fail(key, "'" + where + key + "' must be a non-negative number");
+  return v;
+}
+
+ancf::CrossSection read_section(const YamlSection& beam, identify::SpecTolerances* tol) {
+  const YamlSection cs = beam.section("cross_section", {"shape", "diameter_m", "width_m", "thickness_m",
+                                                        "diameter_tolerance_m", "width_tolerance_m",
+                                                        "thickness_tolerance_m"});
+  const std::string shape = cs.text("shape");
+  tol->diameter_m = tolerance(cs, "diameter_tolerance_m", "beam.cross_section.");
+  tol->width_m = tolerance(cs, "width_tolerance_m", "beam.cross_section.");
+  tol->thickness_m = tolerance(cs, "thickness_tolerance_m", "beam.cross_section.");
+  if (shape == "circle") return ancf::CrossSection::circle(cs.number("diameter_m"));
+  if (shape == "rectangle") return ancf::CrossSection::rectangle(cs.number("width_m"), cs.number("thickness_m"));
+  cs.fail("shape", "'beam.cross_section.shape' must be circle or rectangle, not '" + shape + "'");
+}
+
+}  // namespace
+
+ancf::CantileverSpec read_beam_spec(const YamlSection& top, identify::SpecTolerances* tol) {
+  ancf::CantileverSpec b;
+  const YamlSection beam = top.section("beam", {"length_m", "cross_section", "density_kg_m3", "youngs_modulus_pa",
+                                                "elements", "clamp_angle_deg", "length_tolerance_m",
+                                                "density_tolerance_kg_m3"});
+  b.length_m = beam.number("length_m");
+  b.section = read_section(beam, tol);
+  b.density_kg_m3 = beam.number("density_kg_m3");
+  b.youngs_modulus_pa = beam.number("youngs_modulus_pa");
+  b.elements = beam.integer_or("elements", 8);
+  b.clamp_angle_rad = beam.number_or("clamp_angle_deg", 0.0) * M_PI / 180.0;
+  tol->length_m = tolerance(beam, "length_tolerance_m", "beam.");
+  tol->density_kg_m3 = tolerance(beam, "density_tolerance_kg_m3", "beam.");
+  if (auto tip = top.optional_section("tip_body", {"mass_kg", "com_offset_m", "inertia_kg_m2", "mass_tolerance_kg"})) {
+    ancf::TipBodySpec t;
+    t.mass_kg = tip->number("mass_kg");
+    t.com_offset_m = tip->vector2_or("com_offset_m", Eigen::Vector2d::Zero());
+    t.inertia_kg_m2 = tip->number_or("inertia_kg_m2", 0.0);
+    tol->tip_mass_kg = tolerance(*tip, "mass_tolerance_kg", "tip_body.");
+    b.tip_body = t;
+  }
+  b.marker_offset_m = top.vector2_or("marker_offset_m", Eigen::Vector2d::Zero());
+  b.gravity_m_s2 = Eigen::Vector2d(0.0, -top.number_or("gravity_m_s2", 9.81));
+  return b;
+}
+
+}  // namespace flexid::app

@@ -18,6 +18,8 @@ flexid_library(identify
     src/log_decrement.cc
     src/material.cc
     src/modal_identification.cc
+    src/rayleigh_estimate.cc
+    src/modulus_estimates.cc
     src/observation.cc
     src/signal.cc
     src/spectrum.cc

@@ -7,6 +7,7 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include "flexid/ancf/generalized_alpha.h"
 #include "flexid/ancf/modal.h"
 #include "paper_case.h"
 
@@ -133,7 +134,7 @@ TEST(Dynamics, ExudynReleaseRun) {
   std::printf("trough %.5f m at %.4f s\n", p.position_m[trough].y(), p.t_s[trough]);
   {
     BeamExperiment locked = paper_release(0.7);
-    locked.beam.integration.axial_points = 4;
+    locked.structure.integration.axial_points = 4;
     const MarkerPath<double, 2> q = simulate_marker(locked);
     EXPECT_NEAR(q.position_m[index_at(q, 0.5)].y(), -0.32982, 1e-4);
     size_t tr = 0;

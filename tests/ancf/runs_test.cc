@@ -6,6 +6,7 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include "flexid/ancf/generalized_alpha.h"
 #include "paper_case.h"
 
 namespace flexid::ancf {

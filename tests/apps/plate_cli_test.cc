@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include "plate_yaml.h"
+#include "experiment_yaml.h"
 
 namespace {
 
@@ -65,8 +65,10 @@ TEST(PlateCli, SimulateWritesTheThreeDimensionalPath) {
 }
 
 TEST(PlateCli, SampleExperimentReads) {
-  const flexid::ancf::PlateExperiment ex =
-      flexid::app::read_plate_experiment(std::string(FLEXID_SOURCE_DIR) + "/videos/plate/plate.yaml");
+  const flexid::app::ExperimentFile file =
+      flexid::app::read_experiment_file(std::string(FLEXID_SOURCE_DIR) + "/videos/plate/plate.yaml");
+  ASSERT_TRUE(file.is_plate());
+  const flexid::ancf::PlateExperiment& ex = std::get<flexid::ancf::PlateExperiment>(file.experiment);
   EXPECT_EQ(ex.structure.elements_x, 4);
   EXPECT_EQ(ex.structure.elements_y, 2);
   ASSERT_TRUE(ex.structure.tip_body.has_value());

@@ -55,11 +55,11 @@ void BM_PaperCaseFit(benchmark::State& state) {
   const ancf::BeamExperiment truth = identify::testing::paper_case(8, 6.0);
   const identify::MeasuredPath track = identify::testing::synthetic_track(truth, 250, 6.0, 0.0, 1e-4, 2026);
   ancf::BeamExperiment start = truth;
-  start.beam.youngs_modulus_pa *= 1.2;
-  start.beam.damping.alpha_per_s = 0.0;
+  start.structure.youngs_modulus_pa *= 1.2;
+  start.structure.damping.alpha_per_s = 0.0;
   identify::FitSummary s;
   for (auto _ : state) {
-    s = identify::fit_cantilever(start, track);
+    s = identify::fit(start, track);
     benchmark::DoNotOptimize(s.youngs_modulus_pa);
   }
   std::fprintf(stderr, "paper-case fit: %s\n", s.brief_report().c_str());
@@ -76,11 +76,11 @@ void BM_PaperPlateFit3D(benchmark::State& state) {
   const ancf::PlateExperiment truth = identify::testing::paper_plate(4, 2, 2e-3);
   const identify::MeasuredPath track = identify::testing::synthetic_plate_track(truth, 250, 3.0, 1e-4, 2026);
   ancf::PlateExperiment start = truth;
-  start.plate.material = ancf::PlateMaterial::isotropic(2.3e11, 0.3);
-  start.plate.damping.alpha_per_s = 0.0;
+  start.structure.material = ancf::PlateMaterial::isotropic(2.3e11, 0.3);
+  start.structure.damping.alpha_per_s = 0.0;
   identify::FitSummary s;
   for (auto _ : state) {
-    s = identify::fit_plate(start, track);
+    s = identify::fit(start, track);
     benchmark::DoNotOptimize(s.youngs_modulus_pa);
   }
   std::fprintf(stderr, "paper-plate 3D fit: %s\n  E error %+.4f %%, alpha error %+.3f %%\n", s.brief_report().c_str(),

@@ -4,7 +4,7 @@ flexid_test(test_identify SOURCES
   modal_identification_test.cc
   log_decrement_test.cc
   youngs_modulus_test.cc
-  plate_modulus_test.cc
+  ancf_modulus_test.cc
   identify_cli_test.cc
   spectrum_test.cc
   LIBS flexid::identify)

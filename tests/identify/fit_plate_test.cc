@@ -83,11 +83,11 @@ Recovery recover(bool with_z, double duration_s) {
   const ancf::PlateExperiment truth = paper_plate(2, 1);
   const MeasuredPath track = synthetic_plate_track(truth, 250, duration_s, 1e-4, 11, with_z);
   ancf::PlateExperiment start = truth;
-  start.plate.material = ancf::PlateMaterial::isotropic(2.3e11, 0.3);
-  start.plate.damping.alpha_per_s = 0.0;
+  start.structure.material = ancf::PlateMaterial::isotropic(2.3e11, 0.3);
+  start.structure.damping.alpha_per_s = 0.0;
   const auto t0 = std::chrono::steady_clock::now();
   Recovery out;
-  out.fit = fit_plate(start, track);
+  out.fit = fit(start, track);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("%s\n  wall %.2f s\n", out.fit.brief_report().c_str(), out.seconds);
   for (const auto& l : out.fit.estimate_log) std::printf("  %s\n", l.c_str());
@@ -114,7 +114,10 @@ TEST(PlateFitRecovery, TwoDimensionalTrackWorksToo) {
   const Recovery rc = recover(false, 3.0);
   const FitSummary& s = rc.fit;
   EXPECT_EQ(s.dimensions, 2);
-  EXPECT_TRUE(s.z_fit_m.empty());
+  // The fitted z is reported for a plate even when the track has none (one camera, a planar
+  // calibration): the tip force's 0.05 N across the width moves it by ~0.1 mm.
+  ASSERT_EQ(s.z_fit_m.size(), s.x_fit_m.size());
+  for (double z : s.z_fit_m) ASSERT_LT(std::abs(z), 1e-3);
   EXPECT_NEAR(s.youngs_modulus_pa, 2e11, 0.005 * 2e11);
   EXPECT_NEAR(s.alpha_per_s, 0.05, 0.005);
 }
@@ -124,15 +127,15 @@ TEST(PlateFitOptions, BadTracksAreInvalidArguments) {
   MeasuredPath m = synthetic_plate_track(ex, 250, 0.05, 0.0, 1);
   MeasuredPath short_z = m;
   short_z.z_m.pop_back();
-  EXPECT_THROW(fit_plate(ex, short_z), std::invalid_argument);
+  EXPECT_THROW(fit(ex, short_z), std::invalid_argument);
   MeasuredPath nan_z = m;
   nan_z.z_m[3] = std::nan("");
-  EXPECT_THROW(fit_plate(ex, nan_z), std::invalid_argument);
+  EXPECT_THROW(fit(ex, nan_z), std::invalid_argument);
   // The beam takes no z.
   const ancf::BeamExperiment beam = testing::paper_case(2, 0.1);
   MeasuredPath beam_track = testing::synthetic_track(beam, 250, 0.05, 0, 0, 0);
   beam_track.z_m.assign(beam_track.size(), 0.0);
-  EXPECT_THROW(fit_cantilever(beam, beam_track), std::invalid_argument);
+  EXPECT_THROW(fit(beam, beam_track), std::invalid_argument);
 }
 
 }  // namespace

@@ -79,9 +79,9 @@ TEST(FitRecovery, PaperCaseFromTwentyPercentOff) {
   truth.simulation.integrator.step_s = 0.5e-3;
   const MeasuredPath track = synthetic_track(truth, 250, 6.0, 0.0, 1e-4, 2026);
   ancf::BeamExperiment start = paper_case(8);
-  start.beam.youngs_modulus_pa = 1.2 * 2e11;
-  start.beam.damping.alpha_per_s = 0.0;
-  const FitSummary s = fit_cantilever(start, track);
+  start.structure.youngs_modulus_pa = 1.2 * 2e11;
+  start.structure.damping.alpha_per_s = 0.0;
+  const FitSummary s = fit(start, track);
   std::printf("%s\n", s.brief_report().c_str());
   EXPECT_TRUE(s.converged) << s.warning;
   EXPECT_NEAR(s.youngs_modulus_pa, 2e11, 0.003 * 2e11);
@@ -96,11 +96,11 @@ TEST(FitRecovery, LeastSquaresAloneFromTwentyPercentOffOnAShortTrack) {
   ancf::BeamExperiment truth = paper_case(4, 2.0);
   const MeasuredPath track = synthetic_track(truth, 250, 2.0, 0.0, 1e-4, 11);
   ancf::BeamExperiment start = truth;
-  start.beam.youngs_modulus_pa = 1.2 * 2e11;
-  start.beam.damping.alpha_per_s = 0.0;
+  start.structure.youngs_modulus_pa = 1.2 * 2e11;
+  start.structure.damping.alpha_per_s = 0.0;
   FitOptions o;
   o.estimate_youngs_modulus = o.estimate_alpha = false;
-  const FitSummary s = fit_cantilever(start, track, o);
+  const FitSummary s = fit(start, track, o);
   EXPECT_TRUE(s.converged) << s.brief_report();
   EXPECT_NEAR(s.youngs_modulus_pa, 2e11, 1e-4 * 2e11);  // same model as the truth: noise-limited
   EXPECT_NEAR(s.alpha_per_s, 0.02, 0.05 * 0.02);
@@ -114,9 +114,9 @@ TEST(FitRecovery, TwentyPercentLowStart) {
   ancf::BeamExperiment truth = paper_case(8, 3.0);
   const MeasuredPath track = synthetic_track(truth, 250, 3.0, 0.0, 1e-4, 80);
   ancf::BeamExperiment start = truth;
-  start.beam.youngs_modulus_pa = 0.8 * 2e11;
-  start.beam.damping.alpha_per_s = 0.0;
-  const FitSummary s = fit_cantilever(start, track);
+  start.structure.youngs_modulus_pa = 0.8 * 2e11;
+  start.structure.damping.alpha_per_s = 0.0;
+  const FitSummary s = fit(start, track);
   std::printf("%s\n", s.brief_report().c_str());
   EXPECT_TRUE(s.converged) << s.warning;
   EXPECT_NEAR(s.youngs_modulus_pa, 2e11, 0.003 * 2e11);
@@ -131,11 +131,11 @@ TEST(FitRecovery, TimeShiftOf37msWithinOneFrame) {
   ancf::BeamExperiment truth = paper_case(light ? 2 : 8);
   const MeasuredPath track = synthetic_track(truth, 250, duration, 0.037, 1e-4, 37);
   ancf::BeamExperiment start = truth;
-  start.beam.youngs_modulus_pa = 1.1 * 2e11;
-  start.beam.damping.alpha_per_s = 0.0;
+  start.structure.youngs_modulus_pa = 1.1 * 2e11;
+  start.structure.damping.alpha_per_s = 0.0;
   FitOptions o;
   o.fit_time_shift = true;
-  const FitSummary s = fit_cantilever(start, track, o);
+  const FitSummary s = fit(start, track, o);
   std::printf("%s\n", s.brief_report().c_str());
   EXPECT_NEAR(s.time_shift_s, 0.037, 1.0 / 250);
   EXPECT_NEAR(s.youngs_modulus_pa, 2e11, 0.003 * 2e11);
@@ -153,8 +153,8 @@ TEST(FitCovariance, StandardDeviationsCoverTheTrueErrorIn95PercentOfTrials) {
   ancf::BeamExperiment truth = paper_case(4, 1.5);
   const MeasuredPath clean = synthetic_track(truth, 250, 1.5, 0.0, 0.0, 0);
   ancf::BeamExperiment start = truth;
-  start.beam.youngs_modulus_pa = 2e11 * 1.002;
-  start.beam.damping.alpha_per_s = 0.015;
+  start.structure.youngs_modulus_pa = 2e11 * 1.002;
+  start.structure.damping.alpha_per_s = 0.015;
   FitOptions o;
   o.estimate_youngs_modulus = o.estimate_alpha = false;
   int e2 = 0, a2 = 0, e1 = 0, a1 = 0, conv = 0;
@@ -166,7 +166,7 @@ TEST(FitCovariance, StandardDeviationsCoverTheTrueErrorIn95PercentOfTrials) {
       t.x_m[i] += noise(rng);
       t.y_m[i] += noise(rng);
     }
-    const FitSummary s = fit_cantilever(start, t, o);
+    const FitSummary s = fit(start, t, o);
     conv += s.converged;
     const double ze = std::abs(s.youngs_modulus_pa - 2e11) / s.youngs_modulus_std_pa;
     const double za = std::abs(s.alpha_per_s - 0.02) / s.alpha_std_per_s;
@@ -210,9 +210,9 @@ TEST(FitRecovery, SmallAmplitudeAgreesWithGravityAwareLinearE) {
   truth.initial.tip_force_n = Eigen::Vector2d(0.0, -0.005);
   const MeasuredPath track = synthetic_track(truth, 250, 4.0, 0.0, 2e-5, 5);
   ancf::BeamExperiment start = truth;
-  start.beam.youngs_modulus_pa = 2.2e11;
-  start.beam.damping.alpha_per_s = 0.0;
-  const FitSummary s = fit_cantilever(start, track);
+  start.structure.youngs_modulus_pa = 2.2e11;
+  start.structure.damping.alpha_per_s = 0.0;
+  const FitSummary s = fit(start, track);
   EXPECT_TRUE(s.converged) << s.brief_report();
 
   const double f_track = 1.0 / period_of(track.t_s, track.y_m);
@@ -243,7 +243,7 @@ TEST(FitRankDeficiency, AlphaOnAVeryShortTrackIsFlagged) {
   const MeasuredPath track = synthetic_track(truth, 250, 0.1, 0.0, 1e-4, 1);
   FitOptions o;
   o.estimate_youngs_modulus = o.estimate_alpha = false;
-  const FitSummary s = fit_cantilever(truth, track, o);
+  const FitSummary s = fit(truth, track, o);
   std::printf("%s\n", s.brief_report().c_str());
   EXPECT_FALSE(s.converged);
   EXPECT_NE(s.warning.find("alpha_per_s"), std::string::npos) << s.warning;
@@ -271,11 +271,11 @@ TEST(FitOptionsTest, TooFewSamplesAndNoTipBody) {
   one.t_s = {0.0};
   one.x_m = {0.4};
   one.y_m = {0.0};
-  EXPECT_THROW(fit_cantilever(ex, one), std::invalid_argument);
+  EXPECT_THROW(fit(ex, one), std::invalid_argument);
   ex.structure.tip_body.reset();
   FitOptions o;
   o.fit_tip_mass = true;
-  EXPECT_THROW(fit_cantilever(ex, synthetic_track(ex, 250, 0.05, 0, 0, 0), o), std::invalid_argument);
+  EXPECT_THROW(fit(ex, synthetic_track(ex, 250, 0.05, 0, 0, 0), o), std::invalid_argument);
 }
 
 }  // namespace

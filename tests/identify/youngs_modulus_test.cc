@@ -1,5 +1,6 @@
 // Young's modulus three ways: the paper's beam by eq. (2), the tip-body frequency equation, and the
 // gravity-aware ANCF estimate on a simulated release of a sagging beam.
+#include "flexid/identify/ancf_modulus.h"
 #include "flexid/identify/youngs_modulus.h"
 
 #include <cmath>
@@ -82,7 +83,7 @@ TEST(YoungsModulusEstimate, GravityAwareRecoversTheSimulatedModulus) {
   ASSERT_FALSE(r.modes.empty());
   const double f1 = r.modes[0].fit.f_hz;
   // The model's own first frequency at E = 200 GPa (what the simulation oscillates at).
-  const double f_model = first_frequency_gravity_aware(ex.structure, 2e11);
+  const double f_model = ancf_first_frequency<ancf::CantileverModel>(ex.structure, 2e11).f1_hz;
   EXPECT_NEAR(f1 / f_model, 1.0, 1e-4);
   const auto est = youngs_modulus_estimates(ex.structure, f1, r.modes[0].fit.f_std_hz);
   ASSERT_EQ(est.size(), 3u);
@@ -92,9 +93,9 @@ TEST(YoungsModulusEstimate, GravityAwareRecoversTheSimulatedModulus) {
   EXPECT_GT(std::abs(est[0].youngs_modulus_pa / 2e11 - 1), 0.10);
   EXPECT_GT(std::abs(est[1].youngs_modulus_pa / 2e11 - 1), 0.10);
   // The gravity-aware root find itself: exact inversion of the model's frequency.
-  const GravityAwareModulus g = youngs_modulus_gravity_aware(ex.structure, f_model, 1.5e11);
+  const AncfModulus g = ancf_youngs_modulus<ancf::CantileverModel>(ex.structure, f_model);
   EXPECT_NEAR(g.youngs_modulus_pa / 2e11, 1.0, 1e-7);
-  EXPECT_GT(g.tip_sag_m, 0.05);
+  EXPECT_GT(g.marker_sag_m, 0.05);
   EXPECT_LT(g.log_slope, 0.5);  // f grows slower than sqrt(E): gravity's share does not scale with E
 }
 

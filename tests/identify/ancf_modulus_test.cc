@@ -1,7 +1,8 @@
-// The plate's E from f1: against the CFFF plate's Ritz frequency (no gravity, a reference that is not
-// this code), the exact sqrt(E) scaling without gravity, and a known E with gravity whose f1 is
-// computed here directly from ancf (static equilibrium + linearized_modes).
-#include "flexid/identify/plate_modulus.h"
+// E from f1 by the experiment's ANCF model (the plate here; the beam in youngs_modulus_test.cc):
+// against the CFFF plate's Ritz frequency (no gravity, a reference that is not this code), the exact
+// sqrt(E) scaling without gravity, and a known E with gravity whose f1 is computed here directly from
+// ancf (static equilibrium + linearized_modes).
+#include "flexid/identify/ancf_modulus.h"
 
 #include <cmath>
 #include <cstdio>
@@ -17,15 +18,15 @@ namespace {
 
 // A bare CFFF plate a/b = 400/204, nu = 0.3: lambda_1 = omega a^2 sqrt(rho h / D) = 3.4403 (Ritz,
 // the reference of test_ancf_plate), D = E h^3 / (12 (1 - nu^2)). The 4 x 2 mesh is 0.24 % stiff in f1
-// (README, ANCF plate validation), so E from the Ritz f1 at 200 GPa comes out ~0.48 % low: 1 %.
-TEST(PlateModulus, BarePlateNoGravityAgainstRitz) {
-  ancf::PlateSpec s = testing::paper_plate(4, 2).plate;
+// (docs/ancf.md, plate validation), so E from the Ritz f1 at 200 GPa comes out ~0.48 % low: 1 %.
+TEST(AncfModulus, PlateBarePlateNoGravityAgainstRitz) {
+  ancf::PlateSpec s = testing::paper_plate(4, 2).structure;
   s.tip_body.reset();
   s.gravity_m_s2.setZero();
   const double E = 2e11, nu = 0.3, h = s.thickness_m, a = s.length_m;
   const double D = E * h * h * h / (12 * (1 - nu * nu));
   const double f1 = 3.4403 / (a * a) * std::sqrt(D / (s.density_kg_m3 * h)) / (2 * M_PI);
-  const PlateModulus m = plate_youngs_modulus(s, f1);
+  const AncfModulus m = ancf_youngs_modulus<ancf::PlateModel>(s, f1);
   std::printf("  Ritz f1 %.5f Hz -> E %.6e Pa (%+.3f %%)\n", f1, m.youngs_modulus_pa, 100 * (m.youngs_modulus_pa / E - 1));
   EXPECT_NEAR(m.youngs_modulus_pa, E, 0.01 * E);
   EXPECT_DOUBLE_EQ(m.youngs_modulus_pa, m.no_gravity_pa);
@@ -33,22 +34,22 @@ TEST(PlateModulus, BarePlateNoGravityAgainstRitz) {
 
 // Without gravity (K linear in E, M independent of it) omega ~ sqrt(E): 10 % more frequency is
 // exactly 21 % more E, to round-off (1e-9), with the 400 g tip body too.
-TEST(PlateModulus, NoGravityScalesExactlyAsFrequencySquared) {
-  ancf::PlateSpec s = testing::paper_plate(2, 1).plate;
+TEST(AncfModulus, PlateNoGravityScalesExactlyAsFrequencySquared) {
+  ancf::PlateSpec s = testing::paper_plate(2, 1).structure;
   s.gravity_m_s2.setZero();
-  const double e1 = plate_youngs_modulus(s, 0.8).youngs_modulus_pa;
-  const double e2 = plate_youngs_modulus(s, 0.88).youngs_modulus_pa;
+  const double e1 = ancf_youngs_modulus<ancf::PlateModel>(s, 0.8).youngs_modulus_pa;
+  const double e2 = ancf_youngs_modulus<ancf::PlateModel>(s, 0.88).youngs_modulus_pa;
   EXPECT_NEAR(e2 / e1, 1.21, 1.21e-9);
   // And E at the model's own f1 is the model's E.
-  const double f = plate_first_frequency(s, 2e11).f1_hz;
-  EXPECT_NEAR(plate_youngs_modulus(s, f).youngs_modulus_pa, 2e11, 2e11 * 1e-9);
+  const double f = ancf_first_frequency<ancf::PlateModel>(s, 2e11).f1_hz;
+  EXPECT_NEAR(ancf_youngs_modulus<ancf::PlateModel>(s, f).youngs_modulus_pa, 2e11, 2e11 * 1e-9);
 }
 
 // With gravity: the paper's plate (400 g, sagging ~0.25 m) at a known E = 215 GPa; f1 computed here
 // from ancf (the equilibrium by solve_static, the first mode by linearized_modes); the estimate starts
 // from the yaml's 200 GPa and the no-gravity step. The root find stops at |ln f - ln f1| < 1e-7, so E
 // is within 1e-7 / (d ln f / d ln E) relative: 1e-5 covers a slope down to 0.01.
-TEST(PlateModulus, GravityAwareRecoversAKnownModulus) {
+TEST(AncfModulus, PlateGravityAwareRecoversAKnownModulus) {
   const ancf::PlateExperiment ex = testing::paper_plate(4, 2);
   const double E_true = 2.15e11;
   ancf::PlateSpec truth = ex.structure;
@@ -58,16 +59,17 @@ TEST(PlateModulus, GravityAwareRecoversAKnownModulus) {
   const Eigen::VectorXd q = ancf::solve_static<ancf::PlateModel, double>(model, p, ancf::PlateLoad{},
                                                                         model.reference_configuration(), ex.simulation.statics);
   const double f1 = ancf::linearized_modes(model, q, p, 1).front().f_hz;
-  const PlateModulus m = plate_youngs_modulus(ex.structure, f1, ex.simulation.statics);
+  const AncfModulus m = ancf_youngs_modulus<ancf::PlateModel>(ex.structure, f1, ex.simulation.statics);
   std::printf("  f1 %.6f Hz at E %.4e: E %.8e Pa, no-gravity step %.4e Pa, slope %.4f, %d evaluations, sag %.4f m\n", f1,
               E_true, m.youngs_modulus_pa, m.no_gravity_pa, m.log_slope, m.evaluations, m.marker_sag_m);
   EXPECT_NEAR(m.youngs_modulus_pa, E_true, 1e-5 * E_true);
-  EXPECT_GT(m.marker_sag_m, 0.2);  // README: 0.2532 m at 200 GPa
+  EXPECT_GT(m.marker_sag_m, 0.2);  // docs/ancf.md: 0.2532 m at 200 GPa
   EXPECT_GT(m.log_slope, 0.0);
   EXPECT_LT(m.log_slope, 0.5);     // gravity's stiffening makes f1 less sensitive to E
   // The gravity-free step is far off for this plate (gravity raises f1 by ~45 %).
   EXPECT_GT(std::abs(m.no_gravity_pa / E_true - 1), 0.2);
-  const std::vector<ModulusEstimate> est = plate_youngs_modulus_estimates(ex.structure, f1, 0.001 * f1, ex.simulation.statics);
+  const std::vector<ModulusEstimate> est =
+      ancf_modulus_estimates<ancf::PlateModel>(ex.structure, f1, 0.001 * f1, ex.simulation.statics, true);
   ASSERT_EQ(est.size(), 2u);
   EXPECT_EQ(est.back().method, "ancf_plate_gravity_equilibrium");
   EXPECT_DOUBLE_EQ(est.back().youngs_modulus_pa, m.youngs_modulus_pa);

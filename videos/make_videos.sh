@@ -22,3 +22,7 @@ synth small_release --fps 200 --width 760 --height 200 --read-noise 0.006 \
 # An impact on the same wire: two modes; 4 s at 250 fps.
 synth impact --fps 250 --width 760 --height 200 --read-noise 0.006 \
   --target-diameter-m 0.010 --tip-length-m 0.006 --tip-height-m 0.006
+# The paper's plate (400 x 204 x 0.4 mm, 400 g) through one perspective camera 1 m away, 35 degrees to
+# the side: 5 s at 100 fps.
+synth plate --fps 100 --read-noise 0.006 --target-diameter-m 0.020 --tip-length-m 0.030 --tip-height-m 0.020 \
+  --tip-depth-m 0.030

@@ -47,6 +47,57 @@ double polygon_signed_distance(double px, double py, const std::vector<cv::Point
   return inside ? -d : d;
 }
 
+// One row of samples at height py, x = (i0 + k + 1/2) / S - 1/2 (k = 0 .. count - 1, the grid of
+// FrameRenderer::sample_position without a lens): calls cover(k, signed distance) for every sample
+// within `margin` of the boundary, and cover(k, -margin) for the samples inside farther from it
+// (outside farther from it is left alone). The same values as polygon_signed_distance wherever
+// |distance| < margin: an edge nearer than the margin has the sample within the margin of its line
+// and of its bounding box, and the even-odd crossings are the same.
+template <typename Cover>
+void polygon_row(const std::vector<cv::Point2d>& poly, double py, int i0, int S, int count, double margin,
+                 const Cover& cover) {
+  struct Near {
+    size_t j, i;    // the edge poly[j] -> poly[i]
+    double lo, hi;  // the samples' x within the margin of its line and bounding box
+  };
+  thread_local std::vector<double> crossings;
+  thread_local std::vector<Near> near;
+  crossings.clear();
+  near.clear();
+  const size_t n = poly.size();
+  for (size_t i = 0, j = n - 1; i < n; j = i++) {
+    const cv::Point2d& a = poly[j];
+    const cv::Point2d& b = poly[i];
+    if ((b.y > py) != (a.y > py)) crossings.push_back((a.x - b.x) * (py - b.y) / (a.y - b.y) + b.x);
+    if (py < std::min(a.y, b.y) - margin || py > std::max(a.y, b.y) + margin) continue;
+    double lo = std::min(a.x, b.x) - margin, hi = std::max(a.x, b.x) + margin;
+    // |n . (x - a)| <= margin with n the unit normal of the line: an interval of x unless horizontal.
+    const double ex = b.x - a.x, ey = b.y - a.y, len = std::hypot(ex, ey);
+    if (len > 0.0 && std::abs(ey) > 1e-12 * len) {
+      const double nx = -ey / len, ny = ex / len, c = ny * (py - a.y) - nx * a.x;  // n . (x - a) = nx x + c
+      const double x1 = (-margin - c) / nx, x2 = (margin - c) / nx;
+      lo = std::max(lo, std::min(x1, x2) - 1e-9);
+      hi = std::min(hi, std::max(x1, x2) + 1e-9);
+    }
+    if (lo <= hi) near.push_back({j, i, lo, hi});
+  }
+  std::sort(crossings.begin(), crossings.end());
+  size_t passed = 0;  // crossings at or left of x
+  for (int k = 0; k < count; ++k) {
+    const double x = (i0 + k + 0.5) / S - 0.5;
+    while (passed < crossings.size() && crossings[passed] <= x) ++passed;
+    const bool inside = (crossings.size() - passed) % 2 == 1;
+    double d = std::numeric_limits<double>::infinity();
+    for (const Near& e : near)
+      if (x >= e.lo && x <= e.hi) d = std::min(d, distance_to_segment(x, py, poly[e.j], poly[e.i]));
+    if (d < margin) {
+      cover(k, inside ? -d : d);
+    } else if (inside) {
+      cover(k, -margin);
+    }
+  }
+}
+
 }  // namespace
 
 void RenderOptions::validate() const {
@@ -172,11 +223,20 @@ void FrameRenderer::draw_scene(const RenderScene& scene, std::vector<Box>* touch
     for (const RenderPolygon& poly : polygons) {
       if (poly.points_px.size() < 3) continue;
       const Box b = clip_box(poly.points_px, 1.0);
-      for (int j = b.y0; j < b.y1; ++j)
-        for (int i = b.x0; i < b.x1; ++i) {
-          const cv::Point2d p = sample_position(i, j);
-          blend(i, j, coverage(polygon_signed_distance(p.x, p.y, poly.points_px)), poly.intensity);
+      if (map_u_.empty()) {
+        // Samples on a regular grid: a scanline per row, exact distances only near the boundary
+        // (beyond 1 / (2 S) px the coverage is exactly 0 or 1).
+        for (int j = b.y0; j < b.y1; ++j) {
+          polygon_row(poly.points_px, sample_position(b.x0, j).y, b.x0, S_, b.x1 - b.x0, 0.5 / S + 1e-6,
+                      [&](int k, double d) { blend(b.x0 + k, j, coverage(d), poly.intensity); });
         }
+      } else {
+        for (int j = b.y0; j < b.y1; ++j)
+          for (int i = b.x0; i < b.x1; ++i) {
+            const cv::Point2d p = sample_position(i, j);
+            blend(i, j, coverage(polygon_signed_distance(p.x, p.y, poly.points_px)), poly.intensity);
+          }
+      }
       touched->push_back(b);
     }
   };

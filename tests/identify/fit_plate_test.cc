@@ -140,3 +140,70 @@ TEST(PlateFitOptions, BadTracksAreInvalidArguments) {
 
 }  // namespace
 }  // namespace flexid::identify
+
+namespace flexid::identify {
+namespace {
+
+using testing::paper_plate;
+using testing::sanitized;
+using testing::synthetic_plate_track;
+
+// The paper's plate with the marker on the free edge's corner nearest the camera of
+// videos/plate/calibration.yaml (35 degrees to the side of z, 1 m away).
+ancf::PlateExperiment corner_marker_plate() {
+  ancf::PlateExperiment ex = paper_plate(2, 1);
+  ex.structure.marker_attachment_m = 0.102;
+  return ex;
+}
+
+// Through a camera (a pinhole written out in fit_test_util.h, not the tracker's model): the Jet
+// Jacobian of the pixel residuals, chained through the projection's derivative, against central
+// differences; the steps, tolerance and Newton tolerance of the 3D check above but beta's, 5e-6 s:
+// the corner also sees the plate's twist, whose higher frequencies beta damps more, and the O(step^2)
+// truncation was 3.5e-3 of the column at 2e-5 s (measured 2.1e-4 at 5e-6 s).
+TEST(PlateFitDerivatives, JacobianThroughACameraMatchesCentralDifferences) {
+  ancf::PlateExperiment ex = corner_marker_plate();
+  ex.simulation.integrator.tolerance = 1e-10;
+  const testing::PinholeObservation camera = testing::oblique_camera();
+  MeasuredPath track = synthetic_plate_track(ex, 250, sanitized() ? 0.1 : 0.3, 0.0, 7);
+  testing::add_pixels(camera, 0.05, 8, &track);
+  FitOptions o;
+  o.fit_beta = o.fit_time_shift = o.fit_calibration = o.fit_tip_mass = true;
+  Eigen::VectorXd u(8);
+  u << 2.1e11, 0.06, 5e-5, 0.012, 0.01, 1e-3, -2e-3, 0.41;
+  const std::vector<double> step = {2.1e11 * 1e-3, 1e-3, 5e-6, 1e-5, 1e-5, 1e-5, 1e-5, 0.41 * 1e-3};
+  Eigen::VectorXd r;
+  const Eigen::MatrixXd J = testing::checked_fit_jacobian(ex, track, o, u, step, 1e-3, &r, true, &camera);
+  ASSERT_EQ(J.rows(), 2 * static_cast<int>(track.size()));
+}
+
+// From pixels alone (the world columns are NaN, so they cannot be read): E within 0.5 % and alpha
+// within 10 % from a start 15 % off (the bars), converged, and the residual the pixel noise
+// (0.05 px times the metres per pixel at the target, 0.7 mm/px here: 3.6e-5 m, within 20 %).
+TEST(PlateFitRecovery, OneCameraFromFifteenPercentOff) {
+  if (sanitized()) GTEST_SKIP() << "the camera Jacobian covers the sanitized build";
+  const ancf::PlateExperiment truth = corner_marker_plate();
+  const testing::PinholeObservation camera = testing::oblique_camera();
+  MeasuredPath track = synthetic_plate_track(truth, 250, 2.5, 0.0, 11);
+  testing::add_pixels(camera, 0.05, 12, &track);
+  for (double& x : track.x_m) x = std::nan("");
+  for (double& y : track.y_m) y = std::nan("");
+  track.z_m.clear();
+  ancf::PlateExperiment start = truth;
+  start.structure.material = ancf::PlateMaterial::isotropic(2.3e11, 0.3);
+  start.structure.damping.alpha_per_s = 0.0;
+  const FitSummary s = fit(start, track, FitOptions{}, &camera);
+  std::printf("%s\n", s.brief_report().c_str());
+  EXPECT_EQ(s.observation, "camera");
+  EXPECT_EQ(s.dimensions, 2);
+  EXPECT_NEAR(s.youngs_modulus_pa, 2e11, 0.005 * 2e11);
+  EXPECT_NEAR(s.alpha_per_s, 0.05, 0.005);
+  EXPECT_TRUE(s.converged) << s.warning;
+  EXPECT_NEAR(s.rms_residual_m, 0.05 * camera.metres_per_unit(), 0.2 * 0.05 * camera.metres_per_unit());
+  // The fitted world path is the simulated corner, the predicted pixels its projection.
+  ASSERT_EQ(s.predicted.size(), track.size());
+  EXPECT_NEAR(s.z_fit_m.front(), 0.102, 1e-3);
+}
+
+}  // namespace
+}  // namespace flexid::identify

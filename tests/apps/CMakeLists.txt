@@ -6,5 +6,7 @@ flexid_test(test_apps SOURCES
   synth_test.cc
   report_test.cc
   report_run_test.cc
+  plate_run_test.cc
+  camera_observation_test.cc
   LIBS flexid_cli)
 add_dependencies(test_apps flexid)

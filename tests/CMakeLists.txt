@@ -21,3 +21,8 @@ if(FLEXID_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# The code limits outside tests/ (no function over 120 lines, no source file over 600 lines), by
+# Universal Ctags: scripts/check_code_limits.py.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME CodeLimits COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_code_limits.py ${PROJECT_SOURCE_DIR})

@@ -78,4 +78,66 @@ inline void to_dof_major(const PlateElement::Matrix48& K, PlateElement::Matrix48
     }
 }
 
+/// The bending energy's kinematics at one point of x = (r_1, r_2, r_11, r_22, r_12): n = r_1 x r_2,
+/// the curvatures kappa_c = b_c . n / |n|^3 (b = r_11, r_22, r_12) and their gradient G = d kappa / dx
+/// (15 x 3): r_1 -> r_2 x phi_c, r_2 -> phi_c x r_1, b_c -> n / |n|^3, with
+/// phi_c = d kappa_c / dn = b_c / |n|^3 - 3 kappa_c n / |n|^2.
+template <typename T>
+struct Curvature {
+  Vec3<T> n, kappa;
+  T nn, inv3, inv5;  // |n|^2, |n|^-3, |n|^-5
+  Eigen::Matrix<T, 15, 3> G;
+};
+template <typename T>
+Curvature<T> curvature_at(const Vec3<T> (&x)[5]) {
+  using std::sqrt;
+  Curvature<T> c;
+  c.n = PlateElement::cross(x[0], x[1]);
+  c.nn = c.n.squaredNorm();
+  c.inv3 = 1.0 / (c.nn * sqrt(c.nn));
+  c.inv5 = c.inv3 / c.nn;
+  for (int i = 0; i < 3; ++i) c.kappa[i] = x[2 + i].dot(c.n) * c.inv3;
+  c.G.setZero();
+  for (int i = 0; i < 3; ++i) {
+    const Vec3<T> phi = c.inv3 * x[2 + i] - (3.0 * c.kappa[i] / c.nn) * c.n;
+    c.G.template block<3, 1>(0, i) = PlateElement::cross(x[1], phi);
+    c.G.template block<3, 1>(3, i) = PlateElement::cross(phi, x[0]);
+    c.G.template block<3, 1>(6 + 3 * i, i) = c.inv3 * c.n;
+  }
+  return c;
+}
+
+/// H += sum_c M_c d2 kappa_c / dx2 for the moments M (the Hessian's part from the curvatures'
+/// second derivatives): with B = sum_c M_c b_c, s = B . n,
+///   d2/dn2 = -3 (B n^T + n B^T) / |n|^5 - 3 s I / |n|^5 + 15 s n n^T / |n|^7,
+///   d/dn = B / |n|^3 - 3 s n / |n|^5,  d2/db_c dn = M_c (I / |n|^3 - 3 n n^T / |n|^5),
+/// and n = r_1 x r_2: dn/dr_1 = -[r_2]x, dn/dr_2 = [r_1]x, d2(g . n)/dr_1 dr_2 = -[g]x.
+template <typename T>
+void add_curvature_hessian(const Vec3<T> (&x)[5], const Curvature<T>& c, const Vec3<T>& M,
+                           Eigen::Matrix<T, 15, 15>* H) {
+  using M3 = Eigen::Matrix<T, 3, 3>;
+  const Vec3<T>& n = c.n;
+  const Vec3<T> B = M[0] * x[2] + M[1] * x[3] + M[2] * x[4];
+  const T s = B.dot(n), inv7 = c.inv5 / c.nn;
+  M3 Phi = (-3.0 * c.inv5) * (B * n.transpose() + n * B.transpose()) + (15.0 * s * inv7) * (n * n.transpose());
+  Phi.diagonal().array() -= 3.0 * s * c.inv5;
+  const Vec3<T> gn = c.inv3 * B - (3.0 * s * c.inv5) * n;
+  M3 P = (-3.0 * c.inv5) * (n * n.transpose());
+  P.diagonal().array() += c.inv3;
+  const M3 D1 = -PlateElement::skew(x[1]), D2 = PlateElement::skew(x[0]);
+  const M3 PD1 = P * D1, PD2 = P * D2;
+  H->template block<3, 3>(0, 0) += D1.transpose() * Phi * D1;
+  H->template block<3, 3>(3, 3) += D2.transpose() * Phi * D2;
+  const M3 h12 = D1.transpose() * Phi * D2 - PlateElement::skew(gn);
+  H->template block<3, 3>(0, 3) += h12;
+  H->template block<3, 3>(3, 0) += h12.transpose();
+  for (int i = 0; i < 3; ++i) {
+    const M3 hb1 = M[i] * PD1, hb2 = M[i] * PD2;
+    H->template block<3, 3>(6 + 3 * i, 0) += hb1;
+    H->template block<3, 3>(0, 6 + 3 * i) += hb1.transpose();
+    H->template block<3, 3>(6 + 3 * i, 3) += hb2;
+    H->template block<3, 3>(3, 6 + 3 * i) += hb2.transpose();
+  }
+}
+
 }  // namespace flexid::ancf::plate_kernels

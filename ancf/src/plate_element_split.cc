@@ -122,7 +122,6 @@ void PlateElement::split_membrane(const Eigen::Matrix<double, 16, 3>& E, Eigen::
 void PlateElement::split_bending(const Eigen::Matrix<double, 16, 3>& E, Eigen::Matrix<double, 48, 1>* f,
                                  Matrix48* K) const {
   using V3 = Eigen::Vector3d;
-  using M3 = Eigen::Matrix3d;
   const int ng = static_cast<int>(bending_.size());
   const Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxBendingRows, 3> X = bend_c_.lazyProduct(E);  // row 5 g + k: x_k at point g
   Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxBendingRows, 3> grad(5 * ng, 3);
@@ -134,45 +133,13 @@ void PlateElement::split_bending(const Eigen::Matrix<double, 16, 3>& E, Eigen::M
     const double w = bending_[g].w;
     V3 x[5];
     for (int k = 0; k < 5; ++k) x[k] = X.row(5 * g + k).transpose();
-    const V3& r1 = x[0];
-    const V3& r2 = x[1];
-    const V3 n = cross(r1, r2);
-    const double nn = n.squaredNorm(), inv3 = 1.0 / (nn * std::sqrt(nn)), inv5 = inv3 / nn;
-    V3 kappa;
-    for (int c = 0; c < 3; ++c) kappa[c] = x[2 + c].dot(n) * inv3;
-    const V3 Mv = w * (bend_ * kappa);
-    Eigen::Matrix<double, 15, 3> Gb = Eigen::Matrix<double, 15, 3>::Zero();
-    for (int c = 0; c < 3; ++c) {
-      const V3 phi = inv3 * x[2 + c] - (3.0 * kappa[c] / nn) * n;
-      Gb.block<3, 1>(0, c) = cross(r2, phi);
-      Gb.block<3, 1>(3, c) = cross(phi, r1);
-      Gb.block<3, 1>(6 + 3 * c, c) = inv3 * n;
-    }
-    const Eigen::Matrix<double, 15, 1> gr = Gb * Mv;
+    const plate_kernels::Curvature<double> c = plate_kernels::curvature_at(x);
+    const V3 Mv = w * (bend_ * c.kappa);
+    const Eigen::Matrix<double, 15, 1> gr = c.G * Mv;
     for (int k = 0; k < 5; ++k) grad.row(5 * g + k) = gr.segment<3>(3 * k).transpose();
     if (!K) continue;
-    Eigen::Matrix<double, 15, 15> H = (Gb * (w * bend_)) * Gb.transpose();
-    const V3 B = Mv[0] * x[2] + Mv[1] * x[3] + Mv[2] * x[4];
-    const double s = B.dot(n), inv7 = inv5 / nn;
-    M3 Phi = (-3.0 * inv5) * (B * n.transpose() + n * B.transpose()) + (15.0 * s * inv7) * (n * n.transpose());
-    Phi.diagonal().array() -= 3.0 * s * inv5;
-    const V3 gn = inv3 * B - (3.0 * s * inv5) * n;
-    M3 P = (-3.0 * inv5) * (n * n.transpose());
-    P.diagonal().array() += inv3;
-    const M3 D1 = -skew(r2), D2 = skew(r1);
-    const M3 PD1 = P * D1, PD2 = P * D2;
-    H.block<3, 3>(0, 0) += D1.transpose() * Phi * D1;
-    H.block<3, 3>(3, 3) += D2.transpose() * Phi * D2;
-    const M3 h12 = D1.transpose() * Phi * D2 - skew(gn);
-    H.block<3, 3>(0, 3) += h12;
-    H.block<3, 3>(3, 0) += h12.transpose();
-    for (int c = 0; c < 3; ++c) {
-      const M3 hb1 = Mv[c] * PD1, hb2 = Mv[c] * PD2;
-      H.block<3, 3>(6 + 3 * c, 0) += hb1;
-      H.block<3, 3>(0, 6 + 3 * c) += hb1.transpose();
-      H.block<3, 3>(6 + 3 * c, 3) += hb2;
-      H.block<3, 3>(3, 6 + 3 * c) += hb2.transpose();
-    }
+    Eigen::Matrix<double, 15, 15> H = (c.G * (w * bend_)) * c.G.transpose();
+    plate_kernels::add_curvature_hessian(x, c, Mv, &H);
     const auto C = bend_c_.middleRows<5>(5 * g);
     for (int p = 0; p < 6; ++p) {
       Eigen::Matrix<double, 5, 5> Hdc;

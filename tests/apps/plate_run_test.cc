@@ -12,26 +12,19 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "../cli_fixture.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using flexid::testing::slurp;
 
 bool sanitized() { return std::getenv("FLEXID_SANITIZED") != nullptr; }
 
-class PlateRun : public ::testing::Test {
+class PlateRun : public flexid::testing::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("flexid_plate_run_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  PlateRun() : CliTest("flexid_plate_run") {}
   int flexid(const std::string& args) {
     const std::string cmd = std::string(FLEXID_BINARY) + " " + args + " 2>" + (dir_ / "err.txt").string();
     return WEXITSTATUS(std::system(cmd.c_str()));
@@ -51,7 +44,6 @@ class PlateRun : public ::testing::Test {
       << " --subframes " << subframes << " --tip-length-m 0.03 --tip-height-m 0.02 --tip-depth-m 0.03";
     return s.str();
   }
-  fs::path dir_;
   const fs::path sample_ = fs::path(FLEXID_SOURCE_DIR) / "videos" / "plate";
 };
 

@@ -13,37 +13,21 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../cli_fixture.h"
 #include "fit_test_util.h"
 
 namespace flexid::identify {
 namespace {
 
-struct Result {
-  int code;
-  std::string err;
-};
+using Result = flexid::testing::Outcome;
 
-class FitCli : public ::testing::Test {
+class FitCli : public flexid::testing::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("flexid_fit_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  FitCli() : CliTest("flexid_fit_cli") {}
+  std::string path(const std::string& name) const { return p(name); }
   std::string write(const std::string& name, const std::string& text) {
     std::ofstream(path(name)) << text;
     return path(name);
-  }
-  Result run(const std::string& args) {
-    const std::string errfile = path("stderr.txt");
-    const std::string cmd = std::string(FLEXID_BINARY) + " " + args + " 2>" + errfile + " >/dev/null";
-    const int status = std::system(cmd.c_str());
-    std::ifstream in(errfile);
-    std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    return {WEXITSTATUS(status), err};
   }
   // TRACK.csv of interface.md from a synthetic path; every 10th frame lost (quality 0, empty cells).
   std::string track_csv(const MeasuredPath& m) {

@@ -14,16 +14,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../cli_fixture.h"
 #include "fit_test_util.h"
 #include "plate_test_util.h"
 
 namespace flexid::identify {
 namespace {
 
-struct Result {
-  int code;
-  std::string err;
-};
+using Result = flexid::testing::Outcome;
 
 // The paper's plate as plate_test_util's paper_plate(2, 1), but E = 230 GPa (+15 %) and alpha = 0 as
 // the fit's start.
@@ -42,27 +40,13 @@ initial: {shape: static_tip_force, tip_force_n: [0.0, -0.5, 0.05]}
 simulation: {duration_s: 1.0, step_s: 2.0e-3}
 )";
 
-class PlateFitCli : public ::testing::Test {
+class PlateFitCli : public flexid::testing::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("flexid_plate_fit_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  PlateFitCli() : CliTest("flexid_plate_fit_cli") {}
+  std::string path(const std::string& name) const { return p(name); }
   std::string write(const std::string& name, const std::string& text) {
     std::ofstream(path(name)) << text;
     return path(name);
-  }
-  Result run(const std::string& args) {
-    const std::string errfile = path("stderr.txt");
-    const std::string cmd = std::string(FLEXID_BINARY) + " " + args + " 2>" + errfile + " >/dev/null";
-    const int status = std::system(cmd.c_str());
-    std::ifstream in(errfile);
-    std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    return {WEXITSTATUS(status), err};
   }
   // TRACK.csv with z_m; every 10th frame lost (quality 0, empty cells); frame bad_z (if >= 0) has
   // its z_m cell written as the text NaN.

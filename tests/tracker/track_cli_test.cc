@@ -17,6 +17,7 @@
 
 #include "flexid/tracker/photron.h"
 #include "test_board.h"
+#include "../cli_fixture.h"
 #include "test_scene.h"
 
 namespace fs = std::filesystem;
@@ -24,53 +25,14 @@ namespace fs = std::filesystem;
 namespace flexid::tracker {
 namespace {
 
-struct Outcome {
-  int code;
-  std::string err;
-};
+using flexid::testing::Outcome;
+using flexid::testing::lines;
+using flexid::testing::read_csv;
 
-class TrackCli : public ::testing::Test {
+class TrackCli : public testing::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("flexid_track_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!std::getenv("FLEXID_KEEP")) fs::remove_all(dir_);
-  }
-  std::string p(const std::string& name) const { return (dir_ / name).string(); }
-  Outcome run(const std::string& args) const {
-    const std::string err = p("stderr.txt");
-    const std::string cmd = std::string(FLEXID_BINARY) + " " + args + " 2>" + err + " >/dev/null";
-    const int status = std::system(cmd.c_str());
-    std::ifstream in(err);
-    return {WEXITSTATUS(status), std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>())};
-  }
-  fs::path dir_;
+  TrackCli() : CliTest("flexid_track_cli") {}
 };
-
-int lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
-
-std::vector<std::vector<std::string>> read_csv(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> r;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) r.push_back(c);
-    if (!line.empty() && line.back() == ',') r.push_back("");
-    rows.push_back(r);
-  }
-  return rows;
-}
 
 cv::Mat target_frame(cv::Point2d c, cv::RNG& rng, bool hide = false) {
   test::Scene s(120, 90, 120.0);

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "../cli_fixture.h"
 #include "test_scene.h"
 
 namespace fs = std::filesystem;
@@ -19,18 +20,13 @@ namespace fs = std::filesystem;
 namespace flexid::tracker {
 namespace {
 
-class TrackFootage : public ::testing::Test {
+using flexid::testing::Outcome;
+using flexid::testing::lines;
+using flexid::testing::read_csv;
+
+class TrackFootage : public testing::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("flexid_track_footage_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!std::getenv("FLEXID_KEEP")) fs::remove_all(dir_);
-  }
-  std::string p(const std::string& name) const { return (dir_ / name).string(); }
+  TrackFootage() : CliTest("flexid_track_footage") {}
   // 16 frames of 200 x 90: target 1 moves along u by 0.3 px per frame, target 2 along v by 0.2 px
   // and is covered in frames 5-10; `bad_frame` >= 0 is written as bytes no decoder reads.
   std::string two_targets(int bad_frame = -1) const {
@@ -51,7 +47,6 @@ class TrackFootage : public ::testing::Test {
     std::ofstream(p("f/fps")) << "500\n";
     return p("f");
   }
-  fs::path dir_;
 };
 
 // Positions to 0.05 px (the renderer's targets with noise sigma 1 grey level: the tracker's

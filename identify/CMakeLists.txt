@@ -5,6 +5,7 @@ flexid_library(identify
     src/signal.cc
     src/spectrum.cc
     src/damped_sinusoids.cc
+    src/damped_sinusoids_start.cc
     src/log_decrement.cc
     src/youngs_modulus.cc
     src/modal_identification.cc

@@ -9,56 +9,17 @@
 #include <ceres/ceres.h>
 #include <ceres/tiny_solver.h>
 
+#include "damped_sinusoids_start.h"
+
 namespace flexid::identify {
 
 namespace {
 
 using cd = std::complex<double>;
-
-/// Block averages of the samples: centre (in frames from the reference), mean value, count.
-struct Blocks {
-  std::vector<double> tau;    // [s] from t_ref
-  std::vector<double> mean;   // block mean of the signal
-  std::vector<double> sqrtm;  // sqrt(m): the weight of a mean of m samples
-  std::vector<int> m;
-  std::vector<char> cont;     // the block follows the previous one by exactly M frames (both full)
-  int M = 1;
-  double step = 0.0;
-};
-
-/// Blocks of m(t) consecutive frames (m chosen at each block's first frame), never across a gap.
-template <typename BlockLength>
-Blocks make_blocks(const Signal& s, const SignalLayout& L, double f_ref, int M_max, const BlockLength& m_at) {
-  Blocks b;
-  b.M = M_max;
-  b.step = L.step_s;
-  b.tau.reserve(s.value.size() / static_cast<size_t>(M_max) + L.segments.size() + 1);
-  double prev_centre = -1e300;
-  int prev_m = 0, run = 0;
-  for (const Segment& g : L.segments) {
-    size_t i = 0;
-    while (i < g.count) {
-      const int want = std::clamp(m_at(s.t_s[g.first + i]), 1, M_max);
-      const size_t k = std::min(static_cast<size_t>(want), g.count - i);
-      double sum = 0;
-      for (size_t j = 0; j < k; ++j) sum += s.value[g.first + i + j];
-      const double centre = static_cast<double>(s.frame[g.first + i]) + 0.5 * static_cast<double>(k - 1);
-      const int mi = static_cast<int>(k);
-      b.tau.push_back((centre - f_ref) * L.step_s);
-      b.mean.push_back(sum / static_cast<double>(k));
-      b.sqrtm.push_back(std::sqrt(static_cast<double>(k)));
-      b.m.push_back(mi);
-      // Rotation from the previous block is exact when it is the same length and directly before;
-      // re-anchored every 512 blocks against round-off.
-      const bool c = mi == prev_m && centre - prev_centre == static_cast<double>(mi) && ++run % 512 != 0;
-      b.cont.push_back(c ? 1 : 0);
-      prev_centre = centre;
-      prev_m = mi;
-      i += k;
-    }
-  }
-  return b;
-}
+using sinusoid_detail::Blocks;
+using sinusoid_detail::DecayStart;
+using sinusoid_detail::DecayWindows;
+using sinusoid_detail::LinearFit;
 
 /// The block-averaged model and its Jacobian. Parameters: c0, c1, then per mode omega, sigma, a, b.
 class Model {
@@ -185,57 +146,6 @@ class TinyModel {
   mutable std::vector<double> chunk_;
 };
 
-struct LinearFit {
-  Eigen::VectorXd x;     ///< c0, c1, then a_k, b_k
-  double rss = 0;        ///< sum of m (model - mean)^2: per-sample units
-  double samples = 0;    ///< sum of m
-};
-
-/// Linear least squares for (c0, c1, a_k, b_k) with fixed (omega_k, sigma_k) on blocks [lo, hi)
-/// (the block factors H ~ 1 are ignored: start values only).
-LinearFit linear_amplitudes(const Blocks& b, size_t lo, size_t hi, const std::vector<double>& om,
-                            const std::vector<double>& sg) {
-  // Normal equations accumulated row by row (P <= 2 + 2K columns; no n x P matrix), each mode's
-  // e^{s tau} by rotation from block to block.
-  const int K = static_cast<int>(om.size()), Q = 2 + 2 * K;
-  const size_t nm = static_cast<size_t>(b.M) + 1;
-  std::vector<cd> sk(static_cast<size_t>(K)), stepm(static_cast<size_t>(K) * nm), z(static_cast<size_t>(K));
-  for (int k = 0; k < K; ++k) {
-    sk[static_cast<size_t>(k)] = cd(-sg[static_cast<size_t>(k)], om[static_cast<size_t>(k)]);
-    for (size_t m = 1; m < nm; ++m)
-      stepm[static_cast<size_t>(k) * nm + m] = std::exp(sk[static_cast<size_t>(k)] * (static_cast<double>(m) * b.step));
-  }
-  Eigen::MatrixXd AtA = Eigen::MatrixXd::Zero(Q, Q);
-  Eigen::VectorXd Aty = Eigen::VectorXd::Zero(Q), row(Q);
-  double yty = 0;
-  LinearFit f;
-  for (size_t i = lo; i < hi; ++i) {
-    const double w = b.sqrtm[i];
-    row[0] = w;
-    row[1] = w * b.tau[i];
-    for (int k = 0; k < K; ++k) {
-      const size_t ku = static_cast<size_t>(k);
-      z[ku] = (b.cont[i] && i > lo) ? z[ku] * stepm[ku * nm + static_cast<size_t>(b.m[i])] : std::exp(sk[ku] * b.tau[i]);
-      row[2 + 2 * k] = w * z[ku].real();
-      row[3 + 2 * k] = w * z[ku].imag();
-    }
-    const double y = w * b.mean[i];
-    for (int c = 0; c < Q; ++c) {
-      const double rc = row[c];
-      for (int r = c; r < Q; ++r) AtA(r, c) += row[r] * rc;
-      Aty[c] += y * rc;
-    }
-    yty += y * y;
-    f.samples += b.m[i];
-  }
-  AtA = AtA.selfadjointView<Eigen::Lower>();
-  const Eigen::VectorXd d = AtA.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-  const Eigen::MatrixXd S = d.asDiagonal() * AtA * d.asDiagonal();
-  f.x = d.asDiagonal() * S.ldlt().solve(d.asDiagonal() * Aty);
-  f.rss = std::max(0.0, yty - 2 * f.x.dot(Aty) + f.x.dot(AtA * f.x));
-  return f;
-}
-
 }  // namespace
 
 struct DampedSinusoidWorkspace::Impl {
@@ -271,126 +181,12 @@ void DampedSinusoidFit::mode_values(const Signal& s, double step_s, int k, std::
   }
 }
 
-DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
-                                       const std::vector<DampedSinusoidStart>& start,
-                                       const DampedSinusoidOptions& o, DampedSinusoidWorkspace* workspace) {
-  if (start.empty()) throw std::invalid_argument("damped sinusoid fit: no starting frequency");
-  const int K = static_cast<int>(start.size());
-  double fmax = 0;
-  for (const auto& st : start) {
-    if (!(st.f_hz > 0)) throw std::invalid_argument("damped sinusoid fit: starting frequencies must be positive");
-    fmax = std::max(fmax, st.f_hz);
-  }
-  const double dt = L.step_s;
-  const int M = std::max(1, static_cast<int>(std::floor(1.0 / (fmax * dt * o.blocks_per_period))));
-  // The reference time: the first sample (where a decaying mode's amplitude is best defined).
-  const double f_ref = static_cast<double>(s.frame.front());
-  const Blocks fine = make_blocks(s, L, f_ref, M, [M](double) { return M; });
-  const int P = 2 + 4 * K;
-  if (static_cast<int>(fine.tau.size()) < 2 * P)
-    throw std::invalid_argument("damped sinusoid fit: too few samples for " + std::to_string(K) + " modes");
+namespace {
 
-  // Start: sigma from the decay of the amplitudes in up to 8 consecutive windows (each a linear fit
-  // with sigma = 0; windows where a mode is below 3 standard errors are left out), then the linear
-  // parameters for those sigmas.
-  std::vector<double> om(static_cast<size_t>(K)), sg(static_cast<size_t>(K), 0.0);
-  for (int k = 0; k < K; ++k) om[static_cast<size_t>(k)] = 2 * M_PI * start[static_cast<size_t>(k)].f_hz;
-  // A mode seen in fewer than 3 windows (it decays within the first) is looked at again in 8
-  // windows over the first window's span, down to 3 levels.
-  const Blocks& b0 = fine;
-  std::vector<std::vector<double>> wt(static_cast<size_t>(K)), wl(static_cast<size_t>(K)), ww(static_cast<size_t>(K));
-  std::vector<char> need(static_cast<size_t>(K), 1);
-  size_t span = b0.tau.size();
-  // The noise: the smallest per-window residual variance (windows where the modes decay fast
-  // carry model error too).
-  double min_var = 1e300;
-  std::vector<double> a0(static_cast<size_t>(K), 0.0);  // amplitude at the first sample
-  const std::vector<double> zero(static_cast<size_t>(K), 0.0);
-  for (int level = 0; level < 3; ++level) {
-    const int W = std::clamp(static_cast<int>(span / static_cast<size_t>(4 * P)), 1, 8);
-    if (W < 2) break;
-    std::vector<std::vector<double>> lt(static_cast<size_t>(K)), ll(static_cast<size_t>(K)), lw(static_cast<size_t>(K));
-    for (int w = 0; w < W; ++w) {
-      const size_t lo = span * static_cast<size_t>(w) / static_cast<size_t>(W), hi = span * static_cast<size_t>(w + 1) / static_cast<size_t>(W);
-      const LinearFit lf = linear_amplitudes(b0, lo, hi, om, zero);
-      double tc = 0;
-      for (size_t i = lo; i < hi; ++i) tc += b0.tau[i];
-      tc /= static_cast<double>(hi - lo);
-      const double var = lf.rss / std::max(1.0, static_cast<double>(hi - lo) - P);  // per-sample noise^2
-      if (level == 0) min_var = std::min(min_var, var);
-      const double se = std::sqrt(2.0 * var / lf.samples);
-      for (int k = 0; k < K; ++k) {
-        const double A = std::hypot(lf.x[2 + 2 * k], lf.x[3 + 2 * k]);
-        if (A > 3 * se) {
-          lt[static_cast<size_t>(k)].push_back(tc);
-          ll[static_cast<size_t>(k)].push_back(std::log(A));
-          lw[static_cast<size_t>(k)].push_back(A * A);
-        }
-      }
-    }
-    bool again = false;
-    for (size_t k = 0; k < static_cast<size_t>(K); ++k) {
-      if (!need[k]) continue;
-      if (lt[k].size() >= wt[k].size()) {
-        wt[k] = lt[k];
-        wl[k] = ll[k];
-        ww[k] = lw[k];
-      }
-      if (wt[k].size() >= 3) need[k] = 0;
-      again = again || need[k];
-    }
-    if (!again) break;
-    span /= static_cast<size_t>(W);
-  }
-  for (int k = 0; k < K; ++k) {
-    const size_t ku = static_cast<size_t>(k);
-    double sgk = start[ku].sigma_per_s;
-    if (sgk < 0) {
-      sgk = 0;
-      if (wt[ku].size() >= 2) {
-        double Wsum = 0, X = 0, Y = 0, Sxx = 0, Sxy = 0;
-        for (size_t i = 0; i < wt[ku].size(); ++i) { Wsum += ww[ku][i]; X += ww[ku][i] * wt[ku][i]; Y += ww[ku][i] * wl[ku][i]; }
-        X /= Wsum;
-        Y /= Wsum;
-        for (size_t i = 0; i < wt[ku].size(); ++i) {
-          Sxx += ww[ku][i] * (wt[ku][i] - X) * (wt[ku][i] - X);
-          Sxy += ww[ku][i] * (wt[ku][i] - X) * (wl[ku][i] - Y);
-        }
-        const double est = Sxx > 0 ? -Sxy / Sxx : 0.0;
-        if (std::isfinite(est)) sgk = std::clamp(est, 0.0, 0.3 * om[ku]);
-        a0[ku] = std::exp(Y + sgk * X);
-      }
-    }
-    sg[ku] = sgk;
-  }
-  // Where a mode has decayed below 3 % of the noise (with its decay rate taken 30 % slower, to be
-  // safe), the data hold < 0.1 % of its information: the blocks there may be as long as the
-  // fastest mode still present allows (the model stays exact; only that mode's remainder is lost).
-  const double noise = min_var < 1e300 ? std::sqrt(min_var) : 0.0;
-  std::vector<double> t_end(static_cast<size_t>(K), 1e300);
-  double fmin = fmax;
-  bool adaptive = false;
-  for (int k = 0; k < K; ++k) {
-    const size_t ku = static_cast<size_t>(k);
-    fmin = std::min(fmin, start[ku].f_hz);
-    const double A = a0[ku];
-    if (sg[ku] > 0 && A > 0.03 * noise && noise > 0) {
-      t_end[ku] = std::log(A / (0.03 * noise)) / (0.7 * sg[ku]);
-      adaptive = adaptive || t_end[ku] < fine.tau.back();
-    }
-  }
-  Blocks adapted;
-  if (adaptive) {
-    adapted = make_blocks(s, L, f_ref, std::max(1, static_cast<int>(std::floor(1.0 / (fmin * dt * o.blocks_per_period)))),
-                          [&](double t) {
-                            double f = fmin;
-                            for (int k = 0; k < K; ++k)
-                              if (t - s.t_s.front() < t_end[static_cast<size_t>(k)]) f = std::max(f, start[static_cast<size_t>(k)].f_hz);
-                            return std::max(1, static_cast<int>(std::floor(1.0 / (f * dt * o.blocks_per_period))));
-                          });
-  }
-  const Blocks& b = adaptive ? adapted : fine;
-  const LinearFit lin = linear_amplitudes(b, 0, b.tau.size(), om, sg);
+/// The parameter vector: the line and each mode's amplitudes linear in its start omega and sigma.
+std::vector<double> initial_parameters(const Blocks& b, const std::vector<double>& om, const std::vector<double>& sg) {
+  const int K = static_cast<int>(om.size()), P = 2 + 4 * K;
+  const LinearFit lin = sinusoid_detail::linear_amplitudes(b, 0, b.tau.size(), om, sg);
   std::vector<double> p(static_cast<size_t>(P));
   p[0] = lin.x[0];
   p[1] = lin.x[1];
@@ -400,52 +196,68 @@ DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
     p[static_cast<size_t>(4 + 4 * k)] = lin.x[2 + 2 * k];
     p[static_cast<size_t>(5 + 4 * k)] = lin.x[3 + 2 * k];
   }
+  return p;
+}
 
-  const Model model(b, K);
+struct Solution {
   int iterations = 0;
   bool converged = false;
-  if (o.solver == DampedSinusoidOptions::Solver::kTinySolver) {
-    DampedSinusoidWorkspace local;
-    DampedSinusoidWorkspace& ws = workspace ? *workspace : local;
-    ceres::TinySolver<TinyModel>& solver = ws.impl().tiny;
-    const TinyModel fn(model);
-    std::vector<double> r0(b.tau.size());
-    fn(p.data(), r0.data(), nullptr);
-    double cost0 = 0;
-    for (double v : r0) cost0 += 0.5 * v * v;
-    solver.options.max_num_iterations = o.max_iterations;
-    solver.options.function_tolerance = 1e-14 * cost0;  // absolute in TinySolver: relative to the start
-    solver.options.parameter_tolerance = 1e-12;
-    solver.options.gradient_tolerance = 0.0;
-    solver.options.cost_threshold = 0.0;  // a clean trace is fitted to round-off
-    Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(p.data(), P);
-    const auto& sum = solver.Solve(fn, &x);
-    for (int i = 0; i < P; ++i) p[static_cast<size_t>(i)] = x[i];
-    iterations = sum.iterations;
-    converged = sum.status != ceres::TinySolver<TinyModel>::HIT_MAX_ITERATIONS && std::isfinite(sum.final_cost);
-  } else {
-    ceres::Problem::Options po;
-    po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-    ceres::Problem problem(po);
-    constexpr size_t kChunk = 512;
-    for (size_t lo = 0; lo < b.tau.size(); lo += kChunk)
-      problem.AddResidualBlock(new ModelCost(model, lo, std::min(b.tau.size(), lo + kChunk)), nullptr, p.data());
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-    so.max_num_iterations = o.max_iterations;
-    so.function_tolerance = 1e-14;
-    so.parameter_tolerance = 1e-12;
-    so.gradient_tolerance = 1e-16;
-    so.logging_type = ceres::SILENT;
-    so.num_threads = 1;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    iterations = static_cast<int>(summary.iterations.size());
-    converged = summary.termination_type == ceres::CONVERGENCE;
-  }
+};
 
-  // Covariance s^2 (J^T J)^-1 at the solution.
-  const size_t n = b.tau.size();
+/// Levenberg–Marquardt by TinySolver from *p, in place (its storage in the workspace when given).
+Solution solve_tiny(const Model& model, int max_iterations, DampedSinusoidWorkspace* workspace, std::vector<double>* p) {
+  const int P = model.num_params();
+  Solution out;
+  DampedSinusoidWorkspace local;
+  DampedSinusoidWorkspace& ws = workspace ? *workspace : local;
+  ceres::TinySolver<TinyModel>& solver = ws.impl().tiny;
+  const TinyModel fn(model);
+  std::vector<double> r0(static_cast<size_t>(model.num_residuals()));
+  fn(p->data(), r0.data(), nullptr);
+  double cost0 = 0;
+  for (double v : r0) cost0 += 0.5 * v * v;
+  solver.options.max_num_iterations = max_iterations;
+  solver.options.function_tolerance = 1e-14 * cost0;  // absolute in TinySolver: relative to the start
+  solver.options.parameter_tolerance = 1e-12;
+  solver.options.gradient_tolerance = 0.0;
+  solver.options.cost_threshold = 0.0;  // a clean trace is fitted to round-off
+  Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(p->data(), P);
+  const auto& sum = solver.Solve(fn, &x);
+  for (int i = 0; i < P; ++i) (*p)[static_cast<size_t>(i)] = x[i];
+  out.iterations = sum.iterations;
+  out.converged = sum.status != ceres::TinySolver<TinyModel>::HIT_MAX_ITERATIONS && std::isfinite(sum.final_cost);
+  return out;
+}
+
+/// Levenberg–Marquardt by a ceres::Problem of chunked residual blocks from *p, in place.
+Solution solve_ceres(const Model& model, int max_iterations, std::vector<double>* p) {
+  const size_t n = static_cast<size_t>(model.num_residuals());
+  Solution out;
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  constexpr size_t kChunk = 512;
+  for (size_t lo = 0; lo < n; lo += kChunk)
+    problem.AddResidualBlock(new ModelCost(model, lo, std::min(n, lo + kChunk)), nullptr, p->data());
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  so.max_num_iterations = max_iterations;
+  so.function_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-12;
+  so.gradient_tolerance = 1e-16;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  out.iterations = static_cast<int>(summary.iterations.size());
+  out.converged = summary.termination_type == ceres::CONVERGENCE;
+  return out;
+}
+
+/// The covariance s^2 (J^T J)^-1 at the solution p; *s2_out = s^2, the residual variance.
+Eigen::MatrixXd covariance(const Model& model, const std::vector<double>& p, double* s2_out) {
+  const int P = model.num_params();
+  const size_t n = static_cast<size_t>(model.num_residuals());
   // J^T J and r^T r accumulated chunk by chunk (no n x P matrix).
   constexpr size_t kCov = 256;
   std::vector<double> r(kCov), Jv(kCov * static_cast<size_t>(P));
@@ -464,7 +276,90 @@ DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
   // Scale to unit diagonal before inverting (columns differ by orders of magnitude).
   const Eigen::VectorXd d = JtJ.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
   const Eigen::MatrixXd Sn = d.asDiagonal() * JtJ * d.asDiagonal();
-  const Eigen::MatrixXd cov = s2 * (d.asDiagonal() * Sn.ldlt().solve(Eigen::MatrixXd::Identity(P, P)) * d.asDiagonal());
+  Eigen::MatrixXd cov = s2 * (d.asDiagonal() * Sn.ldlt().solve(Eigen::MatrixXd::Identity(P, P)) * d.asDiagonal());
+  *s2_out = s2;
+  return cov;
+}
+
+/// Mode k of the solution p as a FittedMode: frequencies, damping, amplitude at t_first, standard errors.
+FittedMode fitted_mode(const std::vector<double>& p, const Eigen::MatrixXd& cov, int k, double t_first) {
+  const int io = 2 + 4 * k, is = io + 1, ia = io + 2, ib = io + 3;
+  const double w = p[static_cast<size_t>(io)], sgk = p[static_cast<size_t>(is)];
+  const double a = p[static_cast<size_t>(ia)], bb = p[static_cast<size_t>(ib)];
+  FittedMode m;
+  m.a = a;
+  m.b = bb;
+  m.sigma_per_s = sgk;
+  m.f_damped_hz = w / (2 * M_PI);
+  const double wn = std::hypot(w, sgk);
+  m.omega_rad_s = wn;
+  m.f_hz = wn / (2 * M_PI);
+  m.zeta = sgk / wn;
+  m.log_decrement = 2 * M_PI * sgk / w;
+  // Gradients with respect to (omega, sigma).
+  const Eigen::Matrix2d C2 = (Eigen::Matrix2d() << cov(io, io), cov(io, is), cov(is, io), cov(is, is)).finished();
+  auto sd = [&](double gw, double gs) {
+    const Eigen::Vector2d g(gw, gs);
+    return std::sqrt(std::max(0.0, g.dot(C2 * g)));
+  };
+  m.omega_std_rad_s = sd(w / wn, sgk / wn);
+  m.f_std_hz = m.omega_std_rad_s / (2 * M_PI);
+  m.zeta_std = sd(-sgk * w / (wn * wn * wn), w * w / (wn * wn * wn));
+  m.log_decrement_std = sd(-2 * M_PI * sgk / (w * w), 2 * M_PI / w);
+  m.sigma_std_per_s = std::sqrt(std::max(0.0, cov(is, is)));
+  const double A0 = std::hypot(a, bb), g = std::exp(-sgk * t_first);
+  m.amplitude = A0 * g;
+  // d(A0 g)/d(a, b, sigma)
+  Eigen::Vector3d ga(A0 > 0 ? a / A0 * g : 0, A0 > 0 ? bb / A0 * g : 0, -t_first * A0 * g);
+  Eigen::Matrix3d C3;
+  const int id[3] = {ia, ib, is};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) C3(i, j) = cov(id[i], id[j]);
+  m.amplitude_std = std::sqrt(std::max(0.0, ga.dot(C3 * ga)));
+  return m;
+}
+
+}  // namespace
+
+DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
+                                       const std::vector<DampedSinusoidStart>& start,
+                                       const DampedSinusoidOptions& o, DampedSinusoidWorkspace* workspace) {
+  if (start.empty()) throw std::invalid_argument("damped sinusoid fit: no starting frequency");
+  const int K = static_cast<int>(start.size());
+  double fmax = 0;
+  for (const auto& st : start) {
+    if (!(st.f_hz > 0)) throw std::invalid_argument("damped sinusoid fit: starting frequencies must be positive");
+    fmax = std::max(fmax, st.f_hz);
+  }
+  const double dt = L.step_s;
+  const int M = std::max(1, static_cast<int>(std::floor(1.0 / (fmax * dt * o.blocks_per_period))));
+  // The reference time: the first sample (where a decaying mode's amplitude is best defined).
+  const double f_ref = static_cast<double>(s.frame.front());
+  const Blocks fine = sinusoid_detail::make_blocks(s, L, f_ref, M, [M](double) { return M; });
+  const int P = 2 + 4 * K;
+  if (static_cast<int>(fine.tau.size()) < 2 * P)
+    throw std::invalid_argument("damped sinusoid fit: too few samples for " + std::to_string(K) + " modes");
+
+  // Start: sigma from the decay of the amplitudes in up to 8 consecutive windows (each a linear fit
+  // with sigma = 0; windows where a mode is below 3 standard errors are left out), then the linear
+  // parameters for those sigmas.
+  std::vector<double> om(static_cast<size_t>(K));
+  for (int k = 0; k < K; ++k) om[static_cast<size_t>(k)] = 2 * M_PI * start[static_cast<size_t>(k)].f_hz;
+  const DecayWindows windows = sinusoid_detail::decay_windows(fine, om, P);
+  const DecayStart decay = sinusoid_detail::decay_rates(start, om, windows);
+  Blocks adapted;
+  const bool adaptive =
+      sinusoid_detail::adaptive_blocks(s, L, start, o, fine, f_ref, fmax, decay, windows.min_var, &adapted);
+  const Blocks& b = adaptive ? adapted : fine;
+  std::vector<double> p = initial_parameters(b, om, decay.sigma);
+
+  const Model model(b, K);
+  const Solution sol = o.solver == DampedSinusoidOptions::Solver::kTinySolver
+                           ? solve_tiny(model, o.max_iterations, workspace, &p)
+                           : solve_ceres(model, o.max_iterations, &p);
+  double s2 = 0;
+  const Eigen::MatrixXd cov = covariance(model, p, &s2);
+  const size_t n = b.tau.size();
 
   DampedSinusoidFit f;
   f.t_ref_s = s.t_s.front() + (f_ref - static_cast<double>(s.frame.front())) * dt;
@@ -473,45 +368,10 @@ DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
   f.noise_std = std::sqrt(s2);
   f.block_length = M;
   f.blocks = static_cast<int>(n);
-  f.iterations = iterations;
-  f.converged = converged;
+  f.iterations = sol.iterations;
+  f.converged = sol.converged;
   const double t_first = s.t_s.front() - f.t_ref_s;
-  for (int k = 0; k < K; ++k) {
-    const int io = 2 + 4 * k, is = io + 1, ia = io + 2, ib = io + 3;
-    const double w = p[static_cast<size_t>(io)], sgk = p[static_cast<size_t>(is)];
-    const double a = p[static_cast<size_t>(ia)], bb = p[static_cast<size_t>(ib)];
-    FittedMode m;
-    m.a = a;
-    m.b = bb;
-    m.sigma_per_s = sgk;
-    m.f_damped_hz = w / (2 * M_PI);
-    const double wn = std::hypot(w, sgk);
-    m.omega_rad_s = wn;
-    m.f_hz = wn / (2 * M_PI);
-    m.zeta = sgk / wn;
-    m.log_decrement = 2 * M_PI * sgk / w;
-    // Gradients with respect to (omega, sigma).
-    const Eigen::Matrix2d C2 = (Eigen::Matrix2d() << cov(io, io), cov(io, is), cov(is, io), cov(is, is)).finished();
-    auto sd = [&](double gw, double gs) {
-      const Eigen::Vector2d g(gw, gs);
-      return std::sqrt(std::max(0.0, g.dot(C2 * g)));
-    };
-    m.omega_std_rad_s = sd(w / wn, sgk / wn);
-    m.f_std_hz = m.omega_std_rad_s / (2 * M_PI);
-    m.zeta_std = sd(-sgk * w / (wn * wn * wn), w * w / (wn * wn * wn));
-    m.log_decrement_std = sd(-2 * M_PI * sgk / (w * w), 2 * M_PI / w);
-    m.sigma_std_per_s = std::sqrt(std::max(0.0, cov(is, is)));
-    const double A0 = std::hypot(a, bb), g = std::exp(-sgk * t_first);
-    m.amplitude = A0 * g;
-    // d(A0 g)/d(a, b, sigma)
-    Eigen::Vector3d ga(A0 > 0 ? a / A0 * g : 0, A0 > 0 ? bb / A0 * g : 0, -t_first * A0 * g);
-    Eigen::Matrix3d C3;
-    const int id[3] = {ia, ib, is};
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) C3(i, j) = cov(id[i], id[j]);
-    m.amplitude_std = std::sqrt(std::max(0.0, ga.dot(C3 * ga)));
-    f.modes.push_back(m);
-  }
+  for (int k = 0; k < K; ++k) f.modes.push_back(fitted_mode(p, cov, k, t_first));
   std::sort(f.modes.begin(), f.modes.end(), [](const FittedMode& x, const FittedMode& y) { return x.f_hz < y.f_hz; });
   return f;
 }

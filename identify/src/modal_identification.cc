@@ -52,113 +52,107 @@ std::string fmt(double v, int prec = 4) {
   s << v;
   return s.str();
 }
-}  // namespace
 
-Identification Identifier::identify(const Signal& s) {
-  const SignalLayout L = analyse_layout(s);
-  if (s.value.size() < 16) throw std::invalid_argument("signal: at least 16 samples are needed, got " + std::to_string(s.value.size()));
+/// The record's size, rate, duration and gap counts.
+Identification describe_signal(const Signal& s, const SignalLayout& L) {
   Identification R;
   R.samples = s.value.size();
   R.sample_rate_hz = 1.0 / L.step_s;
   R.duration_s = s.t_s.back() - s.t_s.front();
-  const Segment longest = L.segments[L.longest_segment()];
   R.gaps.missing_frames = L.missing_frames;
   R.gaps.segments = static_cast<int>(L.segments.size());
-  // The spectrum gives start values only. From the longest gap-free segment when it holds at least
-  // half the samples; otherwise the DFT of the valid samples on the whole frame grid.
-  std::vector<StartPeak> peaks;
-  const bool use_segment = 2 * longest.count >= s.value.size();
-  const std::string fit_words = "the damped-sinusoid fit uses every valid sample at its own time across all " +
-                                std::to_string(L.segments.size()) +
-                                " segments; peaks for the decrement are taken within segments, no cycle spans a gap";
-  if (use_segment) {
-    R.gaps.spectrum_first_frame = s.frame[longest.first];
-    R.gaps.spectrum_samples = longest.count;
-    R.gaps.method = L.segments.size() == 1
-                        ? "no gaps"
-                        : "nothing filled: the spectrum (start values only) is taken from the longest gap-free segment (" +
-                              std::to_string(longest.count) + " samples from frame " +
-                              std::to_string(s.frame[longest.first]) + "); " + fit_words;
-    peaks = spectral_peaks(s.value.data() + longest.first, nullptr, longest.count, L.step_s, &R.spectrum_bin_hz);
-  } else {
-    const size_t grid = static_cast<size_t>(s.frame.back() - s.frame.front() + 1);
-    if (grid > 20 * s.value.size())
-      throw std::invalid_argument("signal: " + std::to_string(s.value.size()) + " valid samples spread over " +
-                                  std::to_string(grid) + " frames: too sparse to identify");
-    std::vector<double> y(grid, 0.0);
-    std::vector<unsigned char> valid(grid, 0);
-    for (size_t i = 0; i < s.value.size(); ++i) {
-      const size_t g = static_cast<size_t>(s.frame[i] - s.frame.front());
-      y[g] = s.value[i];
-      valid[g] = 1;
-    }
-    R.gaps.spectrum_first_frame = s.frame.front();
-    R.gaps.spectrum_samples = s.value.size();
-    R.gaps.method = "nothing filled: the spectrum (start values only) is the DFT of the valid samples at their frame "
-                    "times (missing frames contribute nothing); " + fit_words;
-    peaks = spectral_peaks(y.data(), valid.data(), grid, L.step_s, &R.spectrum_bin_hz);
-  }
-  if (peaks.empty())
-    throw std::invalid_argument("signal: no oscillation of at least two cycles stands " +
-                                fmt(options_.spectrum.peak_to_floor_db) + " dB above the noise floor");
+  return R;
+}
 
-  // Fit all peaks jointly; drop the insignificant modes and refit.
-  DampedSinusoidFit fit;
-  for (int pass = 0; pass < 3; ++pass) {
-    std::vector<DampedSinusoidStart> start;
-    for (const StartPeak& p : peaks) start.push_back({p.peak.f_hz, -1.0});
-    if (!fit_workspace_) fit_workspace_ = std::make_unique<DampedSinusoidWorkspace>();
-    fit = fit_damped_sinusoids(s, L, start, options_.fit, fit_workspace_.get());
-    std::vector<StartPeak> kept;
-    for (size_t k = 0; k < fit.modes.size(); ++k) {
-      const FittedMode& m = fit.modes[k];
-      const bool ok = std::isfinite(m.f_hz) && std::isfinite(m.f_std_hz) && std::isfinite(m.zeta) &&
-                      std::isfinite(m.zeta_std) && m.f_hz > 0 && m.f_hz < 0.5 * R.sample_rate_hz &&
-                      m.amplitude > options_.min_amplitude_snr * m.amplitude_std &&
-                      std::abs(m.f_damped_hz - peaks[k].peak.f_hz) < 2 * peaks[k].lobe_hz;
-      if (ok) kept.push_back(peaks[k]);
-    }
-    if (kept.size() == peaks.size()) break;
-    if (kept.empty())
-      throw std::invalid_argument("signal: the damped-sinusoid fit found no significant mode");
-    peaks = kept;
-  }
-  R.fit = fit;
-  if (!fit.converged) R.warnings.push_back("the damped-sinusoid fit did not converge in " + std::to_string(fit.iterations) + " iterations");
+/// What the fit and the decrement do across the gaps, in words.
+std::string fit_words(const SignalLayout& L) {
+  return "the damped-sinusoid fit uses every valid sample at its own time across all " +
+         std::to_string(L.segments.size()) +
+         " segments; peaks for the decrement are taken within segments, no cycle spans a gap";
+}
 
-  // Per mode: the signal with the line and the other modes removed, its half-cycle peaks, decrement.
-  std::vector<std::vector<double>>& per_mode = work_modes_;  // reused between calls: no fresh pages
-  per_mode.resize(fit.modes.size());
-  std::vector<double>& rest = work_rest_;
-  rest.resize(s.value.size());
-  for (size_t i = 0; i < rest.size(); ++i) rest[i] = s.value[i] - (fit.offset + fit.slope_per_s * (s.t_s[i] - fit.t_ref_s));
+/// The gap report when the spectrum is taken from the longest gap-free segment.
+void segment_gaps(const Signal& s, const SignalLayout& L, const Segment& longest, GapReport* g) {
+  g->spectrum_first_frame = s.frame[longest.first];
+  g->spectrum_samples = longest.count;
+  g->method = L.segments.size() == 1
+                  ? "no gaps"
+                  : "nothing filled: the spectrum (start values only) is taken from the longest gap-free segment (" +
+                        std::to_string(longest.count) + " samples from frame " +
+                        std::to_string(s.frame[longest.first]) + "); " + fit_words(L);
+}
+
+/// The valid samples on the whole frame grid (missing frames 0 and not valid) and the gap report for
+/// their DFT; throws when they are too sparse.
+void frame_grid(const Signal& s, const SignalLayout& L, std::vector<double>* y, std::vector<unsigned char>* valid,
+                GapReport* g) {
+  const size_t grid = static_cast<size_t>(s.frame.back() - s.frame.front() + 1);
+  if (grid > 20 * s.value.size())
+    throw std::invalid_argument("signal: " + std::to_string(s.value.size()) + " valid samples spread over " +
+                                std::to_string(grid) + " frames: too sparse to identify");
+  y->assign(grid, 0.0);
+  valid->assign(grid, 0);
+  for (size_t i = 0; i < s.value.size(); ++i) {
+    const size_t k = static_cast<size_t>(s.frame[i] - s.frame.front());
+    (*y)[k] = s.value[i];
+    (*valid)[k] = 1;
+  }
+  g->spectrum_first_frame = s.frame.front();
+  g->spectrum_samples = s.value.size();
+  g->method = "nothing filled: the spectrum (start values only) is the DFT of the valid samples at their frame "
+              "times (missing frames contribute nothing); " + fit_words(L);
+}
+
+/// Whether a fitted mode is finite, below Nyquist, above min_snr standard errors and still within
+/// two main lobes of the spectral peak it started from.
+bool significant(const FittedMode& m, const SpectralPeak& peak, double lobe_hz, double sample_rate_hz, double min_snr) {
+  return std::isfinite(m.f_hz) && std::isfinite(m.f_std_hz) && std::isfinite(m.zeta) && std::isfinite(m.zeta_std) &&
+         m.f_hz > 0 && m.f_hz < 0.5 * sample_rate_hz && m.amplitude > min_snr * m.amplitude_std &&
+         std::abs(m.f_damped_hz - peak.f_hz) < 2 * lobe_hz;
+}
+
+/// Each fitted mode's values at the samples (*per_mode) and the signal minus the line and all modes (*rest).
+void split_modes(const Signal& s, const SignalLayout& L, const DampedSinusoidFit& fit,
+                 std::vector<std::vector<double>>* per_mode, std::vector<double>* rest) {
+  per_mode->resize(fit.modes.size());
+  rest->resize(s.value.size());
+  for (size_t i = 0; i < rest->size(); ++i)
+    (*rest)[i] = s.value[i] - (fit.offset + fit.slope_per_s * (s.t_s[i] - fit.t_ref_s));
   for (size_t k = 0; k < fit.modes.size(); ++k) {
-    fit.mode_values(s, L.step_s, static_cast<int>(k), &per_mode[k]);
-    for (size_t i = 0; i < rest.size(); ++i) rest[i] -= per_mode[k][i];
+    fit.mode_values(s, L.step_s, static_cast<int>(k), &(*per_mode)[k]);
+    for (size_t i = 0; i < rest->size(); ++i) (*rest)[i] -= (*per_mode)[k][i];
   }
-  for (size_t k = 0; k < fit.modes.size(); ++k) {
-    ModeReport mr;
-    mr.fit = fit.modes[k];
-    mr.spectral_f_hz = peaks[k].peak.f_hz;
-    mr.spectral_peak_db = peaks[k].peak.floor_ratio_db;
-    std::vector<double>& y = per_mode[k];
-    for (size_t i = 0; i < y.size(); ++i) y[i] += rest[i];  // this mode plus the residual noise
-    // Crossings with a 3-sigma hysteresis; only peaks above 10 sigma enter the decrement (below, the
-    // noise lifts |A| on average and flattens the decay).
-    std::vector<Peak> pk = find_half_cycle_peaks(s, L, y, mr.fit.f_damped_hz, 3.0 * fit.noise_std);
-    pk.erase(std::remove_if(pk.begin(), pk.end(), [&](const Peak& p) { return std::abs(p.value) < 10.0 * fit.noise_std; }),
-             pk.end());
-    if (pk.size() >= 4) {
-      try {
-        mr.decrement = log_decrement_from_peaks(pk, mr.fit.f_damped_hz, mr.fit.omega_rad_s);
-        mr.has_decrement = true;
-      } catch (const std::invalid_argument&) {
-      }
-    }
-    R.modes.push_back(std::move(mr));
-  }
+}
 
-  // Warnings.
+/// One mode's report: the fit, its spectral peak, and the decrement from the half-cycle peaks of *y
+/// (the mode's values, to which the residual noise is added here).
+ModeReport mode_report(const Signal& s, const SignalLayout& L, const FittedMode& fm, const SpectralPeak& peak,
+                       double noise_std, const std::vector<double>& rest, std::vector<double>* yp) {
+  ModeReport mr;
+  mr.fit = fm;
+  mr.spectral_f_hz = peak.f_hz;
+  mr.spectral_peak_db = peak.floor_ratio_db;
+  std::vector<double>& y = *yp;
+  for (size_t i = 0; i < y.size(); ++i) y[i] += rest[i];  // this mode plus the residual noise
+  // Crossings with a 3-sigma hysteresis; only peaks above 10 sigma enter the decrement (below, the
+  // noise lifts |A| on average and flattens the decay).
+  std::vector<Peak> pk = find_half_cycle_peaks(s, L, y, mr.fit.f_damped_hz, 3.0 * noise_std);
+  pk.erase(std::remove_if(pk.begin(), pk.end(), [&](const Peak& p) { return std::abs(p.value) < 10.0 * noise_std; }),
+           pk.end());
+  if (pk.size() >= 4) {
+    try {
+      mr.decrement = log_decrement_from_peaks(pk, mr.fit.f_damped_hz, mr.fit.omega_rad_s);
+      mr.has_decrement = true;
+    } catch (const std::invalid_argument&) {
+    }
+  }
+  return mr;
+}
+
+/// Warnings about possible harmonics, a large first-mode amplitude and amplitude-dependent damping
+/// or frequency.
+void add_warnings(const IdentifyOptions& o, Identification* out) {
+  Identification& R = *out;
   if (!R.modes.empty()) {
     const ModeReport& m1 = R.modes.front();
     for (size_t k = 1; k < R.modes.size(); ++k) {
@@ -169,9 +163,9 @@ Identification Identifier::identify(const Signal& s) {
                              " x mode 1: possibly a harmonic of a nonlinear oscillation, not a mode");
       }
     }
-    if (options_.reference_length_m > 0 && m1.fit.amplitude > options_.large_amplitude_fraction * options_.reference_length_m)
+    if (o.reference_length_m > 0 && m1.fit.amplitude > o.large_amplitude_fraction * o.reference_length_m)
       R.warnings.push_back("large amplitude: mode 1 starts at " + fmt(m1.fit.amplitude) + " (" +
-                           fmt(100 * m1.fit.amplitude / options_.reference_length_m, 3) +
+                           fmt(100 * m1.fit.amplitude / o.reference_length_m, 3) +
                            " % of the beam length): every linear estimate (frequency, damping, E) is biased there; "
                            "fit the nonlinear model instead (flexid fit)");
     if (m1.has_decrement && m1.decrement.bands.size() >= 2) {
@@ -187,6 +181,55 @@ Identification Identifier::identify(const Signal& s) {
                              fmt(lo.f_hz, 6) + " Hz at small amplitude");
     }
   }
+}
+
+}  // namespace
+
+Identification Identifier::identify(const Signal& s) {
+  const SignalLayout L = analyse_layout(s);
+  if (s.value.size() < 16) throw std::invalid_argument("signal: at least 16 samples are needed, got " + std::to_string(s.value.size()));
+  Identification R = describe_signal(s, L);
+  const Segment longest = L.segments[L.longest_segment()];
+  // The spectrum gives start values only. From the longest gap-free segment when it holds at least
+  // half the samples; otherwise the DFT of the valid samples on the whole frame grid.
+  std::vector<StartPeak> peaks;
+  if (2 * longest.count >= s.value.size()) {
+    segment_gaps(s, L, longest, &R.gaps);
+    peaks = spectral_peaks(s.value.data() + longest.first, nullptr, longest.count, L.step_s, &R.spectrum_bin_hz);
+  } else {
+    std::vector<double> y;
+    std::vector<unsigned char> valid;
+    frame_grid(s, L, &y, &valid, &R.gaps);
+    peaks = spectral_peaks(y.data(), valid.data(), y.size(), L.step_s, &R.spectrum_bin_hz);
+  }
+  if (peaks.empty())
+    throw std::invalid_argument("signal: no oscillation of at least two cycles stands " +
+                                fmt(options_.spectrum.peak_to_floor_db) + " dB above the noise floor");
+
+  // Fit all peaks jointly; drop the insignificant modes and refit.
+  DampedSinusoidFit fit;
+  for (int pass = 0; pass < 3; ++pass) {
+    std::vector<DampedSinusoidStart> start;
+    for (const StartPeak& p : peaks) start.push_back({p.peak.f_hz, -1.0});
+    if (!fit_workspace_) fit_workspace_ = std::make_unique<DampedSinusoidWorkspace>();
+    fit = fit_damped_sinusoids(s, L, start, options_.fit, fit_workspace_.get());
+    std::vector<StartPeak> kept;
+    for (size_t k = 0; k < fit.modes.size(); ++k)
+      if (significant(fit.modes[k], peaks[k].peak, peaks[k].lobe_hz, R.sample_rate_hz, options_.min_amplitude_snr))
+        kept.push_back(peaks[k]);
+    if (kept.size() == peaks.size()) break;
+    if (kept.empty())
+      throw std::invalid_argument("signal: the damped-sinusoid fit found no significant mode");
+    peaks = kept;
+  }
+  R.fit = fit;
+  if (!fit.converged) R.warnings.push_back("the damped-sinusoid fit did not converge in " + std::to_string(fit.iterations) + " iterations");
+
+  // Per mode: the signal with the line and the other modes removed, its half-cycle peaks, decrement.
+  split_modes(s, L, fit, &work_modes_, &work_rest_);  // reused between calls: no fresh pages
+  for (size_t k = 0; k < fit.modes.size(); ++k)
+    R.modes.push_back(mode_report(s, L, fit.modes[k], peaks[k].peak, fit.noise_std, work_rest_, &work_modes_[k]));
+  add_warnings(options_, &R);
   return R;
 }
 

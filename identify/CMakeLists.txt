@@ -3,6 +3,7 @@ flexid_library(identify
     src/ancf_modulus.cc
     src/cantilever_frequency.cc
     src/damped_sinusoids.cc
+    src/damped_sinusoids_start.cc
     src/fit.cc
     src/fit_covariance.cc
     src/fit_estimates.cc

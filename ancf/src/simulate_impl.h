@@ -5,10 +5,10 @@
 #include <Eigen/LU>
 
 #include "flexid/ancf/errors.h"
-#include "flexid/ancf/generalized_alpha.h"
+#include "generalized_alpha_impl.h"
 #include "flexid/ancf/impact.h"
 #include "flexid/ancf/simulate.h"
-#include "flexid/ancf/statics.h"
+#include "statics_impl.h"
 #include "matrix_ops.h"
 
 namespace flexid::ancf {
@@ -93,6 +93,8 @@ MarkerPath<double, Model::kDim> simulate_marker(const Experiment<Model>& experim
 /// The instantiations of the structure-generic code for one model and scalar T.
 #define FLEXID_ANCF_INSTANTIATE_SIMULATION(Model, T)                                                             \
   template class GeneralizedAlpha<Model, T>;                                                                    \
+  template VectorX<T> solve_static<Model, T>(const Model&, const Parameters<T>&, const Model::Load&,           \
+                                             const Eigen::VectorXd&, const StaticOptions&, StaticSummary*);     \
   template State<T> initial_state<Model, T>(const Model&, const InitialCondition<Model::kDim>&,                \
                                             const Parameters<T>&, const SimulationSettings&);                  \
   template MarkerPath<T, Model::kDim> simulate_marker<Model, T>(const Model&, const Experiment<Model>&,         \

@@ -1,5 +1,7 @@
 // The generalized-alpha integrator (Chung & Hulbert 1993, in the form of Arnold & Brüls 2007) for
 // the stiff equations of motion of an ANCF model, with Newton iterations on a reused factorisation.
+// Its definitions are in src/generalized_alpha_impl.h, compiled for every structure model
+// (structure.h) and scalar (scalar_types.h).
 #pragma once
 
 #include <algorithm>
@@ -53,51 +55,10 @@ class GeneralizedAlpha {
  public:
   using Observer = std::function<void(const State<T>& state, const VectorX<T>& acceleration)>;
 
-  GeneralizedAlpha(const System& system, const Parameters<T>& parameters, const IntegratorOptions& options)
-      : sys_(system), p_(parameters), opt_(options), S_(system.make_matrix()) {
-    opt_.validate();
-    const double r = opt_.spectral_radius;
-    am_ = (2.0 * r - 1.0) / (r + 1.0);
-    af_ = r / (r + 1.0);
-    gamma_ = 0.5 + af_ - am_;
-    beta_ = 0.25 * (gamma_ + 0.5) * (gamma_ + 0.5);
-    const double h = opt_.step_s;
-    da_ = (1.0 - af_) / (1.0 - am_);  // d acc_alg / d a
-    cq_ = h * h * beta_ * da_;        // d q / d a
-    cv_ = h * gamma_ * da_;           // d v / d a
-    pd_.stiffness_factor = value_of(p_.stiffness_factor);
-    pd_.alpha_per_s = value_of(p_.alpha_per_s);
-    pd_.beta_s = value_of(p_.beta_s);
-    pd_.tip_mass_factor = value_of(p_.tip_mass_factor);
-  }
+  GeneralizedAlpha(const System& system, const Parameters<T>& parameters, const IntegratorOptions& options);
 
   /// Starts from a state: solves M(q0) a0 = -f(q0, v0) for the initial acceleration.
-  void initialize(const State<T>& s0) {
-    state_ = s0;
-    const int n = sys_.num_dofs();
-    a_ = VectorX<T>::Zero(n);
-    sys_.residual(state_.q, state_.v, a_, p_, &r_);
-    ++summary_.residual_evaluations;
-    check_finite(r_, "initial forces");
-    refactor(values_of(state_.q), 1.0, 0.0, 0.0);
-    solve_in_place(r_);
-    a_ = -r_;
-    if constexpr (!kIsPlainScalar<T>) {
-      // The residual is linear in a with the matrix just factorised, but its T parts (a tip mass
-      // factor in M(q)) are not in that matrix: refine so that the derivative parts of a0 converge.
-      for (int it = 0; it < 3; ++it) {
-        sys_.residual(state_.q, state_.v, a_, p_, &r_);
-        ++summary_.residual_evaluations;
-        solve_in_place(r_);
-        a_ -= r_;
-      }
-    }
-    acc_ = a_;
-    factor_valid_ = false;  // that was the mass matrix, not the iteration matrix
-    stale_backoff_ = 1;
-    steps_until_stale_try_ = 0;
-    valid_ = true;
-  }
+  void initialize(const State<T>& s0);
 
   const State<T>& state() const { return state_; }
   const VectorX<T>& acceleration() const { return a_; }
@@ -112,182 +73,23 @@ class GeneralizedAlpha {
   /// or better, and formed afresh at the current iterate when not. A step that still fails is
   /// retried from the predictor with a fresh matrix at every iteration, then as 2, 4 and 8 substeps
   /// (the paper case with alpha = 0.02 needs that once, at 7.6 s), before SimulationError.
-  void step() {
-    if (!valid_) throw std::logic_error("GeneralizedAlpha: step() before initialize()");
-    const double t1 = state_.t + opt_.step_s;
-    std::string why;
-    if (advance(opt_.step_s, &why)) {
-      ++summary_.steps;
-      return;
-    }
-    // Fallback: the step as 2, 4 or 8 substeps (a better predictor, a better conditioned matrix).
-    const State<T> s0 = state_;
-    const VectorX<T> a0 = a_, acc0 = acc_;
-    for (int level = 1; level <= 3; ++level) {
-      const int m = 1 << level;
-      bool ok = true;
-      for (int k = 0; k < m && ok; ++k) ok = advance(opt_.step_s / m, &why);
-      if (ok) {
-        state_.t = t1;
-        ++summary_.steps;
-        ++summary_.substepped_steps;
-        return;
-      }
-      state_ = s0;
-      a_ = a0;
-      acc_ = acc0;
-    }
-    throw SimulationError(failure_text(t1, why + " (also in 2, 4 and 8 substeps)"), state_.t);
-  }
+  void step();
 
   /// Steps until t_end (within half a step), calling observer after every step.
-  void run_until(double t_end, const Observer& observer) {
-    while (state_.t < t_end - 0.5 * opt_.step_s) {
-      step();
-      if (observer) observer(state_, a_);
-    }
-  }
+  void run_until(double t_end, const Observer& observer);
 
  private:
   // One step of size h; false (the state unchanged, *why set) when it cannot be taken.
-  bool advance(double h, std::string* why) {
-    const double cq = h * h * beta_ * da_, cv = h * gamma_ * da_;
-    if (h != factor_step_) factor_valid_ = false;
-    // Newmark parts that do not depend on a_{n+1}.
-    q_base_ = state_.q + h * state_.v + (h * h * (0.5 - beta_)) * acc_;
-    v_base_ = state_.v + (h * (1.0 - gamma_)) * acc_;
-    acc_base_ = (af_ * a_ - am_ * acc_) / (1.0 - am_);
-    const Eigen::VectorXd& scale = sys_.coordinate_scale();
-    bool try_stale = opt_.reuse_factorization && !opt_.refactor_every_step && factor_valid_ &&
-                     steps_until_stale_try_ <= 0;
-    if (steps_until_stale_try_ > 0) --steps_until_stale_try_;
-    for (int attempt = 0; attempt < 2; ++attempt) {
-      const bool full_newton = attempt == 1 || !opt_.reuse_factorization;
-      bool need_factor = full_newton || !try_stale;
-      bool refactored = false;
-      a1_ = a_;  // predictor: the last acceleration
-      double last_err = 0.0;
-      bool ok = false;
-      for (int it = 0; it < opt_.max_newton_iterations; ++it) {
-        acc1_ = acc_base_ + da_ * a1_;
-        q1_ = q_base_ + (h * h * beta_) * acc1_;
-        v1_ = v_base_ + (h * gamma_) * acc1_;
-        const bool factor_now = need_factor || full_newton;
-        // The step's first matrix may reuse cached tangent parts; later ones are exact.
-        if (factor_now) begin_tangent(/*exact=*/full_newton || it > 0);
-        if constexpr (kIsPlainScalar<T> && detail::HasResidualWithTangents<System>::value) {
-          if (factor_now) {
-            sys_.residual_with_tangents(q1_, v1_, a1_, p_, &cache_, &r_);
-          } else {
-            sys_.residual(q1_, v1_, a1_, p_, &r_);
-          }
-        } else {
-          sys_.residual(q1_, v1_, a1_, p_, &r_);
-        }
-        ++summary_.residual_evaluations;
-        if (!all_finite_vector(r_)) break;
-        last_residual_ = 0.0;
-        for (Eigen::Index i = 0; i < r_.size(); ++i) last_residual_ = std::max(last_residual_, std::abs(value_of(r_[i])));
-        if (factor_now) {
-          form_and_factor(values_of_cheap(q1_), 1.0, cv, cq);
-          factor_step_ = h;
-          need_factor = false;
-          refactored = true;
-        }
-        solve_in_place(r_);
-        a1_ -= r_;
-        ++summary_.newton_iterations;
-        double err = 0.0;
-        for (Eigen::Index i = 0; i < r_.size(); ++i)
-          err = std::max(err, cq * max_abs_part(r_[i]) / (opt_.tolerance * scale[i]));
-        if (!std::isfinite(err)) break;
-        const double theta = it > 0 ? err / last_err : 1.0;
-        if (err <= 1.0 || (it > 0 && theta < 1.0 && err * theta / (1.0 - theta) <= 1.0)) {
-          acc1_ = acc_base_ + da_ * a1_;
-          q1_ = q_base_ + (h * h * beta_) * acc1_;
-          v1_ = v_base_ + (h * gamma_) * acc1_;
-          summary_.max_correction = std::max(summary_.max_correction, err);
-          ok = true;
-          break;
-        }
-        if (it > 0 && theta > opt_.slow_contraction) need_factor = true;
-        last_err = err;
-      }
-      if (ok) {
-        if (std::string bad = sys_.check_state(values_of_cheap(q1_)); !bad.empty()) {
-          factor_valid_ = false;
-          *why = std::move(bad);
-          return false;
-        }
-        acc_ = acc1_;
-        std::swap(state_.q, q1_);
-        std::swap(state_.v, v1_);
-        std::swap(a_, a1_);
-        state_.t += h;
-        if (try_stale && attempt == 0) {
-          if (refactored) {  // the old matrix did not serve: back off before trying one again
-            stale_backoff_ = std::min(2 * stale_backoff_, 32);
-            steps_until_stale_try_ = stale_backoff_;
-          } else {
-            stale_backoff_ = 1;
-          }
-        }
-        return true;
-      }
-      factor_valid_ = false;
-      try_stale = false;
-      if (full_newton) {
-        std::ostringstream w;
-        w << "Newton did not converge in " << opt_.max_newton_iterations << " iterations (largest residual "
-          << last_residual_ << ")";
-        *why = w.str();
-        return false;
-      }
-    }
-    return false;
-  }
+  bool advance(double h, std::string* why);
 
-  static bool all_finite_vector(const VectorX<T>& x) {
-    for (Eigen::Index i = 0; i < x.size(); ++i)
-      if (!all_finite(x[i])) return false;
-    return true;
-  }
-  void check_finite(const VectorX<T>& x, const char* what) const {
-    if (!all_finite_vector(x)) throw SimulationError(failure_text(state_.t, std::string(what) + " are not finite"), state_.t);
-  }
-  std::string failure_text(double t, const std::string& why) const {
-    std::ostringstream s;
-    s << "simulation failed at t = " << t << " s (step " << summary_.steps + 1 << " of " << opt_.step_s << " s): " << why;
-    return s.str();
-  }
-  void refactor(const Eigen::VectorXd& q, double cm, double cd, double ck) {
-    begin_tangent(true);
-    form_and_factor(q, cm, cd, ck);
-  }
+  static bool all_finite_vector(const VectorX<T>& x);
+  void check_finite(const VectorX<T>& x, const char* what) const;
+  std::string failure_text(double t, const std::string& why) const;
+  void refactor(const Eigen::VectorXd& q, double cm, double cd, double ck);
   // Before the residual that precedes an iteration matrix: whether that matrix must be exact.
-  void begin_tangent(bool exact) {
-    if (exact) cache_.invalidate();
-    cache_.max_age = opt_.tangent_reuse_steps;
-  }
-  void form_and_factor(const Eigen::VectorXd& q, double cm, double cd, double ck) {
-    if constexpr (detail::TangentCacheOf<System>::kPresent) {
-      sys_.iteration_matrix(q, cm, cd, ck, pd_, 1.0, &cache_, &S_);
-    } else {
-      sys_.iteration_matrix(q, cm, cd, ck, pd_, 1.0, &S_);
-    }
-    factor_valid_ = solver_.factorize(S_);
-    ++summary_.factorizations;
-    if (!factor_valid_) throw SimulationError(failure_text(state_.t, "singular iteration matrix"), state_.t);
-  }
-  void solve_in_place(VectorX<T>& r) const {
-    if constexpr (kIsPlainScalar<T>) {
-      solver_.solve_in_place(r);
-    } else {
-      Eigen::MatrixXd b = parts_of(r);
-      solver_.solve_in_place(b);
-      r = from_parts<T>(b);
-    }
-  }
+  void begin_tangent(bool exact);
+  void form_and_factor(const Eigen::VectorXd& q, double cm, double cd, double ck);
+  void solve_in_place(VectorX<T>& r) const;
   // The value parts of x, without a copy for double.
   static decltype(auto) values_of_cheap(const VectorX<T>& x) {
     if constexpr (kIsPlainScalar<T>) {

@@ -7,3 +7,9 @@ flexid_test(test_apps SOURCES
   report_run_test.cc
   LIBS flexid_cli)
 add_dependencies(test_apps flexid)
+
+# The report's charting library fetched without npm (no network): an empty library and the reason.
+add_test(NAME report_chart_assets_without_npm
+  COMMAND ${CMAKE_COMMAND} -DSCRIPT=${PROJECT_SOURCE_DIR}/apps/report/chart_assets.cmake
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/report_chart_assets_without_npm
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/report_chart_assets_test.cmake)

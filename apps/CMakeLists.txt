@@ -13,19 +13,26 @@ add_library(flexid_cli STATIC
   verb_identify.cc
   experiment_tolerances.cc
   verb_synth.cc
+  report/figure_decay.cc
+  report/figure_path_plane.cc
+  report/figure_path_time.cc
+  report/figure_shapes.cc
+  report/figure_spectrum.cc
+  report/gnuplot.cc
+  report/html_text.cc
+  report/numeric_csv.cc
+  report/parameter_table.cc
   report/report.cc
+  report/report_data.cc
+  report/report_page.cc
+  report/vega_spec.cc
   report/verb_report.cc
+  shape_overlays.cc
   verb_run.cc
   verb_demo.cc
   ${CMAKE_CURRENT_BINARY_DIR}/report/chart_assets.cc
   yaml_section.cc)
 target_include_directories(flexid_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-if(FLEXID_SANITIZE)
-  # The report's one long function of JSON literals (Vega specs) takes GCC over 10 CPU minutes to
-  # optimise with the sanitizers' instrumentation; unoptimised it takes under one and is still
-  # fully instrumented.
-  set_source_files_properties(report/report.cc PROPERTIES COMPILE_OPTIONS "-O0")
-endif()
 target_link_libraries(flexid_cli PUBLIC flexid::ancf flexid::identify flexid::tracker yaml-cpp
                       nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE flexid_options)
 

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "input_error.h"
+#include "shape_overlays.h"
 #include "verb_fit.h"
 #include "verb_identify.h"
 #include "verb_track.h"
@@ -102,13 +103,12 @@ RunResult run_pipeline(const RunArgs& a) {
   in.out_dir = a.out;
   in.title = a.title.empty() ? "flexid report: " + fs::path(a.video).filename().string() : a.title;
   in.video = a.video;
-  in.experiment = a.experiment;
-  in.calibration = a.calibration;
   // Only the files this run made (a failed stage left none).
   in.track_csv = fs::exists(track_csv) ? track_csv : "";
   in.identify_json = fs::exists(id_json) ? id_json : "";
   in.fit_json = fs::exists(fit_json) ? fit_json : "";
   in.trace_csv = fs::exists(trace_csv) ? trace_csv : "";
+  in.shapes = beam_shape_overlays(a.experiment, a.calibration, read_fitted_beam(in.fit_json, in.identify_json));
   in.stages = r.stages;
   in.truth = a.truth;
   in.truth_source = a.truth_source;

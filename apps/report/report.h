@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core/types.hpp>
+
 namespace flexid::app::report {
 
 /// What happened to one stage of `flexid run` (track, identify, fit).
@@ -18,17 +20,32 @@ struct StageStatus {
   double seconds = 0.0;
 };
 
+/// The structure's shape at one instant, already in footage pixels (u right, v down: interface.md).
+struct ShapeOverlay {
+  double t_s = 0.0;    ///< the instant (the tracked marker at the nearest frame is circled)
+  std::string label;   ///< its legend entry, e.g. "t = 0.125 s"
+  std::vector<std::vector<cv::Point2d>> polylines_px;  ///< each an open line through (u, v) [px]
+};
+
+/// The shapes drawn over the footage's first frame (paper Fig. 6).
+struct ShapeOverlays {
+  std::vector<ShapeOverlay> instants;  ///< empty: no figure
+  /// What they are, for the caption and the PNG: "simulated centrelines (the fitted E and alpha) at
+  /// 9 instants over one period".
+  std::string description;
+  std::string problem;  ///< why `instants` is empty (shown as a note); empty: not asked for
+};
+
 struct ReportInput {
   std::string out_dir;  ///< report.html and figures/ are written here
   std::string title = "flexid report";
-  std::string video;        ///< the footage (its first frame under the beam shapes); may be empty
-  std::string experiment;   ///< experiment.yaml (beam shapes); may be empty
-  std::string calibration;  ///< calibration.yaml (world -> pixels for the shapes); may be empty
+  std::string video;  ///< the footage: named on the page, its first frame under the shapes; may be empty
   std::string track_csv, identify_json, fit_json, trace_csv;  ///< empty: not given
   std::vector<StageStatus> stages;  ///< from `flexid run`; empty: inferred from the files
   /// Known true values to compare with (keys youngs_modulus_pa, alpha_per_s, beta_s, f1_hz, ...).
   std::map<std::string, double> truth;
   std::string truth_source;  ///< where the truth came from
+  ShapeOverlays shapes;      ///< Fig. 6 (apps/shape_overlays.h makes the beam's)
 };
 
 struct ReportOutput {

@@ -7,6 +7,7 @@
 
 #include "experiment_yaml.h"
 #include "input_error.h"
+#include "shape_overlays.h"
 #include "verbs.h"
 
 namespace flexid::app {
@@ -25,13 +26,12 @@ report::ReportOutput run_report(const ReportArgs& a) {
   in.out_dir = a.dir;
   in.title = a.title;
   in.video = a.video;
-  in.experiment = a.experiment;
-  in.calibration = a.calibration;
   const fs::path d(a.dir);
   in.track_csv = (d / "track.csv").string();
   in.identify_json = (d / "identify.json").string();
   in.fit_json = (d / "fit.json").string();
   if (fs::exists(d / "trace.csv")) in.trace_csv = (d / "trace.csv").string();
+  in.shapes = beam_shape_overlays(a.experiment, a.calibration, read_fitted_beam(in.fit_json, in.identify_json));
   if (!a.truth.empty()) {
     in.truth = read_truth(a.truth);
     in.truth_source = a.truth;

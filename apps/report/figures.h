@@ -1,0 +1,45 @@
+// The report's figures. Each function adds its interactive figure (a Vega-Lite spec) and the
+// gnuplot commands of its PNG copy to a FigureSet, or a note saying why it could not be drawn.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "report/gnuplot.h"
+#include "report/report_data.h"
+
+namespace flexid::app::report {
+
+struct Figure {
+  std::string id;       ///< the page element's id, e.g. "fig-spectrum"
+  std::string title;    ///< its heading
+  std::string caption;  ///< what it shows
+  std::string png;      ///< its PNG copy's file name in figures/
+  nlohmann::json spec;  ///< the Vega-Lite specification
+};
+
+/// What the figure functions add to.
+struct FigureSet {
+  explicit FigureSet(const std::filesystem::path& figures_dir) : dir(figures_dir), gnuplot(figures_dir) {}
+  std::filesystem::path dir;  ///< figures/
+  std::vector<Figure> figures;
+  Gnuplot gnuplot;                 ///< the PNG copies of the interactive figures
+  std::vector<std::string> pngs;   ///< PNGs written directly (OpenCV), paths
+  std::vector<std::string> notes;  ///< what could not be drawn, and why
+};
+
+/// Paper Fig. 8 (beam): measured and fitted x, y over time, the residual below.
+void add_path_time_figure(const ReportData& d, FigureSet* out);
+/// Paper Figs. 3, 13: the amplitude spectrum of identify's signal with the identified modes.
+void add_spectrum_figure(const ReportData& d, FigureSet* out);
+/// Paper Fig. 12: the detrended signal, its peaks and the first mode's decay envelope.
+void add_decay_figure(const ReportData& d, FigureSet* out);
+/// Paper Fig. 10 (beam): the tip path in the plane, measured and fitted.
+void add_path_plane_figure(const ReportData& d, FigureSet* out);
+/// Paper Fig. 6: the shapes over the footage's first frame, with the tracked marker at those instants.
+void add_shapes_figure(const ReportData& d, const ShapeOverlays& shapes, const std::string& video, FigureSet* out);
+
+}  // namespace flexid::app::report

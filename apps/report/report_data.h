@@ -1,0 +1,69 @@
+// What the stages left, read once into one value that every figure and table of the report draws
+// from: the track, identify's modes, the fit, and the marker's path measured and fitted.
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "report/numeric_csv.h"
+#include "report/report.h"
+#include "track_csv.h"
+
+namespace flexid::app::report {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// A mode as identify.json gives it; NaN where a key is absent.
+struct Mode {
+  double f = kNaN, f_std = kNaN, zeta = kNaN, zeta_std = kNaN;
+  double sigma = kNaN;  ///< decay rate [1/s]: decay_rate_per_s, else zeta 2 pi f
+  double delta = kNaN;  ///< log_decrement
+  struct Peak {
+    double t_s, amplitude;
+  };
+  std::vector<Peak> peaks;  ///< the decay's peaks when identify.json lists them (`peaks`)
+};
+
+/// The track's frames: how many, how many found, their quality and rate.
+struct TrackStats {
+  long frames = 0, found = 0;
+  double quality_sum = 0.0;
+  double fps = kNaN;
+};
+
+/// The marker in the world frame [m]: from the fit's trace (measured and fitted) or, without one,
+/// the track's valid frames (measured only). One entry per row, NaN where a value is absent (a lost
+/// frame, a track without z, no fit).
+struct TipPath {
+  std::vector<double> t, x, y, z, x_fit, y_fit, z_fit;
+  bool fitted = false;  ///< from the trace
+  bool has_z() const;      ///< a measured z somewhere
+  bool has_z_fit() const;  ///< a fitted z somewhere
+  size_t size() const { return t.size(); }
+};
+
+struct ReportData {
+  std::vector<StageStatus> stages;  ///< the input's, with the stage files' problems added
+  std::vector<std::string> notes;   ///< what could not be read besides a stage (the trace)
+  std::optional<TrackTable> track;
+  nlohmann::json id, fit;  ///< identify.json, fit.json; null when absent or unreadable
+  std::string signal_name = "y_m";  ///< identify's signal
+  Samples signal;                   ///< its valid samples in the track
+  TrackStats stats;
+  std::vector<Mode> modes;
+  double f1 = kNaN;  ///< the first mode's frequency [Hz]
+  TipPath path;
+};
+
+/// Reads every stage file the input names. Never throws: a file that cannot be read is its stage's
+/// failure (or, for the trace, a note).
+ReportData read_report_data(const ReportInput& input);
+
+/// j[key] when it is a number, else NaN.
+double json_number(const nlohmann::json& j, const std::string& key);
+
+}  // namespace flexid::app::report

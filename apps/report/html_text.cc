@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 
 namespace flexid::app::report {
 
@@ -50,6 +52,14 @@ std::string base64(const std::vector<unsigned char>& in) {
     out += '=';
   }
   return out;
+}
+
+std::string png_data_uri(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return "";
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.empty()) return "";
+  return "data:image/png;base64," + base64(bytes);
 }
 
 }  // namespace flexid::app::report

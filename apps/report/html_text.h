@@ -13,4 +13,7 @@ std::string fmt(double v, int digits = 4);
 
 std::string base64(const std::vector<unsigned char>& bytes);
 
+/// `data:image/png;base64,...` of a PNG file; empty when it cannot be read.
+std::string png_data_uri(const std::string& file);
+
 }  // namespace flexid::app::report

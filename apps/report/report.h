@@ -10,6 +10,8 @@
 
 #include <opencv2/core/types.hpp>
 
+#include "report/chart_assets.h"
+
 namespace flexid::app::report {
 
 /// What happened to one stage of `flexid run` (track, identify, fit).
@@ -46,6 +48,9 @@ struct ReportInput {
   std::map<std::string, double> truth;
   std::string truth_source;  ///< where the truth came from
   ShapeOverlays shapes;      ///< Fig. 6 (apps/shape_overlays.h makes the beam's)
+  /// The charting library inlined into the page; with an empty script the page shows the PNG
+  /// figures instead and says why (`problem`).
+  ChartLibrary charts = chart_library();
 };
 
 struct ReportOutput {

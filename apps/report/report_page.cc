@@ -1,9 +1,9 @@
 // The report's HTML page around its tables and figures.
 #include "report/report_page.h"
 
+#include <filesystem>
 #include <sstream>
 
-#include "report/chart_assets.h"
 #include "report/html_text.h"
 
 namespace flexid::app::report {
@@ -17,6 +17,7 @@ const char* const kStyle =
     "tr.failed td{background:#fde2e2}tr.notrun td{color:#888}tr.ok td:nth-child(2){color:#176117}\n"
     ".fig{margin:12px 0 26px 0}.caption{font-size:13px;color:#444;margin:4px 0}\n"
     ".note{background:#fff6d6;padding:6px 10px;border-left:4px solid #e0b000;margin:6px 0;font-size:13px}\n"
+    "img.png-figure{max-width:100%;border:1px solid #ddd}\n"
     "#script-errors{color:#b00000;white-space:pre-wrap}\n"
     "body.only .fig{display:none}body.only .fig.shown{display:block}body.only .text{display:none}\n";
 
@@ -35,7 +36,8 @@ const char* const kRender =
     "    const ids = Object.keys(FLEXID_SPECS);\n"
     "    document.body.dataset.plotsExpected = String(ids.length);\n"
     "    if (typeof vega === 'undefined' || typeof vegaLite === 'undefined') {\n"
-    "      errors.push('the charting library is not in this page'); show(); document.body.dataset.plotsRendered = '0';\n"
+    "      if (!FLEXID_PNG_FALLBACK) errors.push('the charting library is not in this page');\n"
+    "      show(); document.body.dataset.plotsRendered = '0';\n"
     "      return; }\n"
     "    for (const id of ids) {\n"
     "      try {\n"
@@ -63,11 +65,19 @@ std::string specs_literal(const std::vector<Figure>& figs) {
   return text;
 }
 
-// One figure's box: heading, the element the script renders into, caption and a link to the PNG.
-std::string figure_box(const Figure& f) {
+// One figure's box: heading, the element the script renders into (or, without the library, its
+// PNG inlined), caption and a link to the PNG.
+std::string figure_box(const Figure& f, const std::filesystem::path& dir, bool png_fallback) {
   std::ostringstream h;
   h << "<div class=\"fig\" id=\"box-" << f.id << "\"><h2>" << html_escape(f.title) << "</h2>\n<div id=\"" << f.id
     << "\" class=\"plot\"></div>\n";
+  if (png_fallback) {
+    const std::string uri = png_data_uri((dir / f.png).string());
+    if (uri.empty())
+      h << "<div class=\"note\">No PNG copy of this figure (see the notes above).</div>\n";
+    else
+      h << "<img class=\"png-figure\" alt=\"" << html_escape(f.title) << "\" src=\"" << uri << "\">\n";
+  }
   h << "<p class=\"caption\">" << html_escape(f.caption) << " PNG: <a href=\"figures/" << f.png << "\">figures/"
     << f.png << "</a></p></div>\n";
   return h.str();
@@ -77,7 +87,8 @@ std::string figure_box(const Figure& f) {
 
 std::string report_page(const ReportInput& in, const ReportData& d, const FigureSet& figures,
                         const std::vector<std::string>& notes) {
-  const ChartLibrary lib = chart_library();
+  const ChartLibrary& lib = in.charts;
+  const bool png_fallback = lib.script.empty();
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>" << html_escape(in.title)
     << "</title>\n<style>\n" << kStyle << "</style>\n</head>\n<body>\n<div class=\"text\"><h1>"
@@ -86,20 +97,22 @@ std::string report_page(const ReportInput& in, const ReportData& d, const Figure
   h << "<h2>Stages</h2>\n"
     << stage_table(d.stages) << "<h2>Parameters</h2>\n"
     << parameter_table(d, in.truth, in.truth_source);
-  if (!lib.problem.empty())
-    h << "<div class=\"note\">Interactive figures unavailable: " << html_escape(lib.problem)
-      << ". The PNG figures in figures/ are complete.</div>\n";
+  if (png_fallback)
+    h << "<div class=\"note\">Interactive figures unavailable: "
+      << html_escape(lib.problem.empty() ? "the charting library is empty" : lib.problem)
+      << ". The figures below are their PNG copies (also in figures/).</div>\n";
   for (const std::string& n : notes) h << "<div class=\"note\">" << html_escape(n) << "</div>\n";
-  h << "<pre id=\"script-errors\"></pre>\n<p class=\"caption\">Drag to pan, wheel to zoom, double-click to reset. "
-       "PNG copies for a paper are beside this page in figures/.</p></div>\n";
-  for (const Figure& f : figures.figures) h << figure_box(f);
+  h << "<pre id=\"script-errors\"></pre>\n<p class=\"caption\">"
+    << (png_fallback ? "" : "Drag to pan, wheel to zoom, double-click to reset. ")
+    << "PNG copies for a paper are beside this page in figures/.</p></div>\n";
+  for (const Figure& f : figures.figures) h << figure_box(f, figures.dir, png_fallback);
   h << "<div class=\"text\"><h2>About</h2><p class=\"caption\">Made by flexid; interactive figures by "
     << html_escape(lib.names.empty() ? "(none)" : lib.names)
     << " (BSD-3-Clause), inlined below with their licences.</p></div>\n"
     << "<!--\n" << html_escape(lib.licences) << "\n-->\n";
   h << "<script>\n" << lib.script << "\n</script>\n";
-  h << "<script>\nconst FLEXID_SPECS = " << specs_literal(figures.figures) << ";\n" << kRender
-    << "</script>\n</body></html>\n";
+  h << "<script>\nconst FLEXID_SPECS = " << specs_literal(figures.figures) << ";\nconst FLEXID_PNG_FALLBACK = "
+    << (png_fallback ? "true" : "false") << ";\n" << kRender << "</script>\n</body></html>\n";
   return h.str();
 }
 

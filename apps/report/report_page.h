@@ -1,5 +1,6 @@
 // The report's HTML page: the stages, the parameter table, the notes and the figures, with the
 // charting library and the script that renders the figures inlined (no file loaded from outside).
+// Without the library the figures' PNG copies are inlined instead and the page says why.
 #pragma once
 
 #include <string>

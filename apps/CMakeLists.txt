@@ -16,6 +16,8 @@ add_library(flexid_cli STATIC
   report/figure_decay.cc
   report/figure_path_plane.cc
   report/figure_path_time.cc
+  report/figure_pixels.cc
+  report/figure_plate.cc
   report/figure_shapes.cc
   report/figure_spectrum.cc
   report/gnuplot.cc
@@ -25,6 +27,7 @@ add_library(flexid_cli STATIC
   report/report.cc
   report/report_data.cc
   report/report_page.cc
+  report/time_series.cc
   report/vega_spec.cc
   report/verb_report.cc
   shape_overlays.cc

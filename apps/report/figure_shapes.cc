@@ -150,7 +150,7 @@ void shapes_figure(const ReportData& d, const ShapeOverlays& shapes, const std::
   if (cv::imwrite(png, draw_overlay(frame, shapes, pts))) out->pngs.push_back(png);
   std::string caption = shapes.description;
   if (!caption.empty()) caption[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(caption[0])));
-  out->figures.push_back({"fig-shapes", "Beam shapes over the first frame (paper Fig. 6)",
+  out->figures.push_back({"fig-shapes", std::string(d.plate ? "Plate" : "Beam") + " shapes over the first frame (paper Fig. 6)",
                           caption + ", drawn over the footage's first frame; circles: the tracked marker at those "
                                     "instants.",
                           "fig6_shapes.png", shapes_spec(frame, shapes, pts)});

@@ -1,5 +1,7 @@
 // The report's figures. Each function adds its interactive figure (a Vega-Lite spec) and the
 // gnuplot commands of its PNG copy to a FigureSet, or a note saying why it could not be drawn.
+// Beam and plate share the signal figures (spectrum, decay); the path figures come in a beam
+// (x, y) and a plate (x, y, z) form, chosen by ReportData::plate.
 #pragma once
 
 #include <filesystem>
@@ -39,6 +41,12 @@ void add_spectrum_figure(const ReportData& d, FigureSet* out);
 void add_decay_figure(const ReportData& d, FigureSet* out);
 /// Paper Fig. 10 (beam): the tip path in the plane, measured and fitted.
 void add_path_plane_figure(const ReportData& d, FigureSet* out);
+/// The plate: measured and fitted x, y, z over time, the residuals below.
+void add_plate_time_figure(const ReportData& d, FigureSet* out);
+/// The plate: the tip path in space as three projections (x-y side, x-z top, z-y end view).
+void add_plate_space_figure(const ReportData& d, FigureSet* out);
+/// Measured and fitted marker in pixels (u, v over time), when the trace has pixel columns.
+void add_pixel_figure(const ReportData& d, FigureSet* out);
 /// Paper Fig. 6: the shapes over the footage's first frame, with the tracked marker at those instants.
 void add_shapes_figure(const ReportData& d, const ShapeOverlays& shapes, const std::string& video, FigureSet* out);
 

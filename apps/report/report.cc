@@ -1,4 +1,5 @@
-// write_report: read the stage files, draw the figures, run gnuplot for the PNG copies, write the page.
+// write_report: read the stage files, draw the figures (the beam's or the plate's path figures,
+// then the shared ones), run gnuplot for the PNG copies, write the page.
 #include "report/report.h"
 
 #include <filesystem>
@@ -23,10 +24,18 @@ ReportOutput write_report(const ReportInput& in) {
 
   const ReportData d = read_report_data(in);
   FigureSet figs(dir / "figures");
-  add_path_time_figure(d, &figs);
-  add_spectrum_figure(d, &figs);
-  add_decay_figure(d, &figs);
-  add_path_plane_figure(d, &figs);
+  if (d.plate) {
+    add_plate_time_figure(d, &figs);
+    add_spectrum_figure(d, &figs);
+    add_decay_figure(d, &figs);
+    add_plate_space_figure(d, &figs);
+  } else {
+    add_path_time_figure(d, &figs);
+    add_spectrum_figure(d, &figs);
+    add_decay_figure(d, &figs);
+    add_path_plane_figure(d, &figs);
+  }
+  add_pixel_figure(d, &figs);
   add_shapes_figure(d, in.shapes, in.video, &figs);
   out.figures = static_cast<int>(figs.figures.size());
 

@@ -77,6 +77,9 @@ void read_trace(ReportData* d, const std::string& file) {
     TipPath& p = d->path;
     p = {column("t_s"), column("x_m"), column("y_m"), column("z_m"), column("x_fit_m"), column("y_fit_m"),
          column("z_fit_m"), true};
+    if (t.has("u_px") && t.has("v_px") && t.has("u_fit_px") && t.has("v_fit_px"))
+      d->pixels = {column("t_s"), column("u_px"), column("v_px"), column("u_fit_px"), column("v_fit_px")};
+    if (t.has("z_fit_m")) d->plate = true;
   } catch (const std::exception& e) {
     d->notes.push_back(std::string("trace: ") + e.what());
   }
@@ -156,6 +159,10 @@ ReportData read_report_data(const ReportInput& in) {
     d.signal_name = d.id["signal"].get<std::string>();
   read_track_signals(&d);
   read_modes(&d);
+  if (d.fit.is_object()) {
+    if (d.fit.contains("model") && d.fit["model"] == "plate") d.plate = true;
+    if (json_number(d.fit, "dimensions") == 3) d.plate = true;
+  }
   return d;
 }
 

@@ -46,6 +46,13 @@ struct TipPath {
   size_t size() const { return t.size(); }
 };
 
+/// The marker in footage pixels, measured and fitted (the trace's u_px,v_px,u_fit_px,v_fit_px when
+/// the fit compared pixels through a perspective camera); empty otherwise.
+struct PixelPath {
+  std::vector<double> t, u, v, u_fit, v_fit;
+  size_t size() const { return t.size(); }
+};
+
 struct ReportData {
   std::vector<StageStatus> stages;  ///< the input's, with the stage files' problems added
   std::vector<std::string> notes;   ///< what could not be read besides a stage (the trace)
@@ -57,6 +64,8 @@ struct ReportData {
   std::vector<Mode> modes;
   double f1 = kNaN;  ///< the first mode's frequency [Hz]
   TipPath path;
+  PixelPath pixels;
+  bool plate = false;  ///< fit.json says "model": "plate" (or 3 dimensions), or the trace has z_fit_m
 };
 
 /// Reads every stage file the input names. Never throws: a file that cannot be read is its stage's

@@ -5,6 +5,7 @@ flexid_test(test_apps SOURCES
   synth_test.cc
   report_test.cc
   report_run_test.cc
+  report_plate_test.cc
   report_charts_test.cc
   LIBS flexid_cli)
 add_dependencies(test_apps flexid)

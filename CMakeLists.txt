@@ -49,5 +49,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/flexidConfigVersion
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexidConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/flexidConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexid)
 
-# The sample footage, for `flexid demo` from an installed binary (issue 6).
+# The sample footage, for `flexid demo` from an installed binary.
 install(DIRECTORY videos/ DESTINATION ${CMAKE_INSTALL_DATADIR}/flexid/videos)

@@ -1,4 +1,4 @@
-// flexid demo: the README's first command. Runs the whole workflow on the synthetic large-release
+// flexid demo: the README's first command. Runs the whole workflow on a bundled synthetic
 // clip in videos/ and compares what it found with the parameters the clip was rendered with.
 #include "verb_demo.h"
 

@@ -10,5 +10,5 @@ flexid_library(tracker
     src/track_footage.cc
     src/tracker.cc
   PUBLIC_DEPENDS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d)
-# Synthetic footage: the renderer and the footage writer (issue 6).
+# Synthetic footage: the renderer and the footage writer.
 target_sources(flexid_tracker PRIVATE src/render.cc src/video_writer.cc)

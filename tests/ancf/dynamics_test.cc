@@ -118,7 +118,7 @@ TEST(Dynamics, ConvergenceOrderInTimeStep) {
 
 // (6b) Exudyn's ANCFCable2D (8 elements, rho_inf 0.9, 1 ms), released straight at rest: uy(0.25 s)
 // = -0.24241 m, uy(0.5 s) = -0.32982 m, first trough -0.3344 m at 0.404 s, 1.056 Hz over 10 s;
-// within 1.5e-3 m and 0.5 % (the issue). The remaining differences (0.2-0.8 mm) are the peer's
+// within 1.5e-3 m and 0.5 %. The remaining differences (0.2-0.8 mm) are the peer's
 // membrane locking: with the axial term fully integrated (4 Gauss points) flexid reproduces
 // Exudyn's uy(0.5 s) and trough to 1e-4 m (-0.32981, -0.33439 at 0.404 s).
 TEST(Dynamics, ExudynReleaseRun) {

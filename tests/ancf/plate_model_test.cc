@@ -47,7 +47,7 @@ std::vector<double> lambdas(const PlateSpec& s, int count) {
 }
 
 TEST(PlateModel, CantileverPlateFrequenciesMatchRitzValues) {
-  // Converged Ritz values for the CFFF Kirchhoff plate, nu = 0.3 (issue 7's references). The
+  // Converged Ritz values for the CFFF Kirchhoff plate, nu = 0.3 (references). The
   // conforming bicubic element converges from above; the first three within 1 % on the 8 x 4 mesh
   // (4 x 2 for the first two), the next two within 3 %.
   struct Case {
@@ -242,8 +242,8 @@ TEST(PlateModel, IterationMatrixIsTheResidualsJacobian) {
 TEST(PlateModel, PaperPlateFrequencies) {
   // The paper's plate (400 x 204 x 0.4 mm steel, E = 200 GPa, 400 g at the free edge's centre).
   // Bare: f1 = 3.4403 / a^2 sqrt(D / rho h) / 2 pi = 2.090 Hz (Ritz). With the 400 g and no gravity,
-  // a Rayleigh estimate with the static deflection shape gives 0.78 Hz; sagging under gravity the
-  // issue expects about 1.1 Hz (the paper measured about 1.2 Hz). Tolerances: 1 %, 5 %, 15 %.
+  // a Rayleigh estimate with the static deflection shape gives 0.78 Hz; sagging under gravity about
+  // 1.1 Hz is expected (the paper measured about 1.2 Hz). Tolerances: 1 %, 5 %, 15 %.
   const double D = 2e11 * std::pow(0.4e-3, 3) / (12 * 0.91);
   const double f_bare = 3.4403 / 0.16 * std::sqrt(D / (7850 * 0.4e-3)) / (2 * M_PI);
   PlateSpec bare = paper_plate(4, 2, false);

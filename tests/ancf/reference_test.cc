@@ -29,7 +29,7 @@ std::vector<Mode> modes_about_straight(const CantileverSpec& b, int count) {
 
 // (1) Bare cantilever, no gravity, linearised about straight: beta L = 1.87510, 4.69409, 7.85476
 // (1 + cosh cos = 0). Cubic Hermite elements converge as h^4 in frequency: at 8 elements modes 1
-// and 2 are within 1e-5 and 1e-4, so 0.1 % (the issue's bound) has a wide margin; mode 3 within 0.1 %.
+// and 2 are within 1e-5 and 1e-4, so 0.1 % (the required bound) has a wide margin; mode 3 within 0.1 %.
 TEST(Reference, BareCantileverFrequencies) {
   const CantileverSpec b = paper_beam(8, 0.0, 0.0);
   const auto modes = modes_about_straight(b, 3);
@@ -52,7 +52,7 @@ TEST(Reference, TipMassAndRotaryInertiaFrequencies) {
   for (const Case& c : cases) {
     const auto roots = identify::cantilever_frequency_parameters(c.mu, c.j, 2);
     ASSERT_EQ(roots.size(), 2u);
-    EXPECT_NEAR(roots[0], c.l1, 2e-6);  // the issue's published roots, 7 digits
+    EXPECT_NEAR(roots[0], c.l1, 2e-6);  // the published roots, 7 digits
     EXPECT_NEAR(roots[1], c.l2, 2e-6);
     CantileverSpec b = paper_beam(8, 0.0, 0.0);
     const double rhoAL = b.mass_per_length_kg_m() * b.length_m;
@@ -76,7 +76,7 @@ TipResult static_tip(const CantileverSpec& b, const Eigen::Vector2d& force) {
 
 // (3a) Mattiasson (1981), the inextensible elastica under a transverse tip force, k = P L^2 / EI.
 // The paper's wire has EA / EI = 16 / d^2 = 1.6e7 m^-2: the axial strain P / EA is below 4e-6 at
-// k = 10, its effect on u, v below 1e-5 relative. 16 elements; 0.1 % as in the issue (the table
+// k = 10, its effect on u, v below 1e-5 relative. 16 elements; 0.1 % as required (the table
 // has 5 digits: 2e-5 relative at worst).
 TEST(Reference, MattiassonElastica) {
   struct Row { double k, v, u, rot; };
@@ -125,7 +125,7 @@ Eigen::Vector2d elastica_tip(double L, double EA, double EI, double P) {
 }
 
 // (3b) The extensible case: L = 2, b = h = 0.1, E = 2.07e11, P = 3 EI / L^2: u = -0.508537304,
-// v = -1.207239855 (the issue). The ODE above reproduces them to 1e-8; the FE with 64 elements
+// v = -1.207239855. The ODE above reproduces them to 1e-8; the FE with 64 elements
 // must be within 1e-5 relative (its discretisation error is ~1e-7 there).
 TEST(Reference, ExtensibleElastica) {
   CantileverSpec b;
@@ -151,7 +151,7 @@ TEST(Reference, ExtensibleElastica) {
 
 // (6a) Exudyn's ANCFCable2D on the same model (8 elements, 20 g point mass, gravity): the static tip
 // displacement (-0.1131, -0.2522) m within 1.5e-3 m, and the linearised frequencies about that
-// equilibrium 1.093, 8.89, 54.2 Hz within 0.5 % (the issue's bounds; Exudyn's numbers have 3-4 digits).
+// equilibrium 1.093, 8.89, 54.2 Hz within 0.5 % (the required bounds; Exudyn's numbers have 3-4 digits).
 // Modes 2 and 3 differ by more with flexid's default integration, and that is membrane locking in
 // the peer: with the axial term fully integrated (3 or 4 Gauss points, as Exudyn does) flexid gives
 // Exudyn's 8.89 and 54.2 Hz; with 2 axial points (flexid's default) 8 elements already give the

@@ -39,8 +39,8 @@ class Run : public ::testing::Test {
   const fs::path sample_ = fs::path(FLEXID_SOURCE_DIR) / "videos" / "small_release";
 };
 
-// truth.yaml: E 200 GPa, alpha 0.2 1/s. Asked: E within 0.5 % and alpha within 10 % (issue 6's
-// "done" bar); on this clip both land within 0.01 %.
+// truth.yaml: E 200 GPa, alpha 0.2 1/s. Asked: E within 0.5 % and alpha within 10 % (the acceptance
+// bars); on this clip both land within 0.01 %.
 TEST_F(Run, RecoversTheSmallReleaseTruth) {
   if (std::getenv("FLEXID_SANITIZED")) GTEST_SKIP() << "a whole tracked and fitted clip: Release only";
   ASSERT_EQ(run((sample_ / "experiment.yaml").string()), 0) << slurp(dir_ / "err.txt");

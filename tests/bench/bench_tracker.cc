@@ -1,4 +1,4 @@
-// Throughput of the tracker on 640 x 480 8-bit footage (issue 4):
+// Throughput of the tracker on 640 x 480 8-bit footage:
 //  - BM_TrackOnly: tracking alone on frames already decoded (one thread), frames/s;
 //  - BM_DecodeOnly/<codec>: cv::VideoCapture (FFmpeg) reading the file, nothing else: the baseline;
 //  - BM_FlexidTrack/<codec>: the whole `flexid track` (run_track: open, decode, grey, detect, track,

@@ -15,7 +15,7 @@ TEST(CantileverFrequency, BareCantileverRoots) {
 }
 
 TEST(CantileverFrequency, TipMassRoots) {
-  // Published roots (issue 2): mu = 1: 1.247917, 4.031139; mu = 8.1: 0.774537, 3.941198;
+  // Published roots: mu = 1: 1.247917, 4.031139; mu = 8.1: 0.774537, 3.941198;
   // mu = 1, j = 0.1: 1.195670, 2.505060. Printed to 7 digits: tolerance 1e-6.
   auto r = cantilever_frequency_parameters(1.0, 0.0, 2);
   EXPECT_NEAR(r[0], 1.247917, 1e-6);

@@ -78,7 +78,7 @@ MeasuredPath truth_track(double duration) {
   return testing::synthetic_plate_track(testing::paper_plate(2, 1), 250, duration, 1e-4, 5);
 }
 
-// E within 0.5 % (the tolerance; the stds are ~0.01 %: truth and fit share the model).
+// E within 0.5 % (the required tolerance; the stds are ~0.01 %: truth and fit share the model).
 TEST_F(PlateFitCli, FitsEFromAThreeDimensionalTrack) {
   if (testing::sanitized()) GTEST_SKIP() << "the 3D recovery in fit_plate_test covers the sanitized build";
   const MeasuredPath m = truth_track(3.0);

@@ -94,7 +94,7 @@ Recovery recover(bool with_z, double duration_s) {
   return out;
 }
 
-// Tolerances: E within 0.5 % and alpha within 10 % of the truth (the issue's). With 0.1 mm of noise
+// Tolerances: E within 0.5 % and alpha within 10 % of the truth (the acceptance bars). With 0.1 mm of noise
 // on ~750 frames of a ~9 mm oscillation the stds are ~0.01 % (E) and ~1 % (alpha); truth and fit
 // share mesh and step, so only the noise separates them.
 TEST(PlateFitRecovery, ThreeDimensionalTrackFromFifteenPercentOff) {
@@ -178,7 +178,7 @@ TEST(PlateFitDerivatives, JacobianThroughACameraMatchesCentralDifferences) {
 }
 
 // From pixels alone (the world columns are NaN, so they cannot be read): E within 0.5 % and alpha
-// within 10 % from a start 15 % off (the bars), converged, and the residual the pixel noise
+// within 10 % from a start 15 % off (the acceptance bars), converged, and the residual the pixel noise
 // (0.05 px times the metres per pixel at the target, 0.7 mm/px here: 3.6e-5 m, within 20 %).
 TEST(PlateFitRecovery, OneCameraFromFifteenPercentOff) {
   if (sanitized()) GTEST_SKIP() << "the camera Jacobian covers the sanitized build";

@@ -70,7 +70,7 @@ TEST(FitDerivatives, ResidualsAreSimulatedMinusMeasured) {
   }
 }
 
-// Issue 5, check 1: the paper's case (20 g, released straight, 6 s at 250 fps, 8 elements), noise
+// Check 1: the paper's case (20 g, released straight, 6 s at 250 fps, 8 elements), noise
 // 0.1 mm, start 20 % high in E and alpha = 0: E within 0.3 %, alpha within 5 %. The truth is
 // simulated at half the fit's step (0.5 ms), so the fit does not see its own discretisation.
 TEST(FitRecovery, PaperCaseFromTwentyPercentOff) {
@@ -124,7 +124,7 @@ TEST(FitRecovery, TwentyPercentLowStart) {
   ASSERT_FALSE(s.estimate_log.empty());
 }
 
-// Issue 5, check 2: the camera started 37 ms after the release; t0 found within one frame (4 ms).
+// Check 2: the camera started 37 ms after the release; t0 found within one frame (4 ms).
 TEST(FitRecovery, TimeShiftOf37msWithinOneFrame) {
   const bool light = sanitized();
   const double duration = light ? 0.6 : 3.0;
@@ -143,7 +143,7 @@ TEST(FitRecovery, TimeShiftOf37msWithinOneFrame) {
   EXPECT_GT(s.find("time_shift_s")->std, 0.0);
 }
 
-// Issue 5, check 1 (second half): the reported standard deviations cover the true error in about
+// Check 1 (second half): the reported standard deviations cover the true error in about
 // 95 % of seeded trials. A cheaper configuration than the paper's (4 elements, 1.5 s at 250 fps,
 // truth and fit on the same model so that only the noise separates them), noise 0.1 mm. With
 // n = 40 trials the number inside +-1.96 std is Binomial(40, 0.95): >= 34 fails with probability
@@ -198,10 +198,10 @@ double period_of(const std::vector<double>& t, const std::vector<double>& v) {
   return (up.back() - up.front()) / static_cast<double>(up.size() - 1);
 }
 
-// Issue 5, check 3: a small-amplitude track (released from the gravity equilibrium under an extra
+// Check 3: a small-amplitude track (released from the gravity equilibrium under an extra
 // 5 mN on the tip) agrees with the gravity-aware linear E: the E for which the first eigenfrequency
 // of ancf's linearized_modes about the sagging equilibrium equals the track's frequency, found by
-// bisection here. Within 0.5 % (the issue's tolerance; the amplitude's nonlinearity and the
+// bisection here. Within 0.5 % (the required tolerance; the amplitude's nonlinearity and the
 // period estimate's resolution are both far below it).
 TEST(FitRecovery, SmallAmplitudeAgreesWithGravityAwareLinearE) {
   if (sanitized()) GTEST_SKIP() << "Release only";

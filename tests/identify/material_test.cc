@@ -11,7 +11,7 @@ namespace {
 TEST(Rayleigh, PaperNumbers) {
   // omega1 = 6.7, omega2 = 33 rad/s, zeta1 = zeta2 = 0.002 (section 4). By eq. (4):
   // alpha = 2*6.7*33*0.002*(33-6.7)/(33^2-6.7^2) = 0.022266, beta = 2*0.002*(33-6.7)/(33^2-6.7^2) = 1.0075e-4.
-  // The paper prints beta = 1e-5 s: a factor 10 off its own formula (README).
+  // The paper prints beta = 1e-5 s: a factor 10 off its own formula (docs/identification.md).
   const Rayleigh r = rayleigh_from_two_modes(6.7, 0.002, 33.0, 0.002);
   EXPECT_NEAR(r.alpha_per_s, 0.0223, 5e-5);
   EXPECT_NEAR(r.beta_s, 1.01e-4, 5e-7);

@@ -46,7 +46,7 @@ TEST(CameraModel, ValidateRefusesBadModels) {
 
 // Seven views (six tilted, one in the beam's plane, facing the camera at 0.6 m). The plane view's
 // scale is Z / f = 0.6 / 800 m per px exactly (a fronto-parallel plane through a pinhole); the
-// calibration must recover it within 0.1 % (issue 4). The reprojection RMS bound, 0.2 px, is what
+// calibration must recover it within 0.1 %. The reprojection RMS bound, 0.2 px, is what
 // cornerSubPix achieves on these rendered boards (0.09 px at 3 x 3 supersampling, 0.15 at 2 x 2).
 TEST(Checkerboard, SyntheticBoardWithKnownDistortionRecoversTheScale) {
   const cv::Size size(640, 480);

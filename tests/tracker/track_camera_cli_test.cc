@@ -77,7 +77,7 @@ std::string camera_yaml(const PerspectiveCamera& c, cv::Size size) {
 // exactly camera.project(world); the ring is drawn round, not as the ellipse a tilted disk would
 // image, which keeps the perspective bias of a disk's centroid out of this test. x_m, y_m must come
 // back within 0.05 px of the truth in pixel units (error in m x the camera's local pixels per
-// metre): the tracker's centre is good to ~0.02 px on such footage (README "Accuracy"; read noise
+// metre): the tracker's centre is good to ~0.02 px on such footage (docs/tracker.md "Accuracy"; read noise
 // 1 %, an uneven background), and the ray adds nothing (it is exact to 1e-9 m, see
 // perspective_camera_test.cc). The scale along the path changes by more than 10 % (checked): no
 // single metres_per_px could stand for it.

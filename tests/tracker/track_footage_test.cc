@@ -50,7 +50,7 @@ class TrackFootage : public testing::CliTest {
 };
 
 // Positions to 0.05 px (the renderer's targets with noise sigma 1 grey level: the tracker's
-// centres are good to ~0.01-0.02 px; README "Accuracy").
+// centres are good to ~0.01-0.02 px; docs/tracker.md "Accuracy").
 TEST_F(TrackFootage, FollowsTwoTargetsAndSummarisesTheLostRun) {
   TrackingOptions o;
   o.detect.count = 2;

@@ -81,7 +81,7 @@ Result run(const Conditions& c, int n, unsigned seed = 1) {
   return r;
 }
 
-// Tolerances from issue 4; the error of the renderer's own truth (8x8 supersampling of sharp
+// Tolerances; the error of the renderer's own truth (8x8 supersampling of sharp
 // edges) is below 0.003 px, so these bound the tracker.
 TEST(TargetTracking, CleanFootageWithin002px) {
   const Result r = run({}, test::frames(1000, 200));
@@ -166,7 +166,7 @@ TEST(TargetTracking, OcclusionIsReportedAndDistractorsNeverCaptureTheTrack) {
   EXPECT_EQ(wrong, 0) << "no found point away from the target";
 }
 
-/// Issue 4's pixel-locking test: on a slow drift over 3 px the fractional parts of the estimates
+/// The pixel-locking test: on a slow drift over 3 px the fractional parts of the estimates
 /// are spread evenly over ten bins. chi^2 with 9 degrees of freedom below 27.9 (p = 0.001 for a
 /// uniform sample); the bias per truth-fraction bin is printed and bounded by 0.01 px.
 TEST(TargetTracking, NoPixelLockingOnASlowDrift) {

@@ -20,7 +20,7 @@ using Vector2 = Eigen::Matrix<T, 2, 1>;
 
 /// Gauss points per element for the two parts of the strain energy. The axial part is integrated
 /// with fewer points than its polynomial degree would need: that removes the membrane locking of a
-/// slender beam (L/d = 400), as the convergence table in the README shows.
+/// slender beam (L/d = 400), as the convergence table in docs/ancf.md shows.
 struct BeamIntegration {
   int axial_points = 2;    ///< for EA/2 eps^2
   int bending_points = 3;  ///< for EI/2 kappa^2 (exact to degree 5; 4 changes the results by < 1e-6)

@@ -28,7 +28,7 @@ using MatrixXT = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
 /// A thin plate bent into a curved shape has small but spurious membrane strains in the bicubic
 /// interpolation, and a stiffness E h against the bending stiffness E h^3 / 12 makes them lock the
 /// element; the linear-in-p1 eps_11 (2 points along, as in the beam) removes that for bending along
-/// the length (the Sze strip in the README shows the locking of full 4 x 4 integration). Uniform 2 x 2
+/// the length (the Sze strip in docs/ancf.md shows the locking of full 4 x 4 integration). Uniform 2 x 2
 /// reduced integration would leave zero-energy in-plane modes in the mesh.
 struct PlateIntegration {
   int membrane_along = 2;   ///< points along p1 for eps_11 (along p2 for eps_22)

@@ -82,8 +82,13 @@ TEST_F(PlateRun, SynthThenRunRecoversTheTruthThroughOneCamera) {
   }
   EXPECT_GT(rows, 200);
   EXPECT_LT(std::sqrt(ss / rows), 0.3);
+  // The report has the plate's figures (the paper's Figs. 10, 11: the tip path in space, x, y, z over
+  // time) and the measured-vs-fitted pixels, each with its PNG.
   const std::string html = slurp(out / "report.html");
-  EXPECT_NE(html.find("z_fit_m"), std::string::npos) << "the report draws the plate's z";
+  for (const char* id : {"fig-plate-space", "fig-plate-time", "fig-pixels"})
+    EXPECT_NE(html.find(id), std::string::npos) << id;
+  for (const char* png : {"fig10_plate_space.png", "fig11_plate_time.png", "fig_pixels.png"})
+    EXPECT_TRUE(fs::exists(out / "figures" / png)) << png;
 }
 
 // The target in the rendered frames sits where the truth says: the tracker's centres against the

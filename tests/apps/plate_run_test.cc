@@ -118,6 +118,21 @@ TEST_F(PlateRun, TrackedTargetIsAtTheProjectedTruth) {
   EXPECT_LT(std::sqrt(ss / n), 0.3);
 }
 
+// `flexid demo --plate`: the whole workflow on the bundled 5 s clip (MJPG, 640 x 480, 100 fps), E and
+// alpha against its truth.yaml with the bars above (measured: E +0.025 %, alpha -3.4 %).
+TEST_F(PlateRun, DemoPlateRecoversTheBundledTruth) {
+  if (sanitized()) GTEST_SKIP() << "a whole tracked and fitted plate clip: Release only";
+  const fs::path out = dir_ / "demo";
+  ASSERT_EQ(flexid("demo --plate --out " + out.string() + " >" + (dir_ / "stdout.txt").string()), 0)
+      << slurp(dir_ / "err.txt");
+  const nlohmann::json fit = nlohmann::json::parse(slurp(out / "fit.json"));
+  EXPECT_NEAR(fit["youngs_modulus_pa"].get<double>(), 2.0e11, 0.005 * 2.0e11);
+  EXPECT_NEAR(fit["alpha_per_s"].get<double>(), 0.05, 0.1 * 0.05);
+  const std::string summary = slurp(dir_ / "stdout.txt");
+  EXPECT_NE(summary.find("plate.avi"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("report:"), std::string::npos) << summary;
+}
+
 TEST(PlateDemo, TheBundledPlateSampleIsThere) {
   const fs::path s = fs::path(FLEXID_SOURCE_DIR) / "videos" / "plate";
   for (const char* f : {"plate.avi", "truth.yaml", "experiment.yaml", "calibration.yaml", "truth.csv"})

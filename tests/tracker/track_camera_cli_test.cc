@@ -108,11 +108,16 @@ TEST_F(TrackCameraCli, OnePerspectiveCameraGivesTheRayOnTheWorldPlane) {
       target.centre_px = ideal.project(X);
       s.targets.push_back(target);
       w.write(r.render({s}, i, t));
-      ppm_min = std::min(ppm_min, cam.pixels_per_metre(X));
-      ppm_max = std::max(ppm_max, cam.pixels_per_metre(X));
       distortion = std::max(distortion, cv::norm(cam.project(X) - ideal.project(X)));
     }
     w.commit();
+  }
+  // The scale over the designed path (its 40 frames, however many are rendered).
+  for (int i = 0; i < 40; ++i) {
+    const double t = i / fps, e = std::exp(-t / 0.5), ph = 2 * M_PI * 5.0 * t;
+    const cv::Point3d X(0.06 + 0.08 * e * std::cos(ph), 0.04 * e * std::sin(ph + 0.4), 0.0);
+    ppm_min = std::min(ppm_min, cam.pixels_per_metre(X));
+    ppm_max = std::max(ppm_max, cam.pixels_per_metre(X));
   }
   const Outcome o = run("track " + p("frames") + " --calibration " + p("cam.yaml") + " -o " + p("t.csv"));
   ASSERT_EQ(o.code, 0) << o.err;

@@ -16,11 +16,6 @@ class FootageError : public std::runtime_error {
  public:
   FootageError(const std::string& what, long frames_read) : std::runtime_error(what), frames_read_(frames_read) {}
   long frames_read() const { return frames_read_; }
-  /// Replaces the frame rate (the `--fps` override); notes the change when the footage claimed another.
-  void override_fps(double fps);
-  /// True when every read() returns a buffer of its own (not reused by the next read), so a consumer
-  /// may keep it without a copy.
-  virtual bool fresh_frames() const { return false; }
 
  private:
   long frames_read_;

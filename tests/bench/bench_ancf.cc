@@ -63,7 +63,7 @@ BandedMatrix sag_iteration_matrix(const CantileverModel& model) {
 
 // Forming the iteration matrix (8 element Jacobians, assembly, tip body).
 void BM_IterationMatrix8(benchmark::State& state) {
-  const CantileverModel model(paper_case().beam);
+  const CantileverModel model(paper_case().structure);
   const Eigen::VectorXd q = model.reference_configuration();
   BandedMatrix S = model.make_matrix();
   for (auto _ : state) {
@@ -75,7 +75,7 @@ BENCHMARK(BM_IterationMatrix8)->Unit(benchmark::kNanosecond);
 
 // Factorisation of the 32 x 32 iteration matrix: banded (Cholesky, what the integrator uses) and dense.
 void BM_FactorBanded32(benchmark::State& state) {
-  const CantileverModel model(paper_case().beam);
+  const CantileverModel model(paper_case().structure);
   const BandedMatrix S = sag_iteration_matrix(model);
   BandedLU lu;
   for (auto _ : state) benchmark::DoNotOptimize(lu.factorize(S));
@@ -83,7 +83,7 @@ void BM_FactorBanded32(benchmark::State& state) {
 BENCHMARK(BM_FactorBanded32)->Unit(benchmark::kNanosecond);
 
 void BM_FactorDense32(benchmark::State& state) {
-  const CantileverModel model(paper_case().beam);
+  const CantileverModel model(paper_case().structure);
   const Eigen::MatrixXd S = sag_iteration_matrix(model).to_dense();
   Eigen::PartialPivLU<Eigen::MatrixXd> lu(S.rows());
   for (auto _ : state) {
@@ -94,7 +94,7 @@ void BM_FactorDense32(benchmark::State& state) {
 BENCHMARK(BM_FactorDense32)->Unit(benchmark::kNanosecond);
 
 void BM_ResidualEvaluation8(benchmark::State& state) {
-  const CantileverModel model(paper_case().beam);
+  const CantileverModel model(paper_case().structure);
   const Eigen::VectorXd q = model.reference_configuration(), v = Eigen::VectorXd::Constant(q.size(), 0.1);
   Eigen::VectorXd r;
   for (auto _ : state) {

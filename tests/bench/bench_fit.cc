@@ -41,7 +41,7 @@ void BM_Simulation6sJet(benchmark::State& state) {
   p.alpha_per_s = Jet(0.02);
   p.alpha_per_s.v[1] = 1e-2;
   for (auto _ : state) {
-    auto path = ancf::simulate_marker<Jet>(model, ex, p);
+    auto path = ancf::simulate_marker(model, ex, p);
     benchmark::DoNotOptimize(path.position_m.back());
   }
   state.counters["simulations_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);

@@ -107,10 +107,11 @@ void FitModel::evaluate(const double* x, double* r, double* J, bool values_only)
     cache_x_.assign(x, x + n);
     cache_has_J_ = false;
     cache_r_.resize(m);
-    const std::unique_ptr<PathSampler> path = simulate(x, jet, default_duration(x));
+    cache_path_.reset();
+    cache_path_ = simulate(x, jet, default_duration(x));
     (jet ? jet_simulations : double_simulations)++;
     if (jet) cache_J_.resize(static_cast<size_t>(m) * n);
-    residuals(*path, x, cache_r_.data(), jet ? cache_J_.data() : nullptr);
+    residuals(*cache_path_, x, cache_r_.data(), jet ? cache_J_.data() : nullptr);
     cache_has_J_ = jet;
   }
   std::copy(cache_r_.begin(), cache_r_.end(), r);
@@ -123,6 +124,7 @@ bool FitModel::try_evaluate(const double* x, double* r, double* J) {
     return true;
   } catch (const std::exception& e) {
     cache_x_.clear();
+    cache_path_.reset();
     ++failed_simulations;
     if (first_failure.empty()) first_failure = e.what();
     return false;
@@ -135,7 +137,11 @@ std::unique_ptr<PathSampler> FitModel::simulate_double(const double* x, double d
 }
 
 void FitModel::fitted(const double* x, std::vector<Eigen::Vector3d>* world, std::vector<Eigen::Vector3d>* predicted) {
-  const std::unique_ptr<PathSampler> path = simulate_double(x, default_duration(x));
+  // The simulation of the last evaluation when it was at x (the solution's), else a new one.
+  const bool cached = cache_path_ && !cache_x_.empty() && std::equal(x, x + L_.n, cache_x_.begin());
+  std::unique_ptr<PathSampler> fresh;
+  if (!cached) fresh = simulate_double(x, default_duration(x));
+  const PathSampler* path = cached ? cache_path_.get() : fresh.get();
   const Correction k = correction(L_, x);
   const double t0 = time_shift(x);
   world->resize(track_.size());

@@ -81,6 +81,7 @@ class FitModel {
   double step_s_;
   std::vector<double> cache_x_, cache_r_, cache_J_;
   bool cache_has_J_ = false;
+  std::unique_ptr<PathSampler> cache_path_;  // the simulation behind the cached residuals
 };
 
 /// The FitModel of an experiment on a structure model (instantiated for the beam and the plate).

@@ -159,7 +159,9 @@ void write_trace(std::ostream& out, const FitRun& f) {
   const identify::MeasuredPath& m = f.measured;
   const identify::FitSummary& s = f.summary;
   const bool plate = s.model == "plate", pixels = s.observation == "camera";
-  const bool world = m.x_m.size() == m.size();
+  // Through a camera the measurement is the pixel: the track's x_m, y_m (the pixel's ray on z = 0)
+  // are not the marker's position when it leaves that plane, so they are not written as measured.
+  const bool world = m.x_m.size() == m.size() && !pixels;
   out << "t_s,x_m,y_m,x_fit_m,y_fit_m" << (plate ? ",z_m,z_fit_m" : "") << (pixels ? ",u_px,v_px,u_fit_px,v_fit_px" : "")
       << "\n";
   char cell[64];

@@ -79,6 +79,8 @@ TEST_F(PlateRun, SynthThenRunRecoversTheTruthThroughOneCamera) {
     for (std::string cell; std::getline(in, cell, ',');) c.push_back(cell.empty() ? NAN : std::stod(cell));
     ss += std::pow(c[7] - c[9], 2) + std::pow(c[8] - c[10], 2);
     EXPECT_NEAR(c[6], 0.102, 2e-3);  // the fitted marker is the near corner
+    // The camera measured pixels: no world coordinates are claimed as measured.
+    EXPECT_TRUE(std::isnan(c[1]) && std::isnan(c[2]) && std::isnan(c[5]));
   }
   EXPECT_GT(rows, 200);
   EXPECT_LT(std::sqrt(ss / rows), 0.3);

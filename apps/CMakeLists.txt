@@ -36,6 +36,7 @@ add_library(flexid_cli STATIC
   shape_overlays.cc
   verb_run.cc
   verb_demo.cc
+  warnings_json.cc
   ${CMAKE_CURRENT_BINARY_DIR}/report/chart_assets.cc
   yaml_section.cc)
 target_include_directories(flexid_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,5 +1,6 @@
 // The error of bad input: a file, where in it, and what was wrong. apps/main.cc prints it on one
-// line and exits with code 2.
+// line and exits with code 2. And the end of a command whose output is written but cannot be
+// trusted: apps/main.cc prints its reason on one line and exits with code 3.
 #pragma once
 
 #include <stdexcept>
@@ -20,6 +21,12 @@ class InputError : public std::runtime_error {
     if (line > 0) s += ":" + std::to_string(line);
     return s + ": " + what;
   }
+};
+
+/// Thrown after every output is written, when the result cannot be trusted (identify/warning.h).
+class UntrustedResult : public std::runtime_error {
+ public:
+  explicit UntrustedResult(const std::string& reason) : std::runtime_error(reason) {}
 };
 
 }  // namespace flexid::app

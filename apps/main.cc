@@ -1,5 +1,6 @@
 // flexid: one binary, a table of subcommands (COLMAP-style). Bad input ends in a one-line error
-// on stderr and exit code 2; no output file is left half-written (apps/atomic_file.h).
+// on stderr and exit code 2; no output file is left half-written (apps/atomic_file.h). A result
+// that is written but cannot be trusted ends in a one-line reason and exit code 3.
 #include <exception>
 #include <iostream>
 #include <string>
@@ -9,6 +10,14 @@
 
 #include "input_error.h"
 #include "verbs.h"
+
+namespace {
+std::string one_line(std::string msg) {
+  for (char& c : msg)
+    if (c == '\n') c = ' ';
+  return msg;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace flexid::app;
@@ -53,14 +62,14 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const UntrustedResult& e) {
+    std::cerr << verb_name << ": untrusted result: " << one_line(e.what()) << std::endl;
+    return 3;
   } catch (const CLI::ParseError& e) {
     std::cerr << "flexid: " << e.what() << " (see flexid --help)" << std::endl;
     return 2;
   } catch (const std::exception& e) {
-    std::string msg = e.what();
-    for (char& c : msg)
-      if (c == '\n') c = ' ';
-    std::cerr << verb_name << ": error: " << msg << std::endl;
+    std::cerr << verb_name << ": error: " << one_line(e.what()) << std::endl;
     return 2;
   }
 }

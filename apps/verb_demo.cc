@@ -111,10 +111,12 @@ void run_demo(const DemoArgs& a) {
   compare("alpha", value(fit, "alpha_per_s"), a_true, 1.0, "1/s", "fit");
   if (std::isfinite(value(id, "youngs_modulus_pa"))) compare("E", value(id, "youngs_modulus_pa"), E_true, 1e-9, "GPa", "identify");
   if (!res.ok) std::cout << "  FAILED:   the " << res.failed_stage << " stage: " << res.error << "\n";
+  for (const std::string& u : res.untrusted) std::cout << "  UNTRUSTED: " << u << "\n";
   std::snprintf(line, sizeof line, "  wall time %.1f s\n", wall);
   std::cout << line;
   std::cout << "  report:   " << fs::absolute(res.report.html).string() << std::endl;
   if (!res.ok) throw InputError(video.string(), "the " + res.failed_stage + " stage failed: " + res.error);
+  if (!res.untrusted.empty()) throw UntrustedResult(untrusted_summary(res));
 }
 
 Verb add_demo(CLI::App& app) {

@@ -14,6 +14,7 @@
 #include "fit_yaml.h"
 #include "input_error.h"
 #include "verbs.h"
+#include "warnings_json.h"
 
 namespace flexid::app {
 
@@ -92,7 +93,8 @@ nlohmann::json fit_json(const identify::FitSummary& s, size_t samples) {
   j["converged"] = s.converged;
   j["correlation_youngs_modulus_alpha"] = number(s.correlation_e_alpha);
   j["termination"] = s.termination;
-  if (!s.warning.empty()) j["warning"] = s.warning;
+  add_warnings(s.warnings, &j);
+  if (!s.trusted()) j["warning"] = identify::untrusted_reason(s.warnings);  // the earlier key, kept
   j["model"] = s.model;
   j["observation"] = s.observation;
   j["dimensions"] = s.dimensions;
@@ -212,10 +214,12 @@ void run_fit(const FitArgs& a) {
     write_file_atomically(a.output, json);
   }
   const identify::FitSummary& s = f.summary;
-  if (!s.warning.empty()) std::cerr << "flexid fit: warning: " << s.warning << std::endl;
+  for (const identify::Warning& w : s.warnings)
+    if (w.severity == identify::Severity::kWarning) std::cerr << "flexid fit: warning: " << w.text << std::endl;
   std::cerr << "flexid fit: E " << s.youngs_modulus_pa << " +- " << s.youngs_modulus_std_pa << " Pa, alpha "
             << s.alpha_per_s << " +- " << s.alpha_std_per_s << " 1/s, " << s.iterations << " iterations, "
             << s.seconds_total << " s" << (a.output.empty() ? "" : "; wrote " + a.output) << std::endl;
+  if (!s.trusted()) throw UntrustedResult(identify::untrusted_reason(s.warnings));
 }
 
 Verb add_fit(CLI::App& app) {

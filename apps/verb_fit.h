@@ -44,9 +44,10 @@ FitRun fit_track(const ExperimentFile& experiment, const TrackTable& track,
 /// TRACE.csv of a fit (docs/formats.md).
 void write_trace(std::ostream& out, const FitRun& fit);
 
-/// Runs the fit and writes FIT.json (and the trace). A fit that does not converge or whose
-/// covariance is rank-deficient is written with "converged": false and a one-line warning on
-/// stderr; bad input or a simulation that cannot run throw InputError.
+/// Runs the fit and writes FIT.json (and the trace). A result that cannot be trusted (not
+/// converged, rank-deficient, an unknown undetermined or at a bound, an implausible E) is written
+/// with "trusted": false and its reason, then UntrustedResult is thrown (exit code 3); bad input or
+/// a simulation that cannot run throw InputError.
 void run_fit(const FitArgs& args);
 
 }  // namespace flexid::app

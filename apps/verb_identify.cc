@@ -14,10 +14,12 @@
 #include "experiment_yaml.h"
 #include "flexid/identify/modal_identification.h"
 #include "flexid/identify/modulus_estimates.h"
+#include "flexid/identify/plausibility.h"
 #include "flexid/identify/rayleigh_estimate.h"
 #include "input_error.h"
 #include "track_csv.h"
 #include "verbs.h"
+#include "warnings_json.h"
 
 namespace flexid::app {
 
@@ -51,6 +53,18 @@ json decrement_json(const identify::DecrementResult& d) {
                      {"log_decrement", b.log_decrement}, {"log_decrement_std", b.log_decrement_std},
                      {"zeta", b.zeta}, {"zeta_std", b.zeta_std}, {"f_hz", b.f_hz}, {"f_std_hz", b.f_std_hz}});
   j["amplitude_bands"] = bands;
+  json w = {{"cycles_per_window", d.cycles_per_window}, {"t_s", json::array()}, {"amplitude", json::array()},
+            {"zeta", json::array()}, {"zeta_std", json::array()}, {"log_decrement", json::array()},
+            {"log_decrement_std", json::array()}};
+  for (const auto& x : d.windows) {
+    w["t_s"].push_back(x.t_s);
+    w["amplitude"].push_back(x.amplitude);
+    w["zeta"].push_back(x.zeta);
+    w["zeta_std"].push_back(x.zeta_std);
+    w["log_decrement"].push_back(x.log_decrement);
+    w["log_decrement_std"].push_back(x.log_decrement_std);
+  }
+  j["sliding_windows"] = w;
   return j;
 }
 
@@ -72,24 +86,46 @@ json modes_json(const std::vector<identify::ModeReport>& all) {
                {"amplitude", f.amplitude}, {"amplitude_std", f.amplitude_std},
                {"spectral_peak_hz", m.spectral_f_hz}, {"spectral_peak_above_floor_db", m.spectral_peak_db},
                {"possible_harmonic", m.possible_harmonic}};
+    if (m.possible_harmonic) {
+      mj["harmonic_of"] = 1;
+      mj["harmonic_order"] = m.harmonic_order;
+    }
     if (m.has_decrement) mj["peak_decrement"] = decrement_json(m.decrement);
     modes.push_back(mj);
   }
   return modes;
 }
 
+using identify::Severity;
+using identify::Warning;
+
+// The warnings about E: a failed method, the large-amplitude bias of a linear estimate, an absurd value.
+void warn_modulus(const std::vector<Warning>& mode_warnings, double e_pa, const std::string& method,
+                  std::vector<Warning>* warnings) {
+  for (const Warning& w : mode_warnings)
+    if (w.code == "large_amplitude" && w.concerns == "modes[0]")
+      warnings->push_back({"large_amplitude", Severity::kWarning,
+                           "E from f1 (" + method + ") assumes small vibrations, which this decay is not: "
+                           "biased; the fit (flexid fit) uses the nonlinear model",
+                           "youngs_modulus_pa"});
+  if (auto w = identify::implausible_modulus(e_pa, "identify (" + method + ")")) warnings->push_back(*w);
+}
+
 // E from f1 by every method that applies to the experiment (identify/modulus_estimates.h).
-void add_modulus(const ExperimentFile& ex, const identify::FittedMode& m1, json* j, std::vector<std::string>* warnings) {
+void add_modulus(const ExperimentFile& ex, const identify::FittedMode& m1, json* j, std::vector<Warning>* warnings) {
   std::vector<identify::ModulusEstimate> est;
   try {
     est = identify::youngs_modulus_estimates(ex.experiment, m1.f_hz, m1.f_std_hz, ex.tolerances);
   } catch (const std::exception& e) {
     if (ex.is_plate()) {
-      warnings->push_back(std::string("the plate's Young's modulus failed (") + e.what() + ")");
+      warnings->push_back({"modulus_failed", Severity::kWarning,
+                           std::string("the plate's Young's modulus failed (") + e.what() + ")", "youngs_modulus_pa"});
       return;
     }
-    warnings->push_back(std::string("gravity-aware Young's modulus failed (") + e.what() +
-                        "); the formula estimates are reported");
+    warnings->push_back({"modulus_failed", Severity::kWarning,
+                         std::string("gravity-aware Young's modulus failed (") + e.what() +
+                             "); the formula estimates are reported",
+                         "youngs_modulus_pa"});
     ancf::BeamExperiment no_g = std::get<ancf::BeamExperiment>(ex.experiment);
     no_g.structure.gravity_m_s2.setZero();
     est = identify::youngs_modulus_estimates(no_g.structure, m1.f_hz, m1.f_std_hz, ex.tolerances);
@@ -105,6 +141,7 @@ void add_modulus(const ExperimentFile& ex, const identify::FittedMode& m1, json*
   (*j)["youngs_modulus_std_pa"] = best.std_pa;
   (*j)["youngs_modulus_method"] = best.method;
   (*j)["youngs_modulus_estimates"] = ej;
+  warn_modulus(*warnings, best.youngs_modulus_pa, best.method, warnings);
   if (!ex.is_plate()) {
     const identify::SpecTolerances& t = ex.tolerances;
     (*j)["tolerances"] = {{"length_m", t.length_m}, {"diameter_m", t.diameter_m}, {"width_m", t.width_m},
@@ -154,11 +191,15 @@ IdentifyResult identify_track(const TrackTable& table, const std::string& signal
   if (ex && !r.modes.empty()) add_modulus(*ex, r.modes.front().fit, &j, &out.warnings);
   const json ray = rayleigh_json(r.modes);
   if (!ray.is_null()) j["rayleigh"] = ray;
-  j["warnings"] = out.warnings;
+  add_warnings(out.warnings, &j);
   std::ostringstream line;
-  line << r.modes.size() << " mode(s)";
-  for (const auto& m : r.modes) line << " " << m.fit.f_hz << " Hz (zeta " << m.fit.zeta << ")";
-  for (const auto& w : out.warnings) line << "; warning: " << w;
+  line << r.modes.size() << " peak(s)";
+  for (const auto& m : r.modes) {
+    line << " " << m.fit.f_hz << " Hz (zeta " << m.fit.zeta << ")";
+    if (m.possible_harmonic) line << " [" << m.harmonic_order << " x f1: harmonic?]";
+  }
+  for (const auto& w : out.warnings)
+    if (w.severity == Severity::kWarning) line << "; warning: " << w.text;
   out.summary = line.str();
   return out;
 }
@@ -175,6 +216,7 @@ void run_identify(const IdentifyArgs& a) {
     write_file_atomically(a.output, text);
   }
   std::cerr << "flexid identify: " << r.summary << (a.output.empty() ? "" : "; wrote " + a.output) << std::endl;
+  if (!r.trusted()) throw UntrustedResult(identify::untrusted_reason(r.warnings));
 }
 
 Verb add_identify(CLI::App& app) {

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "experiment_yaml.h"
+#include "flexid/identify/warning.h"
 #include "track_csv.h"
 
 namespace flexid::app {
@@ -22,13 +23,15 @@ struct IdentifyArgs {
 /// the warnings, and the summary line for stderr. Throws InputError naming the track's file.
 struct IdentifyResult {
   nlohmann::json json;
-  std::vector<std::string> warnings;
+  std::vector<identify::Warning> warnings;
   std::string summary;
+  bool trusted() const { return identify::trusted(warnings); }
 };
 IdentifyResult identify_track(const TrackTable& track, const std::string& signal, const ExperimentFile* experiment);
 
 /// Reads the track, identifies, writes ID.json (interface.md plus extra keys) atomically.
-/// Throws InputError on bad input (no valid samples, a missing column, no oscillation, ...).
+/// Throws InputError on bad input (no valid samples, a missing column, no oscillation, ...), and
+/// UntrustedResult after writing when a result cannot be trusted (exit code 3).
 void run_identify(const IdentifyArgs& args);
 
 }  // namespace flexid::app

@@ -26,6 +26,49 @@ namespace flexid::app {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// A stage returns "" or, when its result is written but cannot be trusted, the reason.
+struct Stage {
+  std::string name, doing;
+  std::function<std::string()> run;
+};
+
+// Runs stage k of total unless an earlier one failed; its status, and the failure, into *r.
+void run_stage(const Stage& s, int k, int total, RunResult* r) {
+  report::StageStatus st{s.name, "not run", "", 0.0};
+  if (!r->failed_stage.empty()) {
+    st.message = "not run: " + r->failed_stage + " failed";
+    r->stages.push_back(st);
+    return;
+  }
+  std::cerr << "flexid run: [" << k << "/" << total << "] " << s.doing << " ..." << std::endl;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const std::string untrusted = s.run();
+    st.state = untrusted.empty() ? "ok" : "untrusted";
+    st.message = untrusted;
+    if (!untrusted.empty()) r->untrusted.push_back(s.name + ": " + untrusted);
+  } catch (const std::exception& e) {
+    std::string msg = e.what();
+    for (char& c : msg)
+      if (c == '\n') c = ' ';
+    st.state = "failed";
+    st.message = msg;
+    r->failed_stage = s.name;
+    r->error = msg;
+  }
+  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::ostringstream line;
+  line.precision(3);
+  line << "flexid run: [" << k << "/" << total << "] " << s.name << " " << st.state << " in " << st.seconds << " s";
+  if (!st.message.empty()) line << ": " << st.message;
+  std::cerr << line.str() << std::endl;
+  r->stages.push_back(st);
+}
+
+}  // namespace
+
 RunResult run_pipeline(const RunArgs& a) {
   std::error_code ec;
   fs::create_directories(a.out, ec);
@@ -38,10 +81,6 @@ RunResult run_pipeline(const RunArgs& a) {
   fs::remove(dir / "report.html", ec);
 
   RunResult r;
-  struct Stage {
-    std::string name, doing;
-    std::function<void()> run;
-  };
   // The stages hand their values on in memory; each still writes its file. The experiment is read
   // once, by the first stage that needs it.
   std::optional<TrackTable> table;
@@ -64,12 +103,14 @@ RunResult run_pipeline(const RunArgs& a) {
          std::cerr << tr.summary << std::endl;
          std::istringstream in(tr.csv);
          table = parse_track_csv(in, track_csv);
+         return std::string();
        }},
       {"identify", "identifying modes, damping and E",
        [&] {
          const IdentifyResult id = identify_track(*table, "y_m", &read_experiment_once());
          write_file_atomically(id_json, id.json.dump(1) + "\n");
          std::cerr << "flexid identify: " << id.summary << std::endl;
+         return identify::untrusted_reason(id.warnings);
        }},
       {"fit", "fitting E and alpha (ANCF simulation, Ceres)",
        [&] {
@@ -81,40 +122,14 @@ RunResult run_pipeline(const RunArgs& a) {
          write_trace(trace.stream(), fr);
          trace.commit();
          write_file_atomically(fit_json, fr.json.dump(2) + "\n");
-         if (!fr.summary.warning.empty()) std::cerr << "flexid fit: warning: " << fr.summary.warning << std::endl;
+         for (const identify::Warning& w : fr.summary.warnings)
+           std::cerr << "flexid fit: " << identify::severity_name(w.severity) << ": " << w.text << std::endl;
+         return identify::untrusted_reason(fr.summary.warnings);
        }},
   };
   const int total = static_cast<int>(stages.size()) + 1;
   int k = 0;
-  for (const Stage& s : stages) {
-    ++k;
-    report::StageStatus st{s.name, "not run", "", 0.0};
-    if (r.failed_stage.empty()) {
-      std::cerr << "flexid run: [" << k << "/" << total << "] " << s.doing << " ..." << std::endl;
-      const auto t0 = std::chrono::steady_clock::now();
-      try {
-        s.run();
-        st.state = "ok";
-      } catch (const std::exception& e) {
-        std::string msg = e.what();
-        for (char& c : msg)
-          if (c == '\n') c = ' ';
-        st.state = "failed";
-        st.message = msg;
-        r.failed_stage = s.name;
-        r.error = msg;
-      }
-      st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::ostringstream line;
-      line.precision(3);
-      line << "flexid run: [" << k << "/" << total << "] " << s.name << " " << st.state << " in " << st.seconds << " s";
-      if (!st.message.empty()) line << ": " << st.message;
-      std::cerr << line.str() << std::endl;
-    } else {
-      st.message = "not run: " + r.failed_stage + " failed";
-    }
-    r.stages.push_back(st);
-  }
+  for (const Stage& s : stages) run_stage(s, ++k, total, &r);
 
   std::cerr << "flexid run: [" << total << "/" << total << "] writing the report ..." << std::endl;
   report::ReportInput in;
@@ -147,6 +162,13 @@ void run_run(const RunArgs& a) {
   if (!r.ok)
     throw InputError(a.video, "the " + r.failed_stage + " stage failed (" + r.error + "); the files of the stages " +
                                   "before it and the report are in " + a.out);
+  if (!r.untrusted.empty()) throw UntrustedResult(untrusted_summary(r));
+}
+
+std::string untrusted_summary(const RunResult& r) {
+  std::string s;
+  for (const std::string& u : r.untrusted) s += (s.empty() ? "" : "; ") + u;
+  return s;
 }
 
 Verb add_run(CLI::App& app) {

@@ -26,13 +26,19 @@ struct RunResult {
   report::ReportOutput report;
   bool ok = false;
   std::string failed_stage, error;  ///< the first stage that failed, and its one-line error
+  /// "stage: reason" of each stage whose result is written but cannot be trusted (state "untrusted").
+  std::vector<std::string> untrusted;
 };
 
 /// Runs every stage, keeps the files of those that succeeded, writes the report in any case.
 /// Throws InputError only when DIR cannot be created.
 RunResult run_pipeline(const RunArgs& args);
 
-/// run_pipeline, then an InputError (exit code 2) naming the failed stage when one failed.
+/// run_pipeline, then an InputError (exit code 2) naming the failed stage when one failed, or an
+/// UntrustedResult (exit code 3) when a stage's result cannot be trusted.
 void run_run(const RunArgs& args);
+
+/// The untrusted stages and their reasons on one line.
+std::string untrusted_summary(const RunResult& r);
 
 }  // namespace flexid::app

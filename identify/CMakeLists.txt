@@ -19,10 +19,12 @@ flexid_library(identify
     src/log_decrement.cc
     src/material.cc
     src/modal_identification.cc
+    src/plausibility.cc
     src/rayleigh_estimate.cc
     src/modulus_estimates.cc
     src/observation.cc
     src/signal.cc
     src/spectrum.cc
+    src/warning.cc
     src/youngs_modulus.cc
   PUBLIC_DEPENDS flexid::ancf Eigen3::Eigen Ceres::ceres PkgConfig::FFTW3)

@@ -1,5 +1,6 @@
 // Stage 4 of the fit: at the solution, the residuals, the rank of the Jacobian, the covariance scaled
 // by the residual variance, the checks that make a fit "converged", and the summary.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -7,6 +8,8 @@
 
 #include "fit_stages.h"
 #include "flexid/identify/fit.h"
+#include "flexid/identify/fit_unknowns.h"
+#include "flexid/identify/plausibility.h"
 
 namespace flexid::identify::detail {
 
@@ -71,24 +74,48 @@ void set_parameters(const Layout& L, const std::vector<double>& x, const std::ve
   s->correlation_e_alpha = s->covariance(e, a) / std::sqrt(s->covariance(e, e) * s->covariance(a, a));
 }
 
+// Unknowns that ended on a bound of their box (fit_unknowns.h): there the least squares did not
+// find a minimum, and the covariance (of an interior minimum) does not apply.
+void warn_at_bounds(const Layout& L, const FitOptions& o, const std::vector<double>& x, FitSummary* s) {
+  for (FitUnknown u : L.unknowns) {
+    const FitUnknownInfo& info = fit_unknown_info(u);
+    const double v = x[L.at(u)], lo = info.lower(o), hi = info.upper(o);
+    const double tol = 1e-9 * std::max(1.0, std::abs(v));
+    if (!(v <= lo + tol) && !(v >= hi - tol)) continue;
+    const FitParameter* p = s->find(info.name);
+    s->warnings.push_back({"at_bound", Severity::kUntrusted,
+                           std::string(info.name) + " ended on its bound (" + format_number(p->value) + " " +
+                               info.unit + "): the track pulls it outside the physical range " +
+                               (u == FitUnknown::kAlpha || u == FitUnknown::kBeta ? "(negative damping?)" : "") +
+                               "; its std does not apply",
+                           info.name});
+  }
+}
+
 void set_verdict(const ceres::Solver::Summary& cs, bool rank_ok, const Rank& rank, const FitOptions& o,
                  FitSummary* s) {
   const std::string undetermined = rank_ok ? undetermined_unknown(*s, o) : "";
   s->converged = cs.termination_type == ceres::CONVERGENCE && rank_ok && undetermined.empty();
-  if (cs.termination_type != ceres::CONVERGENCE) {
-    s->warning = "the fit did not converge: " + cs.message;
-  } else if (!rank_ok) {
+  if (cs.termination_type != ceres::CONVERGENCE)
+    s->warnings.push_back({"not_converged", Severity::kUntrusted, "the fit did not converge: " + cs.message, ""});
+  if (!rank_ok) {
     // The unknown that dominates the least-determined direction.
     Eigen::Index worst = 0;
     rank.weakest.cwiseAbs().maxCoeff(&worst);
-    s->warning = "the covariance is rank-deficient (reciprocal condition " + format_number(s->reciprocal_condition) +
-                 "): " + s->parameters[static_cast<size_t>(worst)].name +
-                 " is not determined by this track (too short, or unknowns that trade off)";
+    const std::string& name = s->parameters[static_cast<size_t>(worst)].name;
+    s->warnings.push_back({"rank_deficient", Severity::kUntrusted,
+                           "the covariance is rank-deficient (reciprocal condition " +
+                               format_number(s->reciprocal_condition) + "): " + name +
+                               " is not determined by this track (too short, or unknowns that trade off)",
+                           name});
   } else if (!undetermined.empty()) {
     const FitParameter* p = s->find(undetermined);
-    s->warning = undetermined + " is not determined by this track (" + format_number(p->value) + " +- " +
-                 format_number(p->std) + "): too short, or too little motion";
+    s->warnings.push_back({"undetermined", Severity::kUntrusted,
+                           undetermined + " is not determined by this track (" + format_number(p->value) + " +- " +
+                               format_number(p->std) + "): too short, or too little motion",
+                           undetermined});
   }
+  if (auto w = implausible_modulus(s->youngs_modulus_pa, "the fit")) s->warnings.push_back(*w);
 }
 
 }  // namespace
@@ -125,6 +152,7 @@ void summarise_solution(FitModel& model, LeastSquares& solver, const FitOptions&
   s->iterations = solver.summary().num_successful_steps + solver.summary().num_unsuccessful_steps;
   s->termination = termination_text(solver.summary());
   set_verdict(solver.summary(), rank_ok, rank, o, s);
+  warn_at_bounds(L, o, x, s);
   std::vector<Eigen::Vector3d> world;
   model.fitted(x.data(), &world, &s->predicted);
   s->x_fit_m.resize(world.size());

@@ -23,7 +23,7 @@ std::string FitSummary::brief_report() const {
   s << "  simulations: " << double_simulations << " double, " << jet_simulations << " jet, " << failed_simulations
     << " failed; " << seconds_estimates << " s estimates + " << seconds_least_squares << " s least squares = "
     << seconds_total << " s";
-  if (!warning.empty()) s << "\n  warning: " << warning;
+  for (const Warning& w : warnings) s << "\n  " << severity_name(w.severity) << ": " << w.text;
   return s.str();
 }
 

@@ -181,7 +181,41 @@ DecrementResult log_decrement_from_peaks(const std::vector<Peak>& pk, double fd,
     }
     R.bands.push_back(B);
   }
+  R.cycles_per_window = 4;
+  R.windows = sliding_window_decrements(pk, fd, R.cycles_per_window);
   return R;
+}
+
+std::vector<DecrementWindow> sliding_window_decrements(const std::vector<Peak>& pk, double fd, int cycles) {
+  if (cycles < 1) throw std::invalid_argument("sliding_window_decrements: cycles_per_window must be >= 1");
+  const size_t n = static_cast<size_t>(2 * cycles + 1);
+  std::vector<DecrementWindow> out;
+  for (size_t first = 0; first + n <= pk.size(); first += 2) {
+    if (pk[first].segment != pk[first + n - 1].segment) continue;
+    std::vector<double> t, la, w;
+    double sum_la = 0.0, sum_t = 0.0;
+    for (size_t i = first; i < first + n; ++i) {
+      const double a = std::abs(pk[i].value);
+      t.push_back(pk[i].t_s);
+      la.push_back(std::log(a));
+      w.push_back(a * a);
+      sum_la += la.back();
+      sum_t += pk[i].t_s;
+    }
+    const Line L = wls(t, la, w);
+    if (!L.ok) continue;
+    DecrementWindow W;
+    W.t_s = sum_t / static_cast<double>(n);
+    W.amplitude = std::exp(sum_la / static_cast<double>(n));
+    W.peaks = static_cast<int>(n);
+    W.log_decrement = -L.slope / fd;
+    W.log_decrement_std = L.slope_std / fd;
+    W.zeta = zeta_from_log_decrement(W.log_decrement);
+    W.zeta_std = W.log_decrement_std * 4 * M_PI * M_PI /
+                 std::pow(4 * M_PI * M_PI + W.log_decrement * W.log_decrement, 1.5);
+    out.push_back(W);
+  }
+  return out;
 }
 
 }  // namespace flexid::identify

@@ -139,6 +139,7 @@ ModeReport mode_report(const Signal& s, const SignalLayout& L, const FittedMode&
   std::vector<Peak> pk = find_half_cycle_peaks(s, L, y, mr.fit.f_damped_hz, 3.0 * noise_std);
   pk.erase(std::remove_if(pk.begin(), pk.end(), [&](const Peak& p) { return std::abs(p.value) < 10.0 * noise_std; }),
            pk.end());
+  mr.decrement_peaks = static_cast<int>(pk.size());
   if (pk.size() >= 4) {
     try {
       mr.decrement = log_decrement_from_peaks(pk, mr.fit.f_damped_hz, mr.fit.omega_rad_s);
@@ -149,38 +150,80 @@ ModeReport mode_report(const Signal& s, const SignalLayout& L, const FittedMode&
   return mr;
 }
 
-/// Warnings about possible harmonics, a large first-mode amplitude and amplitude-dependent damping
-/// or frequency.
+Warning mode_warning(const char* code, Severity severity, size_t k, const std::string& text) {
+  return {code, severity, text, "modes[" + std::to_string(k) + "]"};
+}
+
+/// A mode within 0.5 % of an integer multiple (>= 2) of mode 1 is marked as a possible harmonic.
+void warn_harmonics(Identification* R) {
+  const ModeReport& m1 = R->modes.front();
+  for (size_t k = 1; k < R->modes.size(); ++k) {
+    ModeReport& m = R->modes[k];
+    const double ratio = m.fit.f_hz / m1.fit.f_hz, n = std::round(ratio);
+    if (n < 2 || std::abs(ratio - n) >= 0.005 * n) continue;
+    m.possible_harmonic = true;
+    m.harmonic_order = static_cast<int>(n);
+    R->warnings.push_back(mode_warning("harmonic", Severity::kWarning, k,
+                                       "the peak at " + fmt(m.fit.f_hz) + " Hz is within 0.5 % of " + fmt(n, 2) +
+                                           " x f1: possibly a harmonic of a nonlinear oscillation, not a mode"));
+  }
+}
+
+/// Damping and frequency that change between the largest and the smallest amplitude band by more
+/// than 3 standard errors (and 10 % of zeta, 0.1 % of f).
+void warn_amplitude_dependence(const ModeReport& m1, Identification* R) {
+  if (!m1.has_decrement || m1.decrement.bands.size() < 2) return;
+  const AmplitudeBand &lo = m1.decrement.bands.front(), &hi = m1.decrement.bands.back();
+  const double dz = hi.zeta - lo.zeta, sz = std::hypot(hi.zeta_std, lo.zeta_std);
+  if (std::abs(dz) > 3 * sz && std::abs(dz) > 0.1 * std::abs(lo.zeta))
+    R->warnings.push_back(mode_warning(
+        "amplitude_dependent_damping", Severity::kWarning, 0,
+        "amplitude-dependent damping: mode 1 zeta is " + fmt(hi.zeta) + " +- " + fmt(hi.zeta_std, 2) +
+            " at amplitudes " + fmt(hi.amplitude_min) + "-" + fmt(hi.amplitude_max) + " and " + fmt(lo.zeta) +
+            " +- " + fmt(lo.zeta_std, 2) + " at " + fmt(lo.amplitude_min) + "-" + fmt(lo.amplitude_max) +
+            ": one damping ratio (or one Rayleigh alpha) is an average over this decay"));
+  const double df = hi.f_hz - lo.f_hz, sf = std::hypot(hi.f_std_hz, lo.f_std_hz);
+  if (lo.f_hz > 0 && hi.f_hz > 0 && std::abs(df) > 3 * sf && std::abs(df) > 1e-3 * lo.f_hz)
+    R->warnings.push_back(mode_warning("amplitude_dependent_frequency", Severity::kWarning, 0,
+                                       "amplitude-dependent frequency: mode 1 has " + fmt(hi.f_hz, 6) +
+                                           " Hz at large and " + fmt(lo.f_hz, 6) + " Hz at small amplitude"));
+}
+
+/// Per mode: no peak decrement, and damping that is negative beyond 3 standard errors.
+void warn_mode_damping(Identification* R) {
+  for (size_t k = 0; k < R->modes.size(); ++k) {
+    const ModeReport& m = R->modes[k];
+    if (!m.has_decrement && !m.possible_harmonic)
+      R->warnings.push_back(mode_warning(
+          "no_peak_decrement", Severity::kWarning, k,
+          "no peak decrement for the mode at " + fmt(m.fit.f_hz) + " Hz: " + std::to_string(m.decrement_peaks) +
+              " clean half-cycle peaks (at least 4 in one gap-free stretch, 10 noise std high, are needed; the "
+              "record has " + std::to_string(R->gaps.segments) + " gap-free segment(s)); its zeta is the "
+              "damped-sinusoid fit's only"));
+    if (m.fit.zeta + 3.0 * m.fit.zeta_std < 0.0)
+      R->warnings.push_back(mode_warning("negative_damping", Severity::kUntrusted, k,
+                                         "the mode at " + fmt(m.fit.f_hz) + " Hz grows (zeta " + fmt(m.fit.zeta) +
+                                             " +- " + fmt(m.fit.zeta_std, 2) +
+                                             "): not a free decay (forcing, or the window starts before release)"));
+  }
+}
+
+/// Warnings about harmonics, a large first-mode amplitude, amplitude-dependent damping or
+/// frequency, missing decrements and negative damping.
 void add_warnings(const IdentifyOptions& o, Identification* out) {
   Identification& R = *out;
-  if (!R.modes.empty()) {
-    const ModeReport& m1 = R.modes.front();
-    for (size_t k = 1; k < R.modes.size(); ++k) {
-      const double ratio = R.modes[k].fit.f_hz / m1.fit.f_hz, n = std::round(ratio);
-      if (n >= 2 && std::abs(ratio - n) < 0.005 * n) {
-        R.modes[k].possible_harmonic = true;
-        R.warnings.push_back("mode at " + fmt(R.modes[k].fit.f_hz) + " Hz is within 0.5 % of " + fmt(n, 2) +
-                             " x mode 1: possibly a harmonic of a nonlinear oscillation, not a mode");
-      }
-    }
-    if (o.reference_length_m > 0 && m1.fit.amplitude > o.large_amplitude_fraction * o.reference_length_m)
-      R.warnings.push_back("large amplitude: mode 1 starts at " + fmt(m1.fit.amplitude) + " (" +
-                           fmt(100 * m1.fit.amplitude / o.reference_length_m, 3) +
-                           " % of the beam length): every linear estimate (frequency, damping, E) is biased there; "
-                           "fit the nonlinear model instead (flexid fit)");
-    if (m1.has_decrement && m1.decrement.bands.size() >= 2) {
-      const AmplitudeBand &lo = m1.decrement.bands.front(), &hi = m1.decrement.bands.back();
-      const double dz = hi.zeta - lo.zeta, sz = std::hypot(hi.zeta_std, lo.zeta_std);
-      if (std::abs(dz) > 3 * sz && std::abs(dz) > 0.1 * std::abs(lo.zeta))
-        R.warnings.push_back("amplitude-dependent damping: mode 1 zeta is " + fmt(hi.zeta) + " at amplitudes " +
-                             fmt(hi.amplitude_min) + "-" + fmt(hi.amplitude_max) + " and " + fmt(lo.zeta) + " at " +
-                             fmt(lo.amplitude_min) + "-" + fmt(lo.amplitude_max));
-      const double df = hi.f_hz - lo.f_hz, sf = std::hypot(hi.f_std_hz, lo.f_std_hz);
-      if (lo.f_hz > 0 && hi.f_hz > 0 && std::abs(df) > 3 * sf && std::abs(df) > 1e-3 * lo.f_hz)
-        R.warnings.push_back("amplitude-dependent frequency: mode 1 has " + fmt(hi.f_hz, 6) + " Hz at large and " +
-                             fmt(lo.f_hz, 6) + " Hz at small amplitude");
-    }
-  }
+  if (R.modes.empty()) return;
+  warn_harmonics(&R);
+  const ModeReport& m1 = R.modes.front();
+  if (o.reference_length_m > 0 && m1.fit.amplitude > o.large_amplitude_fraction * o.reference_length_m)
+    R.warnings.push_back(mode_warning(
+        "large_amplitude", Severity::kWarning, 0,
+        "large amplitude: mode 1 starts at " + fmt(m1.fit.amplitude) + " (" +
+            fmt(100 * m1.fit.amplitude / o.reference_length_m, 3) +
+            " % of the length): every linear estimate (frequency, damping, E) is biased there; "
+            "fit the nonlinear model instead (flexid fit)"));
+  warn_amplitude_dependence(m1, &R);
+  warn_mode_damping(&R);
 }
 
 }  // namespace
@@ -223,7 +266,11 @@ Identification Identifier::identify(const Signal& s) {
     peaks = kept;
   }
   R.fit = fit;
-  if (!fit.converged) R.warnings.push_back("the damped-sinusoid fit did not converge in " + std::to_string(fit.iterations) + " iterations");
+  if (!fit.converged)
+    R.warnings.push_back({"not_converged", Severity::kUntrusted,
+                          "the damped-sinusoid fit did not converge in " + std::to_string(fit.iterations) +
+                              " iterations",
+                          ""});
 
   // Per mode: the signal with the line and the other modes removed, its half-cycle peaks, decrement.
   split_modes(s, L, fit, &work_modes_, &work_rest_);  // reused between calls: no fresh pages

@@ -95,17 +95,25 @@ TEST_F(FitCli, WritesFitJsonAndTrace) {
   EXPECT_EQ(rows, m.size() - lost);
 }
 
-TEST_F(FitCli, NonConvergenceIsExitZeroWithOneWarning) {
+// A fit stopped after one iteration: FIT.json is written with the reason, and the exit code is 3
+// with one line on stderr saying why.
+TEST_F(FitCli, NonConvergenceIsExitThreeWithOneLineAndTheJson) {
   const MeasuredPath m = truth_track(0.3);
   const std::string exp = write("exp.yaml", kExperiment);
   const std::string trk = track_csv(m);
   const Result r = run("fit " + exp + " " + trk + " --no-estimates --max-iterations 1 -o " + path("fit.json"));
-  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(r.code, 3) << r.err;
   std::ifstream in(path("fit.json"));
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_FALSE(j["converged"].get<bool>());
-  EXPECT_NE(r.err.find("warning"), std::string::npos) << r.err;
-  EXPECT_EQ(lines(r.err.substr(0, r.err.find("flexid fit: E"))), 1) << r.err;
+  EXPECT_FALSE(j["trusted"].get<bool>());
+  EXPECT_NE(j["untrusted_reason"].get<std::string>().find("did not converge"), std::string::npos);
+  ASSERT_FALSE(j["warnings"].empty());
+  EXPECT_EQ(j["warnings"][0]["code"], "not_converged");
+  EXPECT_EQ(j["warnings"][0]["severity"], "untrusted");
+  const std::string after = r.err.substr(r.err.find("flexid fit: E"));
+  EXPECT_EQ(lines(after), 2) << r.err;  // the summary, then the one line of exit code 3
+  EXPECT_NE(after.find("flexid fit: untrusted result: the fit did not converge"), std::string::npos) << r.err;
 }
 
 TEST_F(FitCli, BadInputIsExitTwoWithOneLineAndNoOutput) {

@@ -131,8 +131,9 @@ TEST_F(PlateFitCli, NaNTextInZIsExitTwoWithOneLineAndNoOutput) {
       out << line.substr(0, c) << line.substr(line.find(',', c)) << "\n";
     }
     const std::string flat = write("flat.csv", out.str());
+    // Without z this short track leaves alpha undetermined: written, exit 3, not a bad-input error.
     const Result r3 = run("fit " + exp + " " + flat + " -o " + path("fit2d.json"));
-    ASSERT_EQ(r3.code, 0) << r3.err;
+    ASSERT_TRUE(r3.code == 0 || r3.code == 3) << r3.err;
     std::ifstream jf(path("fit2d.json"));
     const nlohmann::json j = nlohmann::json::parse(jf);
     EXPECT_EQ(j["dimensions"], 2);
@@ -171,13 +172,22 @@ TEST_F(PlateFitCli, IdentifyTakesAPlateExperimentAndAnyColumn) {
     std::printf("  identify y_m: f1 %.5f Hz, E %.6e Pa\n", j["modes"][0]["f_hz"].get<double>(),
                 j["youngs_modulus_pa"].get<double>());
   }
+  // z_m's lowest peak is not the bending mode f1 (gravity keeps the sideways motion stiff): E from
+  // it is far outside the range of solids, so the result is written but marked untrusted (exit 3).
   r = run("identify " + trk + " --signal z_m --experiment " + exp + " -o " + path("idz.json"));
-  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(r.code, 3) << r.err;
+  EXPECT_EQ(lines(r.err.substr(r.err.find("untrusted"))), 1) << r.err;
   std::ifstream in(path("idz.json"));
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_EQ(j["signal"], "z_m");
   ASSERT_FALSE(j["modes"].empty());
-  std::printf("  identify z_m: f1 %.5f Hz\n", j["modes"][0]["f_hz"].get<double>());
+  EXPECT_FALSE(j["trusted"].get<bool>());
+  bool implausible = false;
+  for (const auto& w : j["warnings"])
+    implausible |= w["code"] == "implausible_modulus" && w["concerns"] == "youngs_modulus_pa";
+  EXPECT_TRUE(implausible) << j["warnings"].dump(1);
+  std::printf("  identify z_m: lowest peak %.5f Hz, E %.3g Pa (untrusted)\n", j["modes"][0]["f_hz"].get<double>(),
+              j["youngs_modulus_pa"].get<double>());
 }
 
 }  // namespace

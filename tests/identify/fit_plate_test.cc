@@ -104,7 +104,7 @@ TEST(PlateFitRecovery, ThreeDimensionalTrackFromFifteenPercentOff) {
   EXPECT_EQ(s.z_fit_m.size(), s.x_fit_m.size());
   EXPECT_NEAR(s.youngs_modulus_pa, 2e11, 0.005 * 2e11);
   EXPECT_NEAR(s.alpha_per_s, 0.05, 0.005);
-  EXPECT_TRUE(s.converged) << s.warning;
+  EXPECT_TRUE(s.converged) << untrusted_reason(s.warnings);
   // The residual is the noise: rms within 20 % of 0.1 mm.
   EXPECT_NEAR(s.rms_residual_m, 1e-4, 2e-5);
 }
@@ -198,7 +198,7 @@ TEST(PlateFitRecovery, OneCameraFromFifteenPercentOff) {
   EXPECT_EQ(s.dimensions, 2);
   EXPECT_NEAR(s.youngs_modulus_pa, 2e11, 0.005 * 2e11);
   EXPECT_NEAR(s.alpha_per_s, 0.05, 0.005);
-  EXPECT_TRUE(s.converged) << s.warning;
+  EXPECT_TRUE(s.converged) << untrusted_reason(s.warnings);
   EXPECT_NEAR(s.rms_residual_m, 0.05 * camera.metres_per_unit(), 0.2 * 0.05 * camera.metres_per_unit());
   // The fitted world path is the simulated corner, the predicted pixels its projection.
   ASSERT_EQ(s.predicted.size(), track.size());

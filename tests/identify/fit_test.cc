@@ -83,7 +83,7 @@ TEST(FitRecovery, PaperCaseFromTwentyPercentOff) {
   start.structure.damping.alpha_per_s = 0.0;
   const FitSummary s = fit(start, track);
   std::printf("%s\n", s.brief_report().c_str());
-  EXPECT_TRUE(s.converged) << s.warning;
+  EXPECT_TRUE(s.converged) << untrusted_reason(s.warnings);
   EXPECT_NEAR(s.youngs_modulus_pa, 2e11, 0.003 * 2e11);
   EXPECT_NEAR(s.alpha_per_s, 0.02, 0.05 * 0.02);
   EXPECT_LT(s.rms_residual_m, 2e-4);
@@ -118,7 +118,7 @@ TEST(FitRecovery, TwentyPercentLowStart) {
   start.structure.damping.alpha_per_s = 0.0;
   const FitSummary s = fit(start, track);
   std::printf("%s\n", s.brief_report().c_str());
-  EXPECT_TRUE(s.converged) << s.warning;
+  EXPECT_TRUE(s.converged) << untrusted_reason(s.warnings);
   EXPECT_NEAR(s.youngs_modulus_pa, 2e11, 0.003 * 2e11);
   EXPECT_NEAR(s.alpha_per_s, 0.02, 0.05 * 0.02);
   ASSERT_FALSE(s.estimate_log.empty());
@@ -246,8 +246,13 @@ TEST(FitRankDeficiency, AlphaOnAVeryShortTrackIsFlagged) {
   const FitSummary s = fit(truth, track, o);
   std::printf("%s\n", s.brief_report().c_str());
   EXPECT_FALSE(s.converged);
-  EXPECT_NE(s.warning.find("alpha_per_s"), std::string::npos) << s.warning;
-  EXPECT_EQ(s.warning.find('\n'), std::string::npos);
+  EXPECT_FALSE(s.trusted());
+  const std::string reason = untrusted_reason(s.warnings);
+  EXPECT_NE(reason.find("alpha_per_s"), std::string::npos) << reason;
+  EXPECT_EQ(reason.find('\n'), std::string::npos);
+  bool names_alpha = false;
+  for (const Warning& w : s.warnings) names_alpha |= w.severity == Severity::kUntrusted && w.concerns == "alpha_per_s";
+  EXPECT_TRUE(names_alpha);
 }
 
 TEST(FitOptionsTest, Validate) {

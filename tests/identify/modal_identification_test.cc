@@ -214,19 +214,21 @@ TEST(ModalIdentification, WarnsAboutLargeAmplitudesAndHarmonics) {
   Identifier id(o);
   const Identification r = id.identify(s);
   bool large = false, harmonic = false;
-  for (const std::string& w : r.warnings) {
-    large = large || w.find("large amplitude") != std::string::npos;
-    harmonic = harmonic || w.find("harmonic") != std::string::npos;
+  for (const Warning& w : r.warnings) {
+    large = large || (w.code == "large_amplitude" && w.concerns == "modes[0]");
+    harmonic = harmonic || (w.code == "harmonic" && w.concerns == "modes[1]" && w.text.find("2 x f1") != std::string::npos);
   }
   EXPECT_TRUE(large);
   EXPECT_TRUE(harmonic);
   ASSERT_EQ(r.modes.size(), 2u);
   EXPECT_FALSE(r.modes[0].possible_harmonic);
   EXPECT_TRUE(r.modes[1].possible_harmonic);
+  EXPECT_EQ(r.modes[1].harmonic_order, 2);
+  EXPECT_TRUE(trusted(r.warnings));
   // The same trace on a 2 m beam (2.5 %): no large-amplitude warning.
   o.reference_length_m = 2.0;
   Identifier id2(o);
-  for (const std::string& w : id2.identify(s).warnings) EXPECT_EQ(w.find("large amplitude"), std::string::npos) << w;
+  for (const Warning& w : id2.identify(s).warnings) EXPECT_NE(w.code, "large_amplitude") << w.text;
 }
 
 }  // namespace

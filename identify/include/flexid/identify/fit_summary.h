@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "flexid/identify/warning.h"
+
 namespace flexid::identify {
 
 /// One unknown of the fit (fit_unknowns.h), in SI units.
@@ -33,7 +35,10 @@ struct FitSummary {
   int iterations = 0;              ///< Ceres's successful + unsuccessful steps
   bool converged = false;          ///< Ceres converged and the covariance is of full rank
   std::string termination;         ///< Ceres's termination type and message
-  std::string warning;             ///< one line when not converged or rank-deficient; else empty
+  /// Doubts about the result: untrusted ones (not converged, rank-deficient, an unknown not
+  /// determined or at a bound, an implausible E) and caveats (a starting estimate that fell back,
+  /// amplitude-dependent damping); `concerns` names the FIT.json key.
+  std::vector<Warning> warnings;
   double reciprocal_condition = 0.0;  ///< of the column-scaled J^T J at the solution
   int double_simulations = 0, jet_simulations = 0, failed_simulations = 0;
   double seconds_estimates = 0.0, seconds_least_squares = 0.0, seconds_total = 0.0;
@@ -49,6 +54,8 @@ struct FitSummary {
   std::vector<Eigen::Vector3d> predicted;
 
   const FitParameter* find(const std::string& name) const;
+  /// No untrusted warning.
+  bool trusted() const { return identify::trusted(warnings); }
   /// A few lines: the unknowns with start, fitted value and std, residual, iterations, time.
   std::string brief_report() const;
 };

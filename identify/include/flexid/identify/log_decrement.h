@@ -52,6 +52,15 @@ struct AmplitudeBand {
   double f_hz = 0.0, f_std_hz = 0.0;  ///< from the peak times
 };
 
+/// The decrement over a few consecutive cycles: damping against amplitude along a free decay.
+struct DecrementWindow {
+  double t_s = 0.0;        ///< the window's mean peak time
+  double amplitude = 0.0;  ///< geometric mean of its peak heights
+  int peaks = 0;
+  double log_decrement = 0.0, log_decrement_std = 0.0;
+  double zeta = 0.0, zeta_std = 0.0;
+};
+
 struct DecrementResult {
   int peaks = 0;
   double log_decrement = 0.0, log_decrement_std = 0.0;  ///< weighted regression of ln|A_n| on t_n
@@ -61,7 +70,16 @@ struct DecrementResult {
   double zeta_plate_formula = 0.0;       ///< section 5.2, same peaks
   std::vector<CycleDecrement> cycles;
   std::vector<AmplitudeBand> bands;
+  int cycles_per_window = 0;             ///< of `windows`
+  std::vector<DecrementWindow> windows;  ///< sliding_window_decrements
 };
+
+/// Sliding windows of 2 cycles_per_window + 1 consecutive half-cycle peaks of one gap-free segment
+/// (cycles_per_window cycles), one cycle apart: in each, the weighted regression of ln|A_n| on t_n
+/// (as log_decrement_from_peaks) gives delta and zeta with their standard errors. Windows overlap,
+/// so neighbours are correlated: for a figure, not for a test of significance (use the bands).
+std::vector<DecrementWindow> sliding_window_decrements(const std::vector<Peak>& peaks, double f_damped_hz,
+                                                       int cycles_per_window = 4);
 
 /// The decrement from half-cycle peaks of a mode with damped frequency f_damped_hz (the cycle
 /// length that turns a decay rate into a decrement) and undamped omega_n (for the plate formula).

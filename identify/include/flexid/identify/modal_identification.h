@@ -10,6 +10,7 @@
 #include "flexid/identify/log_decrement.h"
 #include "flexid/identify/signal.h"
 #include "flexid/identify/spectrum.h"
+#include "flexid/identify/warning.h"
 
 namespace flexid::identify {
 
@@ -28,8 +29,10 @@ struct ModeReport {
   double spectral_f_hz = 0.0;     ///< the spectrum's sub-bin peak (the fit's start)
   double spectral_peak_db = 0.0;  ///< its height above the noise floor
   bool possible_harmonic = false; ///< within 0.5 % of an integer multiple (>= 2) of mode 1
+  int harmonic_order = 0;         ///< that multiple (2, 3, ...) when possible_harmonic; else 0
   bool has_decrement = false;     ///< enough clean half-cycle peaks for the peak method
   DecrementResult decrement;
+  int decrement_peaks = 0;        ///< the clean half-cycle peaks found (fewer than 4: no decrement)
 };
 
 struct GapReport {
@@ -48,7 +51,9 @@ struct Identification {
   GapReport gaps;
   std::vector<ModeReport> modes;  ///< sorted by frequency
   DampedSinusoidFit fit;          ///< the joint fit (offset, trend, noise, block length, iterations)
-  std::vector<std::string> warnings;
+  /// Harmonics, large amplitude, amplitude-dependent damping or frequency, a missing peak decrement,
+  /// negative damping, a joint fit that did not converge; `concerns` is "modes[K]" or "".
+  std::vector<Warning> warnings;
 };
 
 /// Identification with reusable FFT plans (prepare() creates them; identify() reuses them for signals

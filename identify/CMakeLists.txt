@@ -13,6 +13,7 @@ flexid_library(identify
     src/fit_model_beam.cc
     src/fit_model_plate.cc
     src/fit_solve.cc
+    src/fit_plausibility.cc
     src/fit_start.cc
     src/fit_summary.cc
     src/fit_unknowns.cc

@@ -57,7 +57,8 @@ FitSummary fit_whole_track(const ancf::Experiment<Model>& ex, const MeasuredPath
   const EstimationWindow window = estimation_window(track, obs);
   const MeasuredPath head = samples_until(track, window.head_end_s);
   const std::unique_ptr<FitModel> estimates = make_fit_model(ex, head, o, L, obs);
-  estimate_starting_values(*estimates, o, window, ex.simulation.integrator.step_s, &x, &sum.estimate_log);
+  estimate_starting_values(*estimates, o, window, ex.simulation.integrator.step_s, &x, &sum.estimate_log,
+                           &sum.warnings);
   const std::vector<double> x_initial = x;
   sum.seconds_estimates = seconds_since(t_start);
 
@@ -120,6 +121,7 @@ FitSummary fit_with_continuation(const ancf::Experiment<Model>& ex, const Measur
   FitOptions stage = o;
   stage.continuation_window_s = 0.0;
   std::vector<std::string> log;
+  std::vector<Warning> fallbacks;  // the first stage's starting estimates' caveats
   int doubles = 0, jets = 0, failed = 0;
   for (double w = window; w < span / 1.5; w *= 2.0) {
     FitSummary s;
@@ -130,6 +132,8 @@ FitSummary fit_with_continuation(const ancf::Experiment<Model>& ex, const Measur
                     "); going on from the last start");
       continue;
     }
+    for (const Warning& w : s.warnings)
+      if (w.code == "estimate_fallback") fallbacks.push_back(w);
     doubles += s.double_simulations;
     jets += s.jet_simulations;
     failed += s.failed_simulations;
@@ -142,6 +146,7 @@ FitSummary fit_with_continuation(const ancf::Experiment<Model>& ex, const Measur
   }
   FitSummary out = fit_whole_track(start, track, stage, obs);
   report_whole_continuation(ex, o, std::move(log), doubles, jets, failed, &out);
+  out.warnings.insert(out.warnings.begin(), fallbacks.begin(), fallbacks.end());
   out.seconds_total = seconds_since(t_start);
   return out;
 }

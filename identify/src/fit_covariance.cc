@@ -153,6 +153,7 @@ void summarise_solution(FitModel& model, LeastSquares& solver, const FitOptions&
   s->termination = termination_text(solver.summary());
   set_verdict(solver.summary(), rank_ok, rank, o, s);
   warn_at_bounds(L, o, x, s);
+  warn_implausible_motion(model, r, o, s);
   std::vector<Eigen::Vector3d> world;
   model.fitted(x.data(), &world, &s->predicted);
   s->x_fit_m.resize(world.size());

@@ -81,52 +81,116 @@ double amplitude_decay_rate(const std::vector<double>& t, const std::vector<doub
   return slope(tm, la);
 }
 
-double estimate_stiffness_factor(const std::function<std::vector<double>(double)>& simulated,
-                                 const std::vector<double>& t, const std::vector<double>& measured, double s_start,
-                                 std::vector<std::string>* log) {
-  const double period = mean_crossing_period(t, measured);
-  if (!(period > 0.0)) {
-    log->push_back("E: no oscillation period in the track; E starts at the experiment's");
-    return s_start;
-  }
+namespace {
+
+double standard_deviation(const std::vector<double>& v) {
+  double m = 0.0, q = 0.0;
+  for (double x : v) m += x;
+  m /= static_cast<double>(v.size());
+  for (double x : v) q += (x - m) * (x - m);
+  return std::sqrt(q / static_cast<double>(v.size()));
+}
+
+// The simulated signal's mean-crossing period (and its standard deviation) at stiffness factor s;
+// false when the simulation fails.
+struct PeriodProbe {
+  const std::function<std::vector<double>(double)>& simulated;
+  const std::vector<double>& t;
   std::string last_failure;
-  auto period_at = [&](double s, double* p) {
+  bool operator()(double s, double* p, double* std_dev = nullptr) {
     try {
-      *p = mean_crossing_period(t, simulated(s));
+      const std::vector<double> v = simulated(s);
+      *p = mean_crossing_period(t, v);
+      if (std_dev) *std_dev = standard_deviation(v);
       return true;
     } catch (const std::exception& e) {
       last_failure = e.what();
       return false;
     }
-  };
-  double s = s_start, sim_period = 0.0, slope_now = -0.5, last_ls = 0.0, last_lp = 0.0;
-  if (!period_at(s, &sim_period)) return s;
+  }
+};
+
+// Secant steps on ln(period) against ln(s) from s; returns the last s and its simulated period.
+double secant_on_period(PeriodProbe& period_at, double period, double s, double* sim_period,
+                        std::vector<std::string>* log) {
+  double slope_now = -0.5, last_ls = 0.0, last_lp = 0.0;
+  *sim_period = 0.0;
+  if (!period_at(s, sim_period)) return s;
   for (int it = 0; it < 5; ++it) {
-    if (!(sim_period > 0.0)) break;
-    const double ls = std::log(s), lp = std::log(sim_period);
+    if (!(*sim_period > 0.0)) break;
+    const double ls = std::log(s), lp = std::log(*sim_period);
     if (it > 0 && std::abs(ls - last_ls) > 1e-9) {
       const double sl = (lp - last_lp) / (ls - last_ls);
       if (sl < -0.02 && sl > -2.0) slope_now = sl;
     }
     last_ls = ls;
     last_lp = lp;
-    log->push_back("E: period " + number(sim_period) + " s simulated at E factor " + number(s) + " vs " +
+    log->push_back("E: period " + number(*sim_period) + " s simulated at E factor " + number(s) + " vs " +
                    number(period) + " s measured");
     if (std::abs(lp - std::log(period)) < 1.0e-4) break;
     // A step into parameters the simulator cannot run (a soft beam whipping round) is halved.
     double step = std::clamp((std::log(period) - lp) / slope_now, -0.7, 0.7);
-    bool ok = period_at(s * std::exp(step), &sim_period);
+    double next = 0.0;
+    bool ok = period_at(s * std::exp(step), &next);
     for (int half = 0; half < 4 && !ok; ++half) {
       step *= 0.5;
-      ok = period_at(s * std::exp(step), &sim_period);
+      ok = period_at(s * std::exp(step), &next);
     }
     if (!ok) {
-      log->push_back("E: the simulation fails beyond E factor " + number(s) + ": " + last_failure);
+      log->push_back("E: the simulation fails beyond E factor " + number(s) + ": " + period_at.last_failure);
       break;
     }
     s *= std::exp(step);
+    *sim_period = next;
   }
   return s;
+}
+
+// The factor of the grid s_start 4^k (k = -4..4) whose simulated signal is nearest the measured one
+// in period and in size (|ln T_sim / T| + |ln std_sim / std|: a structure far too soft for the
+// experiment sags and swings with some period too, but not with the measured amplitude); 0 when no
+// grid point simulates with a period.
+double scan_stiffness_factor(PeriodProbe& period_at, double period, double std_dev, double s_start,
+                             std::vector<std::string>* log) {
+  double best = 0.0, best_miss = std::numeric_limits<double>::infinity();
+  for (int k = -4; k <= 4; ++k) {
+    const double s = s_start * std::pow(4.0, k);
+    double p = 0.0, sd = 0.0;
+    if (!period_at(s, &p, &sd) || !(p > 0.0) || !(sd > 0.0)) continue;
+    const double miss = std::abs(std::log(p / period)) + std::abs(std::log(sd / std_dev));
+    if (miss < best_miss) best_miss = miss, best = s;
+  }
+  log->push_back(best > 0.0 ? "E: coarse scan of E factors " + number(s_start / 256) + " to " +
+                                  number(s_start * 256) + ": nearest in period and amplitude at " + number(best)
+                            : "E: coarse scan: no E factor from " + number(s_start / 256) + " to " +
+                                  number(s_start * 256) + " gives a simulated period");
+  return best;
+}
+
+}  // namespace
+
+double estimate_stiffness_factor(const std::function<std::vector<double>(double)>& simulated,
+                                 const std::vector<double>& t, const std::vector<double>& measured, double s_start,
+                                 std::vector<std::string>* log, std::string* fallback) {
+  const double period = mean_crossing_period(t, measured);
+  if (!(period > 0.0)) {
+    log->push_back("E: no oscillation period in the track; E starts at the experiment's");
+    return s_start;
+  }
+  PeriodProbe period_at{simulated, t, ""};
+  double sim_period = 0.0;
+  const double s = secant_on_period(period_at, period, s_start, &sim_period, log);
+  // Within 2 % of the period, the least squares takes it from here.
+  if (sim_period > 0.0 && std::abs(std::log(sim_period / period)) < 0.02) return s;
+  const std::string why = sim_period > 0.0
+                              ? "the period match ended " + number(100 * (sim_period / period - 1)) + " % off"
+                              : "the simulation at E factor " + number(s) + " has no period in the window";
+  log->push_back("E: " + why + " (few cycles, aliasing or a start far off): a coarse scan instead");
+  const double scanned = scan_stiffness_factor(period_at, period, standard_deviation(measured), s_start, log);
+  if (fallback) *fallback = why;
+  if (!(scanned > 0.0)) return sim_period > 0.0 ? s : s_start;
+  const double refined = secant_on_period(period_at, period, scanned, &sim_period, log);
+  return sim_period > 0.0 ? refined : scanned;
 }
 
 double estimate_time_shift(const std::function<Eigen::Vector3d(double)>& predicted, const std::vector<double>& t,

@@ -75,6 +75,17 @@ EstimationWindow estimation_window(const MeasuredPath& track, const Observation&
   size_t head = 0;
   while (head < track.size() && track.t_s[head] <= w.head_end_s) ++head;
   w.on_head = head >= 8 && head + track.size() / 5 < track.size();
+  // The head must oscillate itself (a record that starts at rest, before the release, does not).
+  if (w.on_head) {
+    const std::vector<double> t_head(track.t_s.begin(), track.t_s.begin() + static_cast<long>(head));
+    const std::vector<double> v_head(v.begin(), v.begin() + static_cast<long>(head));
+    const double p = mean_crossing_period(t_head, v_head);
+    if (!(p > 0.0) || std::abs(std::log(p / w.period_s)) > 0.25) {
+      w.on_head = false;
+      w.note = "the first 4.5 periods do not oscillate with the track's period (a start at rest?): the estimates "
+               "use the whole track";
+    }
+  }
   if (!w.on_head) w.head_end_s = track.t_s.back();
   return w;
 }

@@ -30,6 +30,7 @@ struct EstimationWindow {
   double period_s = 0.0;        ///< the whole track's mean crossing period (0: none)
   double head_end_s = 0.0;      ///< the estimates use the samples up to here (4.5 periods, or all)
   bool on_head = false;         ///< true when that is less than the whole track
+  std::string note;             ///< why the whole track is used although it is long (else empty)
 };
 EstimationWindow estimation_window(const MeasuredPath& track, const Observation& observation);
 
@@ -38,7 +39,8 @@ EstimationWindow estimation_window(const MeasuredPath& track, const Observation&
 /// the lag search for t0 (with the period matched again when t0 moved), the decay for alpha. Updates
 /// x (internal units) and logs every step. Throws FitError when no start can be simulated.
 void estimate_starting_values(FitModel& head, const FitOptions& options, const EstimationWindow& window,
-                              double step_s, std::vector<double>* x, std::vector<std::string>* log);
+                              double step_s, std::vector<double>* x, std::vector<std::string>* log,
+                              std::vector<Warning>* warnings);
 
 /// Stage 3: the least squares. Ceres (dense QR, trust region) on one residual block of all the
 /// frames, with the table's bounds (fit_unknowns.h) and the options' loss.
@@ -58,6 +60,12 @@ class LeastSquares {
   ceres::Problem problem_;
   ceres::Solver::Summary ceres_summary_;
 };
+
+/// Untrusted warnings when the fitted motion is not the measured one: residuals that leave more
+/// than options.max_unexplained_share of the measured variance, or an alpha whose damping ratio at
+/// the track's period (estimation_window) exceeds options.max_damping_ratio (fit_plausibility.cc).
+void warn_implausible_motion(FitModel& model, const std::vector<double>& residuals, const FitOptions& options,
+                             FitSummary* summary);
 
 /// Stage 4 and the summary: residuals, Jacobian and rank at the solution, the covariance scaled by the
 /// residual variance, the unknowns in SI (units: internal_units()), the checks that make a fit

@@ -56,7 +56,8 @@ void ensure_simulates(FitModel& m, const FitOptions& o, std::vector<double>* x, 
                  format_number((*x)[s]));
 }
 
-void match_period(FitModel& m, int c, std::vector<double>* x, std::vector<std::string>* log) {
+void match_period(FitModel& m, int c, std::vector<double>* x, std::vector<std::string>* log,
+                  std::vector<Warning>* warnings) {
   const int s = m.layout().at(FitUnknown::kYoungsModulus);
   std::vector<double> measured(m.track().size());
   for (size_t k = 0; k < measured.size(); ++k) measured[k] = m.observation().measured(m.track(), k)[c];
@@ -65,7 +66,13 @@ void match_period(FitModel& m, int c, std::vector<double>* x, std::vector<std::s
     xs[s] = factor;
     return simulated_signal(m, xs, c);
   };
-  (*x)[s] = estimate_stiffness_factor(simulated, m.track().t_s, measured, (*x)[s], log);
+  std::string fallback;
+  (*x)[s] = estimate_stiffness_factor(simulated, m.track().t_s, measured, (*x)[s], log, &fallback);
+  if (!fallback.empty())
+    warnings->push_back({"estimate_fallback", Severity::kWarning,
+                         "the period estimate of E could not work (" + fallback +
+                             "); E started from a coarse scan of the simulated period",
+                         "youngs_modulus_pa"});
 }
 
 void search_time_shift(FitModel& m, const FitOptions& o, const EstimationWindow& w, double h, std::vector<double>* x,
@@ -111,18 +118,19 @@ void match_decay(FitModel& m, int c, std::vector<double>* x, std::vector<std::st
 }  // namespace
 
 void estimate_starting_values(FitModel& m, const FitOptions& o, const EstimationWindow& w, double h,
-                              std::vector<double>* x, std::vector<std::string>* log) {
+                              std::vector<double>* x, std::vector<std::string>* log, std::vector<Warning>* warnings) {
+  if (!w.note.empty()) log->push_back(w.note);
   if (w.on_head)
     log->push_back("estimates on the first " + format_number(m.track().t_s.back() - m.track().t_s.front()) +
                    " s of the track");
   ensure_simulates(m, o, x, log);
-  if (o.estimate_youngs_modulus) match_period(m, w.coordinate, x, log);
+  if (o.estimate_youngs_modulus) match_period(m, w.coordinate, x, log, warnings);
   const Layout& L = m.layout();
   if (L.has(FitUnknown::kTimeShift) && o.estimate_time_shift && o.max_time_shift_s > 0.0) {
     const double before = (*x)[L.at(FitUnknown::kTimeShift)];
     search_time_shift(m, o, w, h, x, log);
     if (o.estimate_youngs_modulus && std::abs((*x)[L.at(FitUnknown::kTimeShift)] - before) > h)
-      match_period(m, w.coordinate, x, log);
+      match_period(m, w.coordinate, x, log, warnings);
   }
   if (o.estimate_alpha) match_decay(m, w.coordinate, x, log);
 }

@@ -76,6 +76,8 @@ void FitOptions::validate() const {
     bad("min_reciprocal_condition must be in (0, 1)");
   if (!(max_relative_std > 0.0) || !(alpha_std_floor_per_s > 0.0))
     bad("max_relative_std and alpha_std_floor_per_s must be positive");
+  if (!(max_unexplained_share > 0.0 && max_unexplained_share <= 1.0)) bad("max_unexplained_share must be in (0, 1]");
+  if (!(max_damping_ratio > 0.0)) bad("max_damping_ratio must be positive");
 }
 
 }  // namespace flexid::identify

@@ -127,11 +127,18 @@ void split_modes(const Signal& s, const SignalLayout& L, const DampedSinusoidFit
 /// One mode's report: the fit, its spectral peak, and the decrement from the half-cycle peaks of *y
 /// (the mode's values, to which the residual noise is added here).
 ModeReport mode_report(const Signal& s, const SignalLayout& L, const FittedMode& fm, const SpectralPeak& peak,
-                       double noise_std, const std::vector<double>& rest, std::vector<double>* yp) {
+                       double noise_std, double min_samples_per_period, const std::vector<double>& rest,
+                       std::vector<double>* yp) {
   ModeReport mr;
   mr.fit = fm;
   mr.spectral_f_hz = peak.f_hz;
   mr.spectral_peak_db = peak.floor_ratio_db;
+  const double per_period = 1.0 / (L.step_s * fm.f_damped_hz);
+  if (per_period < min_samples_per_period) {
+    mr.no_decrement_reason = fmt(per_period, 3) + " samples per period (the peak heights need at least " +
+                             fmt(min_samples_per_period, 2) + ")";
+    return mr;
+  }
   std::vector<double>& y = *yp;
   for (size_t i = 0; i < y.size(); ++i) y[i] += rest[i];  // this mode plus the residual noise
   // Crossings with a 3-sigma hysteresis; only peaks above 10 sigma enter the decrement (below, the
@@ -140,11 +147,15 @@ ModeReport mode_report(const Signal& s, const SignalLayout& L, const FittedMode&
   pk.erase(std::remove_if(pk.begin(), pk.end(), [&](const Peak& p) { return std::abs(p.value) < 10.0 * noise_std; }),
            pk.end());
   mr.decrement_peaks = static_cast<int>(pk.size());
+  mr.no_decrement_reason = std::to_string(pk.size()) +
+                           " clean half-cycle peaks (at least 4 in one gap-free stretch, 10 noise std high, are needed)";
   if (pk.size() >= 4) {
     try {
       mr.decrement = log_decrement_from_peaks(pk, mr.fit.f_damped_hz, mr.fit.omega_rad_s);
       mr.has_decrement = true;
-    } catch (const std::invalid_argument&) {
+      mr.no_decrement_reason.clear();
+    } catch (const std::invalid_argument& e) {
+      mr.no_decrement_reason = e.what();
     }
   }
   return mr;
@@ -196,10 +207,8 @@ void warn_mode_damping(Identification* R) {
     if (!m.has_decrement && !m.possible_harmonic)
       R->warnings.push_back(mode_warning(
           "no_peak_decrement", Severity::kWarning, k,
-          "no peak decrement for the mode at " + fmt(m.fit.f_hz) + " Hz: " + std::to_string(m.decrement_peaks) +
-              " clean half-cycle peaks (at least 4 in one gap-free stretch, 10 noise std high, are needed; the "
-              "record has " + std::to_string(R->gaps.segments) + " gap-free segment(s)); its zeta is the "
-              "damped-sinusoid fit's only"));
+          "no peak decrement for the mode at " + fmt(m.fit.f_hz) + " Hz: " + m.no_decrement_reason + "; the record has " +
+              std::to_string(R->gaps.segments) + " gap-free segment(s); its zeta is the damped-sinusoid fit's only"));
     if (m.fit.zeta + 3.0 * m.fit.zeta_std < 0.0)
       R->warnings.push_back(mode_warning("negative_damping", Severity::kUntrusted, k,
                                          "the mode at " + fmt(m.fit.f_hz) + " Hz grows (zeta " + fmt(m.fit.zeta) +
@@ -275,7 +284,8 @@ Identification Identifier::identify(const Signal& s) {
   // Per mode: the signal with the line and the other modes removed, its half-cycle peaks, decrement.
   split_modes(s, L, fit, &work_modes_, &work_rest_);  // reused between calls: no fresh pages
   for (size_t k = 0; k < fit.modes.size(); ++k)
-    R.modes.push_back(mode_report(s, L, fit.modes[k], peaks[k].peak, fit.noise_std, work_rest_, &work_modes_[k]));
+    R.modes.push_back(mode_report(s, L, fit.modes[k], peaks[k].peak, fit.noise_std,
+                                options_.min_samples_per_period_for_decrement, work_rest_, &work_modes_[k]));
   add_warnings(options_, &R);
   return R;
 }

@@ -12,6 +12,7 @@ target_link_libraries(test_identify PRIVATE nlohmann_json::nlohmann_json)
 flexid_test(test_fit SOURCES
   fit_test.cc
   fit_estimates_test.cc
+  fit_verdict_test.cc
   fit_cli_test.cc
   fit_plate_test.cc
   fit_plate_cli_test.cc

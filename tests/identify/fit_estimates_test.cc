@@ -67,6 +67,43 @@ TEST(FitEstimates, StiffnessFactorMatchesThePeriod) {
   EXPECT_NE(log.back().find("fails beyond"), std::string::npos) << log.back();
 }
 
+// A start 150 times too soft: five secant steps of at most 0.7 in ln s reach a factor of 33 only, so
+// the estimate falls back to the coarse scan 4^k (period and amplitude: a release from a static tip
+// force swings with an amplitude ~ 1/s) and goes on from the nearest grid point, 256, to s = 150
+// (to 1e-3) and says why. A start whose simulation has no period in the window (4 s in a 2 s window
+// at s = 1e-2 where the truth, s = 1, swings at 0.4 s) takes the same path.
+TEST(FitEstimates, StiffnessFactorFallsBackToACoarseScan) {
+  const std::vector<double> t = times(30, 8.0);  // 30 frames per second: 4 samples per period at s = 150
+  auto swing = [&](double s) {
+    std::vector<double> x;
+    const double period = 2.0 * std::pow(s, -0.5), amplitude = 0.5 / s;
+    for (double u : t) x.push_back(-0.1 + amplitude * std::exp(-0.05 * u) * std::cos(2 * M_PI * u / period));
+    return x;
+  };
+  const std::vector<double> measured = swing(150.0);
+  std::vector<std::string> log;
+  std::string fallback;
+  EXPECT_NEAR(estimate_stiffness_factor(swing, t, measured, 1.0, &log, &fallback), 150.0, 0.15);
+  EXPECT_NE(fallback.find("% off"), std::string::npos) << fallback;
+  bool scanned = false;
+  for (const std::string& line : log) scanned |= line.find("coarse scan of E factors") != std::string::npos;
+  EXPECT_TRUE(scanned);
+  // Without the need, no scan: a start 30 % off is matched by the secant alone.
+  fallback.clear();
+  EXPECT_NEAR(estimate_stiffness_factor(swing, t, measured, 150.0 / 1.3, &log, &fallback), 150.0, 0.15);
+  EXPECT_TRUE(fallback.empty()) << fallback;
+  // In a 2 s window a structure 100 times too soft has no period (4 s): the scan again.
+  const std::vector<double> t2 = times(30, 2.0);
+  auto short_swing = [&](double s) {
+    std::vector<double> x;
+    for (double u : t2) x.push_back(0.5 / s * std::cos(2 * M_PI * u * std::sqrt(s) / 0.4));
+    return x;
+  };
+  fallback.clear();
+  EXPECT_NEAR(estimate_stiffness_factor(short_swing, t2, short_swing(1.0), 0.01, &log, &fallback), 1.0, 1e-3);
+  EXPECT_NE(fallback.find("no period"), std::string::npos) << fallback;
+}
+
 // The lag that makes a predicted path lie on the measured one: 12.3 ms of a 3D motion, found on a
 // 1 ms grid refined by a parabola to 1e-4 s.
 TEST(FitEstimates, TimeShiftIsTheLeastSquaresLag) {

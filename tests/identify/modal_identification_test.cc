@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -256,6 +257,75 @@ TEST(DampedSinusoids, TinySolverAndCeresProblemAgree) {
     EXPECT_NEAR(fa.modes[k].zeta, fb.modes[k].zeta, 1e-3 * fa.modes[k].zeta_std);
     EXPECT_NEAR(fa.modes[k].zeta_std, fb.modes[k].zeta_std, 1e-3 * fa.modes[k].zeta_std);
   }
+}
+
+}  // namespace
+}  // namespace flexid::identify
+
+namespace flexid::identify {
+namespace {
+
+// A free decay whose damping grows with amplitude, zeta(A) = 0.002 + 0.004 A / A0 (dry friction in a
+// clamp, air drag): the envelope integrated exactly step by step, dA/dt = -zeta(A) omega A, at 500 Hz
+// for 10 s of a 4 Hz mode, 0.1 % noise. The sliding-window decrements follow zeta(A) at each
+// window's amplitude (within 15 %: a 4-cycle window averages over a 2 % spread of amplitude plus the
+// noise), the bands differ by far more than their errors, and the warning concerns mode 1.
+Signal amplitude_dependent_decay(double fs, double seconds, unsigned seed) {
+  const double w = 2 * M_PI * 4.0, a0 = 0.01;
+  Signal s;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1e-5);
+  double a = a0;
+  const int fine = 20;  // envelope substeps per sample
+  for (size_t i = 0; i < static_cast<size_t>(fs * seconds); ++i) {
+    const double t = static_cast<double>(i) / fs;
+    s.t_s.push_back(t);
+    s.frame.push_back(static_cast<long>(i));
+    s.value.push_back(a * std::cos(w * t) + noise(rng));
+    for (int k = 0; k < fine; ++k) a *= std::exp(-(0.002 + 0.004 * a / a0) * w / (fs * fine));
+  }
+  return s;
+}
+
+TEST(ModalIdentification, AmplitudeDependentDampingIsShownAndWarned) {
+  Identifier id;
+  const Identification r = id.identify(amplitude_dependent_decay(500.0, 10.0, 7));
+  ASSERT_FALSE(r.modes.empty());
+  const ModeReport& m = r.modes.front();
+  ASSERT_TRUE(m.has_decrement);
+  ASSERT_GT(m.decrement.windows.size(), 10u);
+  for (const DecrementWindow& win : m.decrement.windows) {
+    const double truth = 0.002 + 0.004 * win.amplitude / 0.01;
+    EXPECT_NEAR(win.zeta, truth, 0.15 * truth) << "at amplitude " << win.amplitude;
+  }
+  bool warned = false;
+  for (const Warning& w : r.warnings)
+    warned |= w.code == "amplitude_dependent_damping" && w.concerns == "modes[0]" && w.severity == Severity::kWarning;
+  EXPECT_TRUE(warned);
+}
+
+// The same mode with one damping ratio: the windows scatter about it within their errors and no
+// warning is given. At 16 samples per second (4 per period) the parabola through the samples near a
+// peak cannot give its height: no decrement (and no false trend with amplitude), said in a warning.
+TEST(ModalIdentification, ConstantDampingGivesNoAmplitudeWarningAndFewSamplesNoDecrement) {
+  const Signal s = testing::make_signal({{4.0, 0.004, 0.01, 0.3}}, 500.0, 5000, 60.0, 11);
+  Identifier id;
+  const Identification r = id.identify(s);
+  ASSERT_TRUE(r.modes.front().has_decrement);
+  for (const DecrementWindow& win : r.modes.front().decrement.windows)
+    EXPECT_NEAR(win.zeta, 0.004, 4 * win.zeta_std + 1e-4);
+  for (const Warning& w : r.warnings) EXPECT_NE(w.code, "amplitude_dependent_damping") << w.text;
+  const Signal coarse = testing::make_signal({{4.0, 0.004, 0.01, 0.3}}, 16.0, 160, 60.0, 11);
+  Identifier id2;
+  const Identification rc = id2.identify(coarse);
+  ASSERT_FALSE(rc.modes.empty());
+  EXPECT_FALSE(rc.modes.front().has_decrement);
+  bool said = false;
+  for (const Warning& w : rc.warnings) {
+    EXPECT_NE(w.code, "amplitude_dependent_damping") << w.text;
+    said |= w.code == "no_peak_decrement" && w.text.find("samples per period") != std::string::npos;
+  }
+  EXPECT_TRUE(said);
 }
 
 }  // namespace

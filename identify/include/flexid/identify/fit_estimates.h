@@ -23,10 +23,14 @@ double amplitude_decay_rate(const std::vector<double>& t_s, const std::vector<do
 /// (period ~ E^-1/2; gravity and large deflection make the true slope smaller), at most 5 simulations
 /// and steps of at most 0.7 in ln s; a step into parameters that cannot be simulated is halved up to
 /// 4 times. `simulated(s)` returns the simulated signal at the measured times (it throws when the
-/// simulation fails). Returns s_start when the track has no period. Every step is logged.
+/// simulation fails). When that does not end within 2 % of the measured period (too few cycles in
+/// the window at that E, aliasing of a far too stiff start, a start beyond five steps), a coarse
+/// scan of s_start 4^k, k = -4..4, takes the factor whose simulated period is nearest, and the
+/// secant goes on from there; *fallback (when given) then says why. Returns s_start when the track
+/// has no period. Every step is logged.
 double estimate_stiffness_factor(const std::function<std::vector<double>(double)>& simulated,
                                  const std::vector<double>& t_s, const std::vector<double>& measured, double s_start,
-                                 std::vector<std::string>* log);
+                                 std::vector<std::string>* log, std::string* fallback = nullptr);
 
 /// The lag [s] in [-max_lag_s, max_lag_s] minimising sum_k |predicted(t_k + lag) - measured_k|^2 (the
 /// first `dimensions` coordinates) over the samples with t_k <= window_end_s (at least 8): a grid of

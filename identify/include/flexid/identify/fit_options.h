@@ -44,6 +44,10 @@ struct FitOptions {
   /// alpha_std_floor_per_s) (the floor keeps a well-determined alpha near 0 from being flagged).
   double max_relative_std = 0.5;
   double alpha_std_floor_per_s = 0.01;
+  /// A fit that leaves more than this share of the measured motion's variance in its residuals, or
+  /// whose alpha damps mode 1 beyond this damping ratio, is not trusted (fit_summary.h warnings).
+  double max_unexplained_share = 0.5;
+  double max_damping_ratio = 0.3;
   /// Evaluate trial steps with derivatives too (one Jet simulation per trial instead of a double
   /// one plus a Jet one when the step is accepted): faster when few steps are rejected.
   bool derivatives_on_trial_steps = true;

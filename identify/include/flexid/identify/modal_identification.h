@@ -22,6 +22,10 @@ struct IdentifyOptions {
   /// When > 0 (the beam length), a first-mode amplitude above large_amplitude_fraction of it warns.
   double reference_length_m = 0.0;
   double large_amplitude_fraction = 0.05;
+  /// The peak decrement needs the peaks' heights: at fewer samples per damped period than this the
+  /// parabola through the samples near a peak misses its height by a phase-dependent amount (a
+  /// false trend of damping with amplitude), and no decrement is given.
+  double min_samples_per_period_for_decrement = 8.0;
 };
 
 struct ModeReport {
@@ -33,6 +37,7 @@ struct ModeReport {
   bool has_decrement = false;     ///< enough clean half-cycle peaks for the peak method
   DecrementResult decrement;
   int decrement_peaks = 0;        ///< the clean half-cycle peaks found (fewer than 4: no decrement)
+  std::string no_decrement_reason;  ///< why has_decrement is false
 };
 
 struct GapReport {

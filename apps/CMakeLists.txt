@@ -4,6 +4,7 @@ add_library(flexid_cli STATIC
   beam_yaml.cc
   calibration_yaml.cc
   camera_observation.cc
+  edit_distance.cc
   experiment_yaml.cc
   fit_yaml.cc
   plate_yaml.cc

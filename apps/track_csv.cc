@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 
+#include "edit_distance.h"
 #include "input_error.h"
 
 namespace flexid::app {
@@ -33,9 +34,23 @@ std::string trim(const std::string& s) {
 }
 }  // namespace
 
+std::string missing_column_message(const std::string& name, const std::vector<std::string>& header) {
+  const std::string near = nearest_name(name, header);
+  return "no column '" + name + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)") +
+         "; the header has " + join_names(header);
+}
+
+bool TrackTable::has_values(const std::string& name) const {
+  auto it = columns.find(name);
+  if (it == columns.end()) return false;
+  for (double v : it->second)
+    if (!std::isnan(v)) return true;
+  return false;
+}
+
 const std::vector<double>& TrackTable::column(const std::string& name) const {
   auto it = columns.find(name);
-  if (it == columns.end()) throw InputError(file, 1, "no column '" + name + "' in the header");
+  if (it == columns.end()) throw InputError(file, 1, missing_column_message(name, header));
   return it->second;
 }
 
@@ -120,6 +135,18 @@ Samples valid_samples(const TrackTable& track, const std::string& signal) {
     }
   }
   return s;
+}
+
+std::string no_samples_message(const TrackTable& track, const std::string& signal) {
+  const bool world = signal == "x_m" || signal == "y_m";
+  if (world && track.has(signal) && !track.has_values(signal) && track.has_values("u_px") &&
+      track.has_values("v_px")) {
+    const bool y = signal == "y_m";
+    return "'" + signal + "' is empty in every frame: the track has no calibration; analyse the pixels with --signal " +
+           (y ? "v_px (v is the vertical image axis, the analogue of y)" : "u_px (u is the horizontal image axis)") +
+           ", or track again with `flexid track --calibration CAL.yaml`";
+  }
+  return "no valid samples of '" + signal + "' (every frame has quality 0 or an empty cell)";
 }
 
 }  // namespace flexid::app

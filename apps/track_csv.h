@@ -17,7 +17,9 @@ struct TrackTable {
 
   size_t rows() const { return columns.empty() ? 0 : columns.begin()->second.size(); }
   bool has(const std::string& name) const { return columns.count(name) != 0; }
-  /// A column; throws InputError naming the file when it is absent.
+  /// The column is there and has a value in at least one frame.
+  bool has_values(const std::string& name) const;
+  /// A column; throws InputError naming the file, the column, the nearest name and the header when it is absent.
   const std::vector<double>& column(const std::string& name) const;
 };
 
@@ -38,5 +40,13 @@ TrackTable parse_track_csv(std::istream& in, const std::string& file);
 
 /// The valid samples of `signal` (e.g. "y_m"); an InputError when the column is missing.
 Samples valid_samples(const TrackTable& track, const std::string& signal);
+
+/// "no column 'u_pix' (did you mean 'u_px'?); the header has frame, t_s, ...": the nearest name
+/// when it is at most 2 edits away, and every column of `header`.
+std::string missing_column_message(const std::string& name, const std::vector<std::string>& header);
+
+/// Why `signal` has no valid sample: an x_m or y_m empty in every frame of a track with pixels
+/// is a track made without a calibration (the hint: --signal u_px / v_px, or track with one).
+std::string no_samples_message(const TrackTable& track, const std::string& signal);
 
 }  // namespace flexid::app

@@ -118,7 +118,7 @@ void add_modulus(const ExperimentFile& ex, const identify::FittedMode& m1, json*
 IdentifyResult identify_track(const TrackTable& table, const std::string& signal, const ExperimentFile* ex) {
   const Samples smp = valid_samples(table, signal);
   if (smp.t_s.empty())
-    throw InputError(table.file, "no valid samples of '" + signal + "' (every frame has quality 0 or an empty cell)");
+    throw InputError(table.file, no_samples_message(table, signal));
   identify::IdentifyOptions opt;
   if (ex) opt.reference_length_m = std::visit([](const auto& e) { return e.structure.length_m; }, ex->experiment);
   identify::Identifier id(opt);

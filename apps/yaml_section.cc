@@ -2,23 +2,29 @@
 
 #include <algorithm>
 #include <cmath>
+#include <climits>
 #include <filesystem>
+#include <sstream>
 
+#include "edit_distance.h"
 #include "input_error.h"
 
 namespace flexid::app {
 
 namespace {
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
+std::string show(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+// "a positive number (> 0)", "a number >= 0", "a number in (-1, 0.5)".
+std::string expected_range(double lo, double hi, bool lo_open, bool hi_open) {
+  const bool any_lo = std::isinf(lo), any_hi = std::isinf(hi);
+  if (lo == 0.0 && lo_open && any_hi) return "a positive number (> 0)";
+  if (any_hi) return std::string("a number ") + (lo_open ? "> " : ">= ") + show(lo);
+  if (any_lo) return std::string("a number ") + (hi_open ? "< " : "<= ") + show(hi);
+  return std::string("a number in ") + (lo_open ? "(" : "[") + show(lo) + ", " + show(hi) + (hi_open ? ")" : "]");
 }
 }  // namespace
 
@@ -44,12 +50,7 @@ YamlSection::YamlSection(std::string file, YAML::Node node, std::string where, s
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-    std::string best;
-    size_t best_d = 4;
-    for (const auto& a : allowed) {
-      const size_t d = edit_distance(key, a);
-      if (d < best_d) best_d = d, best = a;
-    }
+    const std::string best = nearest_name(key, allowed, 3);
     std::string msg = "unknown key '" + qualified(key) + "'";
     if (!best.empty()) {
       msg += " (did you mean '" + qualified(best) + "'?)";
@@ -100,6 +101,30 @@ int YamlSection::integer_or(const std::string& key, int fallback) const {
   if (!n.IsScalar() || !YAML::convert<int>::decode(n, x))
     fail(key, "'" + qualified(key) + "' must be a whole number, not '" + (n.IsScalar() ? n.Scalar() : "a collection") + "'");
   return x;
+}
+
+double YamlSection::number_in(const std::string& key, double lo, double hi, bool lo_open, bool hi_open) const {
+  const double x = number(key);
+  if ((lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi)) return x;
+  fail(key, "'" + qualified(key) + "' must be " + expected_range(lo, hi, lo_open, hi_open) + ", not '" +
+                get(key).Scalar() + "'");
+}
+
+double YamlSection::positive_or(const std::string& key, double fallback) const {
+  return has(key) ? positive(key) : fallback;
+}
+
+double YamlSection::non_negative_or(const std::string& key, double fallback) const {
+  return has(key) ? non_negative(key) : fallback;
+}
+
+int YamlSection::integer_in_or(const std::string& key, int lo, int hi, int fallback) const {
+  if (!has(key)) return fallback;
+  const int x = integer_or(key, fallback);
+  if (x >= lo && x <= hi) return x;
+  const std::string range = hi == INT_MAX ? ">= " + std::to_string(lo)
+                                          : "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  fail(key, "'" + qualified(key) + "' must be a whole number " + range + ", not '" + get(key).Scalar() + "'");
 }
 
 std::string YamlSection::text(const std::string& key) const {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -54,6 +55,28 @@ TEST(TrackCsv, MissingColumnAndRaggedRows) {
   f = write("noy", "frame,t_s,quality\n0,0,1\n");
   EXPECT_THROW(valid_samples(read_track_csv(f), "y_m"), InputError);
   std::filesystem::remove(f);
+}
+
+TEST(TrackCsv, MissingColumnNamesTheNearestAndTheHeader) {
+  EXPECT_EQ(missing_column_message("u_pix", {"frame", "t_s", "u_px", "v_px", "quality"}),
+            "no column 'u_pix' (did you mean 'u_px'?); the header has frame, t_s, u_px, v_px, quality");
+  EXPECT_EQ(missing_column_message("height", {"frame", "t_s", "quality"}),
+            "no column 'height'; the header has frame, t_s, quality");
+}
+
+TEST(TrackCsv, EmptyWorldColumnOfAPixelTrackIsAnUncalibratedTrack) {
+  std::istringstream in("frame,t_s,u_px,v_px,x_m,y_m,quality\n0,0.0,1,2,,,1\n1,0.01,1,3,,,1\n");
+  const TrackTable t = parse_track_csv(in, "t.csv");
+  EXPECT_TRUE(t.has_values("v_px"));
+  EXPECT_FALSE(t.has_values("y_m"));
+  EXPECT_FALSE(t.has_values("z_m"));
+  EXPECT_EQ(no_samples_message(t, "y_m"),
+            "'y_m' is empty in every frame: the track has no calibration; analyse the pixels with --signal v_px (v is "
+            "the vertical image axis, the analogue of y), or track again with `flexid track --calibration CAL.yaml`");
+  // Quality 0 everywhere is not a missing calibration.
+  std::istringstream lost("frame,t_s,u_px,v_px,x_m,y_m,quality\n0,0.0,,,,,0\n");
+  EXPECT_EQ(no_samples_message(parse_track_csv(lost, "t.csv"), "y_m"),
+            "no valid samples of 'y_m' (every frame has quality 0 or an empty cell)");
 }
 
 }  // namespace

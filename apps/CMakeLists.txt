@@ -4,9 +4,11 @@ add_library(flexid_cli STATIC
   beam_yaml.cc
   calibration_yaml.cc
   camera_observation.cc
+  cli_errors.cc
   edit_distance.cc
   experiment_yaml.cc
   fit_yaml.cc
+  option_checks.cc
   plate_yaml.cc
   scene_camera.cc
   structure_geometry.cc

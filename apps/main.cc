@@ -1,5 +1,6 @@
 // flexid: one binary, a table of subcommands (COLMAP-style). Bad input ends in a one-line error
-// on stderr and exit code 2; no output file is left half-written (apps/atomic_file.h).
+// on stderr and exit code 2 (a command-line mistake: apps/cli_errors.h); no output file is left
+// half-written (apps/atomic_file.h).
 #include <exception>
 #include <iostream>
 #include <string>
@@ -7,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli_errors.h"
 #include "input_error.h"
 #include "verbs.h"
 
@@ -30,13 +32,13 @@ int main(int argc, char** argv) {
   if (argc > 1 && argv[1][0] != '-') {
     // An unknown verb is an error even with --help after it (CLI11 would print the main help).
     bool known = false;
-    std::string names;
+    std::vector<std::string> names;
     for (const Verb& v : verbs) {
       known |= v.command->get_name() == argv[1];
-      names += " " + v.command->get_name();
+      names.push_back(v.command->get_name());
     }
     if (!known) {
-      std::cerr << "flexid: unknown verb '" << argv[1] << "' (verbs:" << names << ")" << std::endl;
+      std::cerr << unknown_verb_line(argv[1], names) << std::endl;
       return 2;
     }
   }
@@ -54,7 +56,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "flexid: " << e.what() << " (see flexid --help)" << std::endl;
+    std::cerr << parse_error_line(app, e) << std::endl;
     return 2;
   } catch (const std::exception& e) {
     std::string msg = e.what();

@@ -11,6 +11,7 @@
 #include "flexid/tracker/checkerboard.h"
 #include "flexid/tracker/footage.h"
 #include "input_error.h"
+#include "option_checks.h"
 #include "verbs.h"
 
 namespace flexid::app {
@@ -98,12 +99,16 @@ Verb add_calibrate(CLI::App& app) {
   auto a = std::make_shared<CalibrateArgs>();
   CLI::App* cmd = app.add_subcommand("calibrate", "Camera matrix, lens distortion and the planar scale from checkerboard views");
   cmd->add_option("input", a->input, "a folder of numbered images or a video of the checkerboard in several poses")->required();
-  cmd->add_option("--square-m", a->square_m, "side of one checkerboard square [m]")->required();
+  cmd->add_option("--square-m", a->square_m, "side of one checkerboard square [m]")
+      ->required()
+      ->check(check::positive());
   cmd->add_option("--board", a->board, "inner corners COLSxROWS (default 9x6)");
   cmd->add_option("--plane-view", a->plane_view,
-                  "frame index (0-based) of the view with the board in the beam's plane (default: the first frame where the board is found)");
+                  "frame index (0-based) of the view with the board in the beam's plane (default: the first frame where the board is found)")
+      ->check(check::whole_at_least(0));
   cmd->add_option("--origin-px", a->origin_px, "U,V: footage pixel of the world origin (the clamp); default: the board's first corner");
-  cmd->add_option("--max-views", a->max_views, "at most about this many frames are searched for the board (default 60)");
+  cmd->add_option("--max-views", a->max_views, "at most about this many frames are searched for the board (default 60)")
+      ->check(check::whole_at_least(1));
   cmd->add_option("-o,--output", a->output, "calibration.yaml")->required();
   return {cmd, [a] { run_calibrate(*a); }};
 }

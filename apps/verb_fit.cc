@@ -13,6 +13,7 @@
 #include "camera_observation.h"
 #include "fit_yaml.h"
 #include "input_error.h"
+#include "option_checks.h"
 #include "verbs.h"
 
 namespace flexid::app {
@@ -50,6 +51,10 @@ identify::MeasuredPath measured_path(const TrackTable& t, bool world, bool with_
   if (m.size() == 0) {
     std::string what = "no frame with quality > 0 and";
     for (size_t i = 0; i < names.size(); ++i) what += (i ? ", " : " ") + names[i];
+    if (world && !pixels && !t.has_values("x_m") && !t.has_values("y_m") && t.has_values("u_px") && t.has_values("v_px"))
+      throw InputError(t.file, what + ": the track has no calibration (x_m, y_m are empty); fit its pixels with "
+                                      "--calibration CAL.yaml holding one perspective camera (cameras:), or track "
+                                      "again with `flexid track --calibration CAL.yaml`");
     throw InputError(t.file, what + (world ? " (was the track made with a calibration?)" : ""));
   }
   return m;
@@ -241,11 +246,13 @@ Verb add_fit(CLI::App& app) {
       if (option == u.option) help += std::string(" ") + u.name;
     cmd->add_flag_callback(flag, [a, option] { a->fit_unknowns.insert(option); }, help);
   }
-  cmd->add_option("--time-shift", a->initial_time_shift_s, "starting (or, without --fit-time-shift, fixed) t0 [s]");
-  cmd->add_option("--max-time-shift", a->max_time_shift_s, "|t0| bound and lag-search range [s] (default 0.5)");
+  cmd->add_option("--time-shift", a->initial_time_shift_s, "starting (or, without --fit-time-shift, fixed) t0 [s]")
+      ->check(check::finite());
+  cmd->add_option("--max-time-shift", a->max_time_shift_s, "|t0| bound and lag-search range [s] (default 0.5)")
+      ->check(check::non_negative());
   cmd->add_option("--loss", a->loss, "squared (default), huber or cauchy");
-  cmd->add_option("--loss-scale", a->loss_scale_m, "robust loss scale [m] (default 1e-3)");
-  cmd->add_option("--max-iterations", a->max_iterations, "Ceres iterations (default 50)");
+  cmd->add_option("--loss-scale", a->loss_scale_m, "robust loss scale [m] (default 1e-3)")->check(check::positive());
+  cmd->add_option("--max-iterations", a->max_iterations, "Ceres iterations (default 50)")->check(check::whole_at_least(1));
   cmd->add_flag("--no-estimates", a->no_estimates, "skip the period / lag / decay starting-value estimates");
   cmd->add_flag("-v,--verbose", a->verbose, "Ceres's iteration log on stdout");
   return {cmd, [a] { run_fit(*a); }};

@@ -16,6 +16,7 @@
 #include "calibration_yaml.h"
 #include "experiment_yaml.h"
 #include "input_error.h"
+#include "option_checks.h"
 #include "shape_overlays.h"
 #include "verb_fit.h"
 #include "verb_identify.h"
@@ -155,7 +156,7 @@ Verb add_run(CLI::App& app) {
   cmd->add_option("video", a->video, "VIDEO: a video file, an image folder, or a Photron .cih")->required();
   cmd->add_option("--experiment", a->experiment, "experiment.yaml (E is the fit's starting value)")->required();
   cmd->add_option("--calibration", a->calibration, "calibration.yaml")->required();
-  cmd->add_option("--fps", a->fps, "frame rate [1/s], overriding the footage's");
+  cmd->add_option("--fps", a->fps, "frame rate [1/s], overriding the footage's")->check(check::positive());
   cmd->add_option("--out", a->out, "DIR for track.csv, identify.json, fit.json, trace.csv, report.html")->required();
   cmd->add_option("--title", a->title, "the report's title");
   return {cmd, [a] { run_run(*a); }};

@@ -21,6 +21,7 @@
 #include "flexid/tracker/render.h"
 #include "flexid/tracker/video_writer.h"
 #include "input_error.h"
+#include "option_checks.h"
 #include "scene_camera.h"
 #include "verbs.h"
 
@@ -216,31 +217,66 @@ Verb add_synth(CLI::App& app) {
                   "VIDEO: .avi (Motion JPEG), .mkv (FFV1), .mp4 (H.264) or a folder path ending in '/' (PNG)")
       ->required();
   cmd->add_option("--truth", a->truth, "TRUTH.csv: frame,t_s,u_px,v_px,x_m,y_m (+ z_m for a plate): the exposure-averaged target centre");
-  cmd->add_option("--fps", a->fps, "frame rate [1/s]")->capture_default_str();
-  CLI::Option* width = cmd->add_option("--width", a->width, "frame width [px] (default: a perspective camera's image_size_px, else 640)");
-  CLI::Option* height = cmd->add_option("--height", a->height, "frame height [px] (default: the camera's, else 480)");
-  cmd->add_option("--exposure-s", a->exposure_s, "exposure time [s] (default: half the frame interval)");
-  cmd->add_option("--subframes", a->subframes, "instants averaged over the exposure")->capture_default_str();
-  cmd->add_option("--supersample", a->supersample, "samples per pixel each way")->capture_default_str();
-  cmd->add_option("--duration-s", a->duration_s, "footage length [s] (default: the experiment's duration)");
-  cmd->add_option("--background", a->background, "background brightness [0..1]")->capture_default_str();
+  cmd->add_option("--fps", a->fps, "frame rate [1/s]")
+      ->capture_default_str()
+      ->check(check::positive());
+  CLI::Option* width =
+      cmd->add_option("--width", a->width, "frame width [px] (default: a perspective camera's image_size_px, else 640)")
+          ->check(check::whole_in(8, 8192));
+  CLI::Option* height = cmd->add_option("--height", a->height, "frame height [px] (default: the camera's, else 480)")
+                            ->check(check::whole_in(8, 8192));
+  cmd->add_option("--exposure-s", a->exposure_s, "exposure time [s] (default: half the frame interval)")
+      ->check(check::non_negative());
+  cmd->add_option("--subframes", a->subframes, "instants averaged over the exposure")
+      ->capture_default_str()
+      ->check(check::whole_in(1, 64));
+  cmd->add_option("--supersample", a->supersample, "samples per pixel each way")
+      ->capture_default_str()
+      ->check(check::whole_in(1, 16));
+  cmd->add_option("--duration-s", a->duration_s, "footage length [s] (default: the experiment's duration)")
+      ->check(check::positive());
+  cmd->add_option("--background", a->background, "background brightness [0..1]")
+      ->capture_default_str()
+      ->check(check::number_in(0.0, 1.0));
   cmd->add_option("--read-noise", a->read_noise, "sensor read noise, sigma in full-scale units")
-      ->capture_default_str();
-  cmd->add_option("--shot-noise", a->shot_noise, "shot noise: sigma^2 += shot^2 * intensity")->capture_default_str();
-  cmd->add_option("--flicker", a->flicker, "illumination flicker amplitude [0..1)")->capture_default_str();
-  cmd->add_option("--flicker-hz", a->flicker_hz, "flicker frequency [Hz]")->capture_default_str();
-  cmd->add_option("--k1", a->k1, "radial lens distortion k1 (OpenCV model, f = image width)")->capture_default_str();
-  cmd->add_option("--k2", a->k2, "radial lens distortion k2")->capture_default_str();
-  cmd->add_option("--bit-depth", a->bit_depth, "8 or 16 (16: PNG folder only)")->capture_default_str();
-  cmd->add_option("--seed", a->seed, "noise seed")->capture_default_str();
-  cmd->add_option("--target-diameter-m", a->target_diameter_m, "target outer diameter [m]")->capture_default_str();
-  cmd->add_option("--target-ring", a->target_ring, "dark ring width / outer radius")->capture_default_str();
+      ->capture_default_str()
+      ->check(check::number_in(0.0, 1.0, false, true));
+  cmd->add_option("--shot-noise", a->shot_noise, "shot noise: sigma^2 += shot^2 * intensity")
+      ->capture_default_str()
+      ->check(check::number_in(0.0, 1.0, false, true));
+  cmd->add_option("--flicker", a->flicker, "illumination flicker amplitude [0..1)")
+      ->capture_default_str()
+      ->check(check::number_in(0.0, 1.0, false, true));
+  cmd->add_option("--flicker-hz", a->flicker_hz, "flicker frequency [Hz]")
+      ->capture_default_str()
+      ->check(check::non_negative());
+  cmd->add_option("--k1", a->k1, "radial lens distortion k1 (OpenCV model, f = image width)")
+      ->capture_default_str()
+      ->check(check::number_in(-1.0, 1.0, true, true));
+  cmd->add_option("--k2", a->k2, "radial lens distortion k2")
+      ->capture_default_str()
+      ->check(check::number_in(-1.0, 1.0, true, true));
+  cmd->add_option("--bit-depth", a->bit_depth, "8 or 16 (16: PNG folder only)")
+      ->capture_default_str()
+      ->check(check::one_of({8, 16}));
+  cmd->add_option("--seed", a->seed, "noise seed")
+      ->capture_default_str()
+      ->check(check::whole_at_least(0));
+  cmd->add_option("--target-diameter-m", a->target_diameter_m, "target outer diameter [m]")
+      ->capture_default_str()
+      ->check(check::positive());
+  cmd->add_option("--target-ring", a->target_ring, "dark ring width / outer radius")
+      ->capture_default_str()
+      ->check(check::number_in(0.0, 1.0, true, true));
   cmd->add_option("--tip-length-m", a->tip_length_m, "tip body drawn: length along the tip tangent [m]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(check::positive());
   cmd->add_option("--tip-height-m", a->tip_height_m, "tip body drawn: height along the tip normal [m]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(check::positive());
   cmd->add_option("--tip-depth-m", a->tip_depth_m, "a plate's tip body drawn: depth across the plate [m]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(check::positive());
   cmd->add_flag("-q,--quiet", a->quiet, "no summary line on stderr");
   return {cmd, [a, width, height] {
             a->size_given = width->count() > 0 || height->count() > 0;

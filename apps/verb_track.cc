@@ -17,6 +17,7 @@
 #include "flexid/tracker/footage.h"
 #include "flexid/tracker/track_footage.h"
 #include "input_error.h"
+#include "option_checks.h"
 #include "verbs.h"
 
 namespace flexid::app {
@@ -226,7 +227,8 @@ Verb add_track(CLI::App& app) {
   cmd->add_option("--calibration", a->calibration,
                   "calibration.yaml (planar, optionally with camera_matrix/dist_coeffs; or one perspective camera under "
                   "'cameras:', x_m, y_m then where the pixel's ray meets the world plane z = 0)");
-  cmd->add_option("--fps", a->fps, "frame rate, overriding the footage's (an image folder needs it, or a file 'fps' in the folder)");
+  cmd->add_option("--fps", a->fps, "frame rate, overriding the footage's (an image folder needs it, or a file 'fps' in the folder)")
+      ->check(check::positive());
   cmd->add_option("-o,--output", a->output, "TRACK.csv (frame,t_s,u_px,v_px,x_m,y_m,quality); default: stdout");
   cmd->add_flag("--partial", a->partial, "on damaged footage, still write the frames read before the damage");
   cmd->add_option("--method", a->method, "target (a circular target, found automatically) or template (a patch at --seed)");
@@ -234,9 +236,12 @@ Verb add_track(CLI::App& app) {
   cmd->add_option("--seed", a->seeds, "U,V: approximate first-frame position of a target (repeat for several)")
       ->allow_extra_args(false);  // one U,V per --seed: never swallow the video path
   cmd->add_option("--roi", a->roi, "X,Y,W,H: look for targets only in this first-frame rectangle");
-  cmd->add_option("--targets", a->targets, "number of targets to follow (one column group each, sorted by u)");
-  cmd->add_option("--patch", a->patch_px, "template patch side in pixels for --method template (odd; default 21)");
-  cmd->add_option("--min-quality", a->min_quality, "quality below which a frame is reported lost (default 0.7)");
+  cmd->add_option("--targets", a->targets, "number of targets to follow (one column group each, sorted by u)")
+      ->check(check::whole_at_least(1));
+  cmd->add_option("--patch", a->patch_px, "template patch side in pixels for --method template (odd; default 21)")
+      ->check(check::whole_at_least(5));
+  cmd->add_option("--min-quality", a->min_quality, "quality below which a frame is reported lost (default 0.7)")
+      ->check(check::number_in(0.0, 1.0, false, true));
   cmd->add_flag("--no-progress", [a](int64_t) { a->progress = false; }, "no progress bar");
   return {cmd, [a] { run_track(*a); }};
 }

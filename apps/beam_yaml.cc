@@ -25,8 +25,8 @@ ancf::CrossSection read_section(const YamlSection& beam, identify::SpecTolerance
   tol->diameter_m = tolerance(cs, "diameter_tolerance_m", "beam.cross_section.");
   tol->width_m = tolerance(cs, "width_tolerance_m", "beam.cross_section.");
   tol->thickness_m = tolerance(cs, "thickness_tolerance_m", "beam.cross_section.");
-  if (shape == "circle") return ancf::CrossSection::circle(cs.number("diameter_m"));
-  if (shape == "rectangle") return ancf::CrossSection::rectangle(cs.number("width_m"), cs.number("thickness_m"));
+  if (shape == "circle") return ancf::CrossSection::circle(cs.positive("diameter_m"));
+  if (shape == "rectangle") return ancf::CrossSection::rectangle(cs.positive("width_m"), cs.positive("thickness_m"));
   cs.fail("shape", "'beam.cross_section.shape' must be circle or rectangle, not '" + shape + "'");
 }
 
@@ -37,19 +37,19 @@ ancf::CantileverSpec read_beam_spec(const YamlSection& top, identify::SpecTolera
   const YamlSection beam = top.section("beam", {"length_m", "cross_section", "density_kg_m3", "youngs_modulus_pa",
                                                 "elements", "clamp_angle_deg", "length_tolerance_m",
                                                 "density_tolerance_kg_m3"});
-  b.length_m = beam.number("length_m");
+  b.length_m = beam.positive("length_m");
   b.section = read_section(beam, tol);
-  b.density_kg_m3 = beam.number("density_kg_m3");
-  b.youngs_modulus_pa = beam.number("youngs_modulus_pa");
-  b.elements = beam.integer_or("elements", 8);
+  b.density_kg_m3 = beam.positive("density_kg_m3");
+  b.youngs_modulus_pa = beam.positive("youngs_modulus_pa");
+  b.elements = beam.integer_in_or("elements", 1, 4096, 8);
   b.clamp_angle_rad = beam.number_or("clamp_angle_deg", 0.0) * M_PI / 180.0;
   tol->length_m = tolerance(beam, "length_tolerance_m", "beam.");
   tol->density_kg_m3 = tolerance(beam, "density_tolerance_kg_m3", "beam.");
   if (auto tip = top.optional_section("tip_body", {"mass_kg", "com_offset_m", "inertia_kg_m2", "mass_tolerance_kg"})) {
     ancf::TipBodySpec t;
-    t.mass_kg = tip->number("mass_kg");
+    t.mass_kg = tip->non_negative("mass_kg");
     t.com_offset_m = tip->vector2_or("com_offset_m", Eigen::Vector2d::Zero());
-    t.inertia_kg_m2 = tip->number_or("inertia_kg_m2", 0.0);
+    t.inertia_kg_m2 = tip->non_negative_or("inertia_kg_m2", 0.0);
     tol->tip_mass_kg = tolerance(*tip, "mass_tolerance_kg", "tip_body.");
     b.tip_body = t;
   }

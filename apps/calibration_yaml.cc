@@ -178,7 +178,7 @@ tracker::CameraCalibration read_calibration(const std::string& file) {
     c.reprojection_rms_px = top.number("reprojection_rms_px");
     if (!(*c.reprojection_rms_px >= 0)) top.fail("reprojection_rms_px", "'reprojection_rms_px' must be a number >= 0");
   }
-  if (top.has("square_m")) top.number("square_m");
+  if (top.has("square_m")) top.positive("square_m");
   return c;
 }
 

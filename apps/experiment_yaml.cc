@@ -8,20 +8,18 @@ namespace flexid::app {
 void read_simulation_section(const YamlSection& top, ancf::SimulationSettings* settings) {
   auto sim = top.optional_section("simulation", {"duration_s", "step_s", "spectral_radius"});
   if (!sim) return;
-  settings->duration_s = sim->number_or("duration_s", 10.0);
-  settings->integrator.step_s = sim->number_or("step_s", 1.0e-3);
-  settings->integrator.spectral_radius = sim->number_or("spectral_radius", 0.9);
-  if (!(settings->duration_s > 0.0)) sim->fail("duration_s", "'simulation.duration_s' must be positive");
-  if (!(settings->integrator.step_s > 0.0 && settings->integrator.step_s <= settings->duration_s))
-    sim->fail("step_s", "'simulation.step_s' must be positive and at most the duration");
-  if (!(settings->integrator.spectral_radius >= 0.0 && settings->integrator.spectral_radius <= 1.0))
-    sim->fail("spectral_radius", "'simulation.spectral_radius' must be in [0, 1]");
+  settings->duration_s = sim->positive_or("duration_s", 10.0);
+  settings->integrator.step_s = sim->positive_or("step_s", 1.0e-3);
+  settings->integrator.spectral_radius =
+      sim->has("spectral_radius") ? sim->number_in("spectral_radius", 0.0, 1.0) : 0.9;
+  if (!(settings->integrator.step_s <= settings->duration_s))
+    sim->fail("step_s", "'simulation.step_s' must be at most 'simulation.duration_s' (default 10 s)");
 }
 
 void read_damping_section(const YamlSection& top, ancf::RayleighDamping* damping) {
   if (auto d = top.optional_section("damping", {"alpha_per_s", "beta_s"})) {
-    damping->alpha_per_s = d->number_or("alpha_per_s", 0.0);
-    damping->beta_s = d->number_or("beta_s", 0.0);
+    damping->alpha_per_s = d->non_negative_or("alpha_per_s", 0.0);
+    damping->beta_s = d->non_negative_or("beta_s", 0.0);
   }
 }
 

@@ -13,6 +13,7 @@
 #include "fit_yaml.h"
 
 #include <algorithm>
+#include <climits>
 
 #include "experiment_sections.h"
 #include "flexid/identify/fit_unknowns.h"
@@ -58,11 +59,11 @@ void read_fit_section(const YamlSection& top, identify::FitOptions* o) {
     o->*flag = fit->boolean_or(option, o->*flag);
   }
   o->initial_time_shift_s = fit->number_or("initial_time_shift_s", o->initial_time_shift_s);
-  o->max_time_shift_s = fit->number_or("max_time_shift_s", o->max_time_shift_s);
+  o->max_time_shift_s = fit->non_negative_or("max_time_shift_s", o->max_time_shift_s);
   if (fit->has("loss") && !parse_loss(fit->text("loss"), &o->loss))
     fit->fail("loss", "'fit.loss' must be squared, huber or cauchy");
-  o->loss_scale_m = fit->number_or("loss_scale_m", o->loss_scale_m);
-  o->max_iterations = fit->integer_or("max_iterations", o->max_iterations);
+  o->loss_scale_m = fit->positive_or("loss_scale_m", o->loss_scale_m);
+  o->max_iterations = fit->integer_in_or("max_iterations", 1, INT_MAX, o->max_iterations);
   const bool estimates = fit->boolean_or("estimates", true);
   o->estimate_youngs_modulus = o->estimate_alpha = o->estimate_time_shift = estimates;
   try {

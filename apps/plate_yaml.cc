@@ -20,22 +20,23 @@ ancf::PlateSpec read_plate_spec(const YamlSection& top) {
   const YamlSection plate =
       top.section("plate", {"length_m", "width_m", "thickness_m", "density_kg_m3", "youngs_modulus_pa", "poisson_ratio",
                             "E11_pa", "E22_pa", "E12_pa", "nu12", "mesh", "clamped_edge"});
-  p.length_m = plate.number("length_m");
-  p.width_m = plate.number("width_m");
-  p.thickness_m = plate.number("thickness_m");
-  p.density_kg_m3 = plate.number("density_kg_m3");
+  p.length_m = plate.positive("length_m");
+  p.width_m = plate.positive("width_m");
+  p.thickness_m = plate.positive("thickness_m");
+  p.density_kg_m3 = plate.positive("density_kg_m3");
   if (plate.has("E11_pa")) {
     if (plate.has("youngs_modulus_pa")) plate.fail("E11_pa", "give youngs_modulus_pa or E11_pa/E22_pa/E12_pa/nu12, not both");
-    p.material = {plate.number("E11_pa"), plate.number("E22_pa"), plate.number("E12_pa"), plate.number("nu12")};
+    p.material = {plate.positive("E11_pa"), plate.positive("E22_pa"), plate.positive("E12_pa"),
+                  plate.number_in("nu12", -1.0, YamlSection::kInf, true)};
   } else {
-    const double nu = plate.number_or("poisson_ratio", 0.3);
-    if (!(nu > -1.0 && nu < 0.5)) plate.fail("poisson_ratio", "'plate.poisson_ratio' must be in (-1, 0.5)");
-    p.material = ancf::PlateMaterial::isotropic(plate.number("youngs_modulus_pa"), nu);
+    const double nu = plate.has("poisson_ratio") ? plate.number_in("poisson_ratio", -1.0, 0.5, true, true) : 0.3;
+    p.material = ancf::PlateMaterial::isotropic(plate.positive("youngs_modulus_pa"), nu);
   }
   if (plate.has("mesh")) {
     const Eigen::VectorXd m = plate.numbers("mesh", 2);
-    if (m[0] != std::floor(m[0]) || m[1] != std::floor(m[1]))
-      plate.fail("mesh", "'plate.mesh' must be two whole numbers [along the length, across the width]");
+    if (m[0] != std::floor(m[0]) || m[1] != std::floor(m[1]) || m.minCoeff() < 1 || m.maxCoeff() > 64)
+      plate.fail("mesh", "'plate.mesh' must be two whole numbers in [1, 64] (elements along the length, across the "
+                         "width), not [" + plate.node()["mesh"][0].Scalar() + ", " + plate.node()["mesh"][1].Scalar() + "]");
     p.elements_x = static_cast<int>(m[0]);
     p.elements_y = static_cast<int>(m[1]);
   }
@@ -44,7 +45,7 @@ ancf::PlateSpec read_plate_spec(const YamlSection& top) {
 
   if (auto tip = top.optional_section("tip_body", {"mass_kg", "attachment_m", "com_offset_m", "inertia_kg_m2"})) {
     ancf::PlateTipBodySpec t;
-    t.mass_kg = tip->number("mass_kg");
+    t.mass_kg = tip->positive("mass_kg");
     t.attachment_m = tip->number_or("attachment_m", 0.0);
     t.com_offset_m = vector3_or(*tip, "com_offset_m", Eigen::Vector3d::Zero());
     if (tip->has("inertia_kg_m2")) {

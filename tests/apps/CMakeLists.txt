@@ -2,6 +2,7 @@ flexid_test(test_apps SOURCES
   cli_test.cc
   cli_hints_test.cc
   edit_distance_test.cc
+  yaml_ranges_test.cc
   track_csv_test.cc
   calibration_yaml_test.cc
   plate_cli_test.cc

@@ -90,10 +90,12 @@ CLI::Validator whole_in(long long lo, long long hi) {
 
 CLI::Validator one_of(std::initializer_list<long long> allowed) {
   const std::vector<long long> values(allowed);
-  std::string list;
-  for (size_t i = 0; i < values.size(); ++i)
+  std::string list, set;
+  for (size_t i = 0; i < values.size(); ++i) {
     list += (i == 0 ? "" : i + 1 == values.size() ? " or " : ", ") + std::to_string(values[i]);
-  return wholes(list, list, [values](long long x) {
+    set += (i == 0 ? "{" : ",") + std::to_string(values[i]);
+  }
+  return wholes(set + "}", list, [values](long long x) {
     for (long long v : values)
       if (x == v) return true;
     return false;

@@ -16,6 +16,8 @@ add_library(flexid_cli STATIC
   verb_track.cc
   verb_identify.cc
   verb_synth.cc
+  report/experiment_section.cc
+  report/figure_damping_amplitude.cc
   report/figure_decay.cc
   report/figure_path_plane.cc
   report/figure_path_time.cc
@@ -23,13 +25,16 @@ add_library(flexid_cli STATIC
   report/figure_plate.cc
   report/figure_shapes.cc
   report/figure_spectrum.cc
+  report/footage_facts.cc
   report/gnuplot.cc
   report/html_text.cc
   report/numeric_csv.cc
   report/parameter_table.cc
+  report/provenance.cc
   report/report.cc
   report/report_data.cc
   report/report_page.cc
+  report/report_warnings.cc
   report/time_series.cc
   report/vega_spec.cc
   report/verb_report.cc
@@ -53,4 +58,6 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/report/chart_assets.cc
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/report/chart_assets.cmake
   COMMENT "Fetching the report's charting library (npm pack vega, vega-lite)" VERBATIM)
 # flexid demo finds videos/ in the source tree it was built from (or FLEXID_VIDEOS, or an install).
+# The report states the version it was made by.
+set_source_files_properties(report/provenance.cc PROPERTIES COMPILE_DEFINITIONS FLEXID_VERSION="${PROJECT_VERSION}")
 set_source_files_properties(verb_demo.cc PROPERTIES COMPILE_DEFINITIONS FLEXID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

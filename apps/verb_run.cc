@@ -16,6 +16,8 @@
 #include "calibration_yaml.h"
 #include "experiment_yaml.h"
 #include "input_error.h"
+#include "report/footage_facts.h"
+#include "report/provenance.h"
 #include "shape_overlays.h"
 #include "verb_fit.h"
 #include "verb_identify.h"
@@ -133,6 +135,11 @@ RunResult run_pipeline(const RunArgs& a) {
     in.shapes = shape_overlays(a.experiment, a.calibration, fitted);  // a stage before them failed
   }
   in.stages = r.stages;
+  in.experiment_yaml = a.experiment;
+  in.calibration_yaml = a.calibration;
+  in.footage = report::footage_facts(a.video, a.fps);
+  in.provenance = {report::flexid_version(), report::process_command_line(),
+                   report::run_command(a.video, a.experiment, a.calibration, a.fps, a.out)};
   in.truth = a.truth;
   in.truth_source = a.truth_source;
   r.report = report::write_report(in);

@@ -6,6 +6,7 @@
 
 #include "flexid/identify/log_decrement.h"
 #include "report/figures.h"
+#include "report/report_warnings.h"
 #include "report/vega_spec.h"
 
 namespace flexid::app::report {
@@ -41,25 +42,25 @@ std::vector<Mode::Peak> upper_peaks(const ReportData& d, const std::vector<doubl
   return out;
 }
 
-json decay_spec(const std::string& signal_name, const json& srows, const json& prow, const json& erow) {
+json decay_spec(const std::string& signal_name, const std::string& unit, const json& srows, const json& prow, const json& erow) {
   json spec = base_spec(860, 300);
   json layers = json::array();
   layers.push_back({{"data", {{"values", srows}}},
                     {"mark", {{"type", "line"}, {"strokeWidth", 0.8}, {"color", "#9ab"}}},
                     {"params", zoom_param()},
-                    {"encoding", {{"x", quantitative("t", "t [s]")}, {"y", quantitative("mm", signal_name + " - mean [mm]")}}}});
+                    {"encoding", {{"x", quantitative("t", "t [s]")}, {"y", quantitative("v", signal_name + " - mean [" + unit + "]")}}}});
   layers.push_back({{"data", {{"values", prow}}},
                     {"mark", {{"type", "point"}, {"filled", true}, {"color", "#1f77b4"}, {"size", 30}}},
                     {"encoding",
                      {{"x", quantitative("t")},
-                      {"y", quantitative("mm")},
-                      {"tooltip", {{{"field", "t"}, {"format", ".4f"}}, {{"field", "mm"}, {"format", ".4f"}}}}}}});
+                      {"y", quantitative("v")},
+                      {"tooltip", {{{"field", "t"}, {"format", ".4f"}}, {{"field", "v"}, {"format", ".4f"}}}}}}});
   if (!erow.empty())
     layers.push_back({{"data", {{"values", erow}}},
                       {"mark", {{"type", "line"}, {"color", "#d62728"}, {"strokeDash", {6, 3}}}},
                       {"encoding",
                        {{"x", quantitative("t")},
-                        {"y", quantitative("mm")},
+                        {"y", quantitative("v")},
                         {"detail", {{"field", "side"}, {"type", "nominal"}}}}}});
   spec["layer"] = layers;
   return spec;
@@ -88,17 +89,18 @@ void add_decay_figure(const ReportData& d, FigureSet* out) {
   double sigma = d.modes[0].sigma;
   if (!std::isfinite(sigma) && std::isfinite(d.modes[0].delta)) sigma = d.modes[0].delta * d.f1;
 
+  const double scale = d.unit.scale;
   json srows = json::array(), prow = json::array(), erow = json::array();
-  for (size_t i : decimate(sig.t_s.size(), 3000)) srows.push_back({{"t", sig.t_s[i]}, {"mm", 1e3 * y[i]}});
-  for (const Mode::Peak& p : peaks) prow.push_back({{"t", p.t_s}, {"mm", 1e3 * p.amplitude}});
+  for (size_t i : decimate(sig.t_s.size(), 3000)) srows.push_back({{"t", sig.t_s[i]}, {"v", scale * y[i]}});
+  for (const Mode::Peak& p : peaks) prow.push_back({{"t", p.t_s}, {"v", scale * p.amplitude}});
   std::vector<double> et, ea;
   if (std::isfinite(sigma)) {
     const double t1 = peaks.front().t_s, a1 = peaks.front().amplitude;
     for (int k = 0; k <= 200; ++k) {
       const double t = sig.t_s.front() + (sig.t_s.back() - sig.t_s.front()) * k / 200.0;
-      const double e = 1e3 * a1 * std::exp(-sigma * (t - t1));
-      erow.push_back({{"t", t}, {"mm", e}, {"side", "+"}});
-      erow.push_back({{"t", t}, {"mm", -e}, {"side", "-"}});
+      const double e = scale * a1 * std::exp(-sigma * (t - t1));
+      erow.push_back({{"t", t}, {"v", e}, {"side", "+"}});
+      erow.push_back({{"t", t}, {"v", -e}, {"side", "-"}});
       et.push_back(t);
       ea.push_back(e);
     }
@@ -107,13 +109,14 @@ void add_decay_figure(const ReportData& d, FigureSet* out) {
                           "The detrended " + d.signal_name + ", its peaks" +
                               std::string(own ? " (half-cycle extrema, found here)" : " (from identify)") +
                               " and the envelope A1 exp(-zeta1 omega1 (t - t1)) with identify's first-mode damping.",
-                          "fig12_decay.png", decay_spec(d.signal_name, srows, prow, erow)});
+                          "fig12_decay.png", decay_spec(d.signal_name, d.unit.name, srows, prow, erow)});
+  out->figures.back().warnings = warnings_with_code(d, "amplitude_dependent_damping");
 
   std::vector<double> sm, pt, pa;
-  for (double v : y) sm.push_back(1e3 * v);
+  for (double v : y) sm.push_back(scale * v);
   for (const Mode::Peak& p : peaks) {
     pt.push_back(p.t_s);
-    pa.push_back(1e3 * p.amplitude);
+    pa.push_back(scale * p.amplitude);
   }
   out->gnuplot.write_data("fig12_signal.dat", {sig.t_s, sm});
   out->gnuplot.write_data("fig12_peaks.dat", {pt, pa});
@@ -121,7 +124,7 @@ void add_decay_figure(const ReportData& d, FigureSet* out) {
   out->gnuplot.plot(
       "fig12_decay.png",
       "set title 'Decay envelope (logarithmic decrement)'\nset xlabel 't [s]'\nset ylabel '" + d.signal_name +
-          " - mean [mm]'\nplot 'fig12_signal.dat' u 1:2 w l lc rgb '#99aabb' t 'signal', 'fig12_peaks.dat' u 1:2 w p "
+          " - mean [" + d.unit.name + "]'\nplot 'fig12_signal.dat' u 1:2 w l lc rgb '#99aabb' t 'signal', 'fig12_peaks.dat' u 1:2 w p "
           "pt 7 ps 0.6 lc rgb '#1f77b4' t 'peaks'" +
           (et.empty() ? std::string()
                       : ", 'fig12_envelope.dat' u 1:2 w l dt 2 lc rgb '#d62728' t 'envelope', '' u 1:(-$2) w l dt 2 lc "

@@ -21,6 +21,7 @@ struct Figure {
   std::string caption;  ///< what it shows
   std::string png;      ///< its PNG copy's file name in figures/
   nlohmann::json spec;  ///< the Vega-Lite specification
+  std::vector<Warning> warnings = {};  ///< shown in its caption (identify's or the fit's, about what it shows)
 };
 
 /// What the figure functions add to.
@@ -39,6 +40,9 @@ void add_path_time_figure(const ReportData& d, FigureSet* out);
 void add_spectrum_figure(const ReportData& d, FigureSet* out);
 /// Paper Fig. 12: the detrended signal, its peaks and the first mode's decay envelope.
 void add_decay_figure(const ReportData& d, FigureSet* out);
+/// The first mode's damping ratio against amplitude (identify's sliding windows, else its amplitude
+/// bands), with +- one standard error.
+void add_damping_amplitude_figure(const ReportData& d, FigureSet* out);
 /// Paper Fig. 10 (beam): the tip path in the plane, measured and fitted.
 void add_path_plane_figure(const ReportData& d, FigureSet* out);
 /// The plate: measured and fitted x, y, z over time, the residuals below.

@@ -28,11 +28,13 @@ ReportOutput write_report(const ReportInput& in) {
     add_plate_time_figure(d, &figs);
     add_spectrum_figure(d, &figs);
     add_decay_figure(d, &figs);
+    add_damping_amplitude_figure(d, &figs);
     add_plate_space_figure(d, &figs);
   } else {
     add_path_time_figure(d, &figs);
     add_spectrum_figure(d, &figs);
     add_decay_figure(d, &figs);
+    add_damping_amplitude_figure(d, &figs);
     add_path_plane_figure(d, &figs);
   }
   add_pixel_figure(d, &figs);

@@ -1,7 +1,9 @@
 // The report of a run: one self-contained HTML page with interactive Vega-Lite figures (the
 // library inlined), PNG copies of each figure for a paper (gnuplot's pngcairo; OpenCV for the
-// footage overlay), and a table of the identified and fitted parameters. It reads the stages'
-// files (interface.md); a missing or unreadable file is a failed stage, shown with its error.
+// footage overlay), a table of the identified and fitted parameters with every warning beside the
+// number it concerns, and the experiment (structure, footage, calibration, version, command). It
+// reads the stages' files (interface.md); an unreadable file is a failed stage, shown with its
+// error; a stage whose file was not given is "not run".
 #pragma once
 
 #include <map>
@@ -17,8 +19,10 @@ namespace flexid::app::report {
 /// What happened to one stage of `flexid run` (track, identify, fit).
 struct StageStatus {
   std::string name;   ///< "track", "identify", "fit"
-  std::string state;  ///< "ok", "failed", "not run"
-  std::string message;  ///< the error, or a note
+  /// "ok"; "failed" (message: the error); "not run"; "untrusted" (it ran and wrote its result, which
+  /// cannot be trusted; message: the reason).
+  std::string state;
+  std::string message;  ///< the error, the reason, or a note
   double seconds = 0.0;
 };
 
@@ -38,12 +42,36 @@ struct ShapeOverlays {
   std::string problem;  ///< why `instants` is empty (shown as a note); empty: not asked for
 };
 
+/// The footage as its reader announces it, and which frame rate the track used and why.
+struct FootageFacts {
+  std::string file;         ///< empty: no footage named
+  std::string format;       ///< "video (FFmpeg)", "image folder", "Photron MRAW"
+  int width = 0, height = 0;  ///< [px]; 0: unknown
+  long frames = -1;         ///< frames the file announces; -1: it does not say
+  double fps_file = 0.0;    ///< the rate the file claims; 0: none
+  std::string fps_file_source;  ///< where the file says it ("container", "fps file", ...)
+  double fps_override = 0.0;    ///< > 0: --fps replaced the file's rate
+  std::string problem;      ///< why the footage could not be opened; empty: it was
+};
+
+/// How the report came about: the command that made it and the one that reproduces the run.
+struct Provenance {
+  std::string version;       ///< flexid's version (CMake's PROJECT_VERSION)
+  std::string command_line;  ///< the command that wrote the report, as typed
+  std::string reproduce;     ///< `flexid run ...` with the files; empty: not enough known
+};
+
 struct ReportInput {
   std::string out_dir;  ///< report.html and figures/ are written here
   std::string title = "flexid report";
   std::string video;  ///< the footage: named on the page, its first frame under the shapes; may be empty
   std::string track_csv, identify_json, fit_json, trace_csv;  ///< empty: not given
-  std::vector<StageStatus> stages;  ///< from `flexid run`; empty: inferred from the files
+  /// From `flexid run`, or `flexid report`'s "not run" for the files it was not given; a stage
+  /// not listed is inferred from its file.
+  std::vector<StageStatus> stages;
+  std::string experiment_yaml, calibration_yaml;  ///< the experiment section's; empty: not given
+  FootageFacts footage;                           ///< the experiment section's footage
+  Provenance provenance;
   /// Known true values to compare with (keys youngs_modulus_pa, alpha_per_s, beta_s, f1_hz, ...).
   std::map<std::string, double> truth;
   std::string truth_source;  ///< where the truth came from

@@ -1,6 +1,7 @@
 #include "report/report_data.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "input_error.h"
@@ -12,6 +13,16 @@ using json = nlohmann::json;
 double json_number(const json& j, const std::string& key) {
   if (j.is_object() && j.contains(key) && j[key].is_number()) return j[key].get<double>();
   return kNaN;
+}
+
+SignalUnit signal_unit(const std::string& name) {
+  auto ends = [&](const char* tail) {
+    const std::string t(tail);
+    return name.size() >= t.size() && name.compare(name.size() - t.size(), t.size(), t) == 0;
+  };
+  if (ends("_m")) return {"mm", 1e3};
+  if (ends("_px")) return {"px", 1.0};
+  return {"", 1.0};
 }
 
 bool TipPath::has_z() const {
@@ -65,6 +76,19 @@ void read_stage(ReportData* d, const std::string& stage, const std::string& file
   }
 }
 
+bool has_finite(const TrackTable& t, const std::string& column) {
+  if (!t.has(column)) return false;
+  for (double v : t.column(column))
+    if (std::isfinite(v)) return true;
+  return false;
+}
+
+std::string fmt_number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
 void read_trace(ReportData* d, const std::string& file) {
   if (file.empty()) return;
   try {
@@ -114,12 +138,56 @@ void read_track_signals(ReportData* d) {
     }
   }
   if (tr.rows() > 1) st.fps = (tr.rows() - 1) / (t.back() - t.front());
+  if (d->path.size() == 0 && d->pixels.size() == 0 && tr.has("u_px") && tr.has("v_px")) {
+    // An uncalibrated track: the marker in pixels, measured only.
+    const std::vector<double> nan(tr.rows(), kNaN);
+    std::vector<double> u = tr.column("u_px"), v = tr.column("v_px");
+    for (size_t i = 0; i < tr.rows(); ++i)
+      if (has_q && !(tr.column("quality")[i] > 0)) u[i] = v[i] = kNaN;
+    d->pixels = {t, u, v, nan, nan};
+  }
   if (tr.has(d->signal_name)) {
     try {
       d->signal = valid_samples(tr, d->signal_name);
     } catch (const std::exception&) {
     }
   }
+}
+
+// Damping against amplitude: the sliding windows when identify.json has them, else the bands.
+void read_amplitude_damping(const json& m, Mode* md) {
+  if (!(m.contains("peak_decrement") && m["peak_decrement"].is_object())) return;
+  const json& pd = m["peak_decrement"];
+  if (pd.contains("sliding_windows") && pd["sliding_windows"].is_object()) {
+    const json& w = pd["sliding_windows"];
+    auto at = [&](const char* key, size_t i) {
+      return w.contains(key) && w[key].is_array() && i < w[key].size() && w[key][i].is_number() ? w[key][i].get<double>()
+                                                                                                : kNaN;
+    };
+    const size_t n = w.contains("amplitude") && w["amplitude"].is_array() ? w["amplitude"].size() : 0;
+    for (size_t i = 0; i < n; ++i) {
+      AmplitudeDamping a;
+      a.t_s = at("t_s", i);
+      a.amplitude = at("amplitude", i);
+      a.zeta = at("zeta", i);
+      a.zeta_std = at("zeta_std", i);
+      if (std::isfinite(a.amplitude) && std::isfinite(a.zeta)) md->damping.push_back(a);
+    }
+    const double cycles = json_number(w, "cycles_per_window");
+    md->damping_source = "sliding windows" + (std::isfinite(cycles) ? " of " + fmt_number(cycles) + " cycles" : "");
+    if (!md->damping.empty()) return;
+  }
+  if (!(pd.contains("amplitude_bands") && pd["amplitude_bands"].is_array())) return;
+  for (const json& b : pd["amplitude_bands"]) {
+    AmplitudeDamping a;
+    a.amplitude_min = json_number(b, "amplitude_min");
+    a.amplitude_max = json_number(b, "amplitude_max");
+    a.amplitude = 0.5 * (a.amplitude_min + a.amplitude_max);
+    a.zeta = json_number(b, "zeta");
+    a.zeta_std = json_number(b, "zeta_std");
+    if (std::isfinite(a.amplitude) && std::isfinite(a.zeta)) md->damping.push_back(a);
+  }
+  md->damping_source = md->damping.empty() ? "" : "amplitude bands";
 }
 
 void read_modes(ReportData* d) {
@@ -141,8 +209,14 @@ void read_modes(ReportData* d) {
         else if (p.is_array() && p.size() >= 2 && p[0].is_number() && p[1].is_number())
           md.peaks.push_back({p[0].get<double>(), p[1].get<double>()});
       }
+    const double order = json_number(m, "harmonic_order");
+    if (std::isfinite(order) && order >= 2) md.harmonic_order = static_cast<int>(std::lround(order));
+    md.possible_harmonic = m.contains("possible_harmonic") && m["possible_harmonic"] == true;
+    read_amplitude_damping(m, &md);
     d->modes.push_back(md);
   }
+  int number = 0;
+  for (Mode& md : d->modes) md.number = md.harmonic() ? 0 : ++number;
   if (!d->modes.empty()) d->f1 = d->modes[0].f;
 }
 
@@ -157,6 +231,16 @@ ReportData read_report_data(const ReportInput& in) {
   read_trace(&d, in.trace_csv);
   if (d.id.is_object() && d.id.contains("signal") && d.id["signal"].is_string())
     d.signal_name = d.id["signal"].get<std::string>();
+  else if (d.track && !has_finite(*d.track, "y_m") && has_finite(*d.track, "v_px"))
+    d.signal_name = "v_px";  // an uncalibrated track
+  d.unit = signal_unit(d.signal_name);
+  d.warnings = read_warnings(d.id, "identify");
+  const std::vector<Warning> fw = read_warnings(d.fit, "fit");
+  d.warnings.insert(d.warnings.end(), fw.begin(), fw.end());
+  d.id_trust = read_trust(d.id);
+  d.fit_trust = read_trust(d.fit);
+  if (!d.id_trust.trusted) stage_note(&d.stages, "identify", "untrusted", d.id_trust.reason);
+  if (!d.fit_trust.trusted) stage_note(&d.stages, "fit", "untrusted", d.fit_trust.reason);
   read_track_signals(&d);
   read_modes(&d);
   if (d.fit.is_object()) {

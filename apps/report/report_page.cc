@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <sstream>
 
+#include "report/experiment_section.h"
 #include "report/html_text.h"
+#include "report/report_warnings.h"
 
 namespace flexid::app::report {
 
@@ -14,7 +16,14 @@ const char* const kStyle =
     "body{font-family:sans-serif;margin:24px auto;max-width:1000px;color:#222}\n"
     "h1{font-size:22px}h2{font-size:17px;margin-top:28px;border-bottom:1px solid #ccc}\n"
     "table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #ccc;padding:3px 9px;text-align:left}\n"
-    "tr.failed td{background:#fde2e2}tr.notrun td{color:#888}tr.ok td:nth-child(2){color:#176117}\n"
+    "tr.failed td{background:#fde2e2}tr.failed td.state{color:#b00000;font-weight:bold}\n"
+    "tr.notrun td{color:#888}tr.ok td.state{color:#176117}\n"
+    "tr.untrusted td{background:#fff1d6}tr.untrusted td.state{color:#a65f00;font-weight:bold}\n"
+    ".wnote{display:block;font-size:12px;padding:2px 6px;margin:2px 0;border-left:4px solid}\n"
+    ".wnote.warning{background:#fff6d6;border-color:#e0b000;color:#5c4500}\n"
+    ".wnote.untrusted{background:#fde2e2;border-color:#c00000;color:#8b0000;font-weight:bold}\n"
+    "td.untrusted{background:#fde2e2;color:#8b0000}.result-notes{margin:6px 0}\n"
+    ".experiment td:first-child{color:#444}h3{font-size:14px;margin:14px 0 4px 0}\n"
     ".fig{margin:12px 0 26px 0}.caption{font-size:13px;color:#444;margin:4px 0}\n"
     ".note{background:#fff6d6;padding:6px 10px;border-left:4px solid #e0b000;margin:6px 0;font-size:13px}\n"
     "img.png-figure{max-width:100%;border:1px solid #ddd}\n"
@@ -31,7 +40,20 @@ const char* const kRender =
     "  const only = new URLSearchParams(location.search).get('only');\n"
     "  if (only) { document.body.classList.add('only'); const b = document.getElementById('box-' + only);\n"
     "    if (b) b.classList.add('shown'); }\n"
+    "  // What a reader sees of the tables (for a browser test): each noted row's label, its extent, its\n"
+    "  // first note's extent, width, visibility and background; each stage's state text and colour.\n"
+    "  function describe_tables() {\n"
+    "    const px = r => [Math.round(r.top + scrollY), Math.round(r.bottom + scrollY)].join('|');\n"
+    "    document.body.dataset.notedRows = Array.from(document.querySelectorAll('table.params tr.noted')).map(tr => {\n"
+    "      const n = tr.querySelector('.wnote'), s = getComputedStyle(n), q = n.getBoundingClientRect();\n"
+    "      return [tr.cells[0].textContent, px(tr.getBoundingClientRect()), px(q), Math.round(q.width), s.visibility,\n"
+    "              s.backgroundColor.replace(/ /g, '')].join('|'); }).join(';');\n"
+    "    document.body.dataset.stageStates = Array.from(document.querySelectorAll('table.stages tr[data-stage]')).map(tr => {\n"
+    "      const c = tr.querySelector('td.state');\n"
+    "      return [tr.dataset.stage, c.textContent, getComputedStyle(c).color.replace(/ /g, '')].join('|'); }).join(';');\n"
+    "  }\n"
     "  async function main() {\n"
+    "    describe_tables();\n"
     "    let rendered = 0;\n"
     "    const ids = Object.keys(FLEXID_SPECS);\n"
     "    document.body.dataset.plotsExpected = String(ids.length);\n"
@@ -78,7 +100,9 @@ std::string figure_box(const Figure& f, const std::filesystem::path& dir, bool p
     else
       h << "<img class=\"png-figure\" alt=\"" << html_escape(f.title) << "\" src=\"" << uri << "\">\n";
   }
-  h << "<p class=\"caption\">" << html_escape(f.caption) << " PNG: <a href=\"figures/" << f.png << "\">figures/"
+  h << "<p class=\"caption\">" << html_escape(f.caption);
+  if (!f.warnings.empty()) h << "</p>\n<p class=\"caption warnings\">" << warning_notes(f.warnings);
+  h << " PNG: <a href=\"figures/" << f.png << "\">figures/"
     << f.png << "</a></p></div>\n";
   return h.str();
 }
@@ -96,7 +120,7 @@ std::string report_page(const ReportInput& in, const ReportData& d, const Figure
   if (!in.video.empty()) h << "<p>Footage: <code>" << html_escape(in.video) << "</code></p>\n";
   h << "<h2>Stages</h2>\n"
     << stage_table(d.stages) << "<h2>Parameters</h2>\n"
-    << parameter_table(d, in.truth, in.truth_source);
+    << parameter_table(d, in.truth, in.truth_source) << experiment_section(in, d);
   if (png_fallback)
     h << "<div class=\"note\">Interactive figures unavailable: "
       << html_escape(lib.problem.empty() ? "the charting library is empty" : lib.problem)

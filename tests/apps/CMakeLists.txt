@@ -10,6 +10,8 @@ flexid_test(test_apps SOURCES
   camera_observation_test.cc
   report_plate_test.cc
   report_charts_test.cc
+  report_honesty_test.cc
+  report_experiment_test.cc
   LIBS flexid_cli)
 add_dependencies(test_apps flexid)
 

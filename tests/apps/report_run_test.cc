@@ -70,9 +70,11 @@ TEST_F(Run, AFailingStageKeepsTheEarlierFilesAndExitsTwo) {
   EXPECT_FALSE(fs::exists(dir_ / "out" / "identify.json"));
   EXPECT_FALSE(fs::exists(dir_ / "out" / "fit.json"));
   const std::string html = slurp(dir_ / "out" / "report.html");
-  EXPECT_NE(html.find("<tr class=\"failed\"><td>identify</td><td>failed</td>"), std::string::npos);
+  EXPECT_NE(html.find("<tr class=\"failed\" data-stage=\"identify\"><td>identify</td><td class=\"state\">failed</td>"),
+            std::string::npos);
   EXPECT_NE(html.find("tip_force_newton"), std::string::npos) << "the error is on the page";
-  EXPECT_NE(html.find("<tr class=\"notrun\"><td>fit</td>"), std::string::npos);
+  EXPECT_NE(html.find("<tr class=\"notrun\" data-stage=\"fit\"><td>fit</td><td class=\"state\">not run</td>"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -120,16 +120,28 @@ TEST_F(Report, TablesCarryTheStageNumbers) {
   EXPECT_FALSE(cv::imread((dir_ / "run" / "figures" / "fig6_shapes.png").string()).empty());
 }
 
-TEST_F(Report, AMissingStageIsShownWithItsFile) {
+// A stage file absent from DIR is a stage that did not run (grey, "not run", never "failed"); a
+// file given that cannot be read is a failure with its reason.
+TEST_F(Report, AMissingStageIsNotRunAndABadFileFailed) {
   fs::remove(dir_ / "run" / "fit.json");
   fs::remove(dir_ / "run" / "trace.csv");
   ASSERT_EQ(report(), 0) << slurp(dir_ / "err.txt");
   const std::string html = slurp(dir_ / "run" / "report.html");
-  EXPECT_NE(html.find("<tr class=\"failed\"><td>fit</td><td>failed</td>"), std::string::npos);
-  EXPECT_NE(html.find("fit.json: cannot be opened"), std::string::npos);
+  EXPECT_NE(html.find("<tr class=\"notrun\" data-stage=\"fit\"><td>fit</td><td class=\"state\">not run</td>"),
+            std::string::npos);
+  EXPECT_NE(html.find("no fit.json in " + (dir_ / "run").string()), std::string::npos);
+  EXPECT_EQ(html.find("cannot be opened"), std::string::npos);
+  EXPECT_EQ(html.find("<tr class=\"failed\""), std::string::npos);
   EXPECT_NE(html.find("no fit trace"), std::string::npos);
   // The track alone still gives its figures.
   EXPECT_NE(html.find("id=\"fig-spectrum\""), std::string::npos);
+
+  std::ofstream(dir_ / "bad.json") << "{ not json";
+  ASSERT_EQ(report("--fit " + (dir_ / "bad.json").string()), 0) << slurp(dir_ / "err.txt");
+  const std::string bad = slurp(dir_ / "run" / "report.html");
+  EXPECT_NE(bad.find("<tr class=\"failed\" data-stage=\"fit\"><td>fit</td><td class=\"state\">failed</td>"),
+            std::string::npos);
+  EXPECT_NE(bad.find("bad.json: is not valid JSON"), std::string::npos);
 }
 
 // Every figure renders in a real browser: the page reports as many rendered views as figures and

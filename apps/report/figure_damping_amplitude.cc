@@ -18,9 +18,9 @@ namespace {
 json damping_spec(const json& rows, const std::string& unit) {
   json spec = base_spec(700, 300);
   json x = quantitative("amplitude", "amplitude [" + unit + "]");
-  x["scale"] = {{"zero", false}};
+  x["scale"] = {{"zero", false}, {"padding", 24}};
   json y = quantitative("zeta", "damping ratio zeta1");
-  y["scale"] = {{"zero", false}};
+  y["scale"] = {{"zero", false}, {"padding", 24}};
   const json tooltip = {{{"field", "amplitude"}, {"format", ".4g"}}, {{"field", "zeta"}, {"format", ".4g"}},
                         {{"field", "zeta_std"}, {"format", ".2g"}}};
   spec["data"] = {{"values", rows}};
@@ -59,7 +59,7 @@ void add_damping_amplitude_figure(const ReportData& d, FigureSet* out) {
   out->gnuplot.write_data("fig_damping_amplitude.dat", {a, z, zs});
   out->gnuplot.plot("fig_damping_amplitude.png",
                     "set title 'Damping against amplitude (first mode)'\nset xlabel 'amplitude [" + unit.name +
-                        "]'\nset ylabel 'damping ratio zeta1'\nplot 'fig_damping_amplitude.dat' u 1:2:3 w yerrorbars "
+                        "]'\nset ylabel 'damping ratio zeta1'\nset offsets graph 0.06, graph 0.06, graph 0.1, graph 0.1\nplot 'fig_damping_amplitude.dat' u 1:2:3 w yerrorbars "
                         "pt 7 lc rgb '#1f77b4' t '" + m.damping_source + "'\n",
                     900, 560);
 }

@@ -1,14 +1,17 @@
 // The report end to end: stage files with known numbers in, report.html out; the numbers are on the
-// page, a missing stage is shown as failed with its file, PNG copies exist, and headless Chromium
-// renders every figure without a script error and with ink in each figure's screenshot.
+// page, a stage without a file is not run and an unreadable one failed, PNG copies exist, and
+// headless Chromium renders every figure without a script error and with ink in each figure's
+// screenshot, the notes inside their rows, a pixel signal's axes in px and "not run" in grey.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -186,6 +189,80 @@ TEST_F(Report, ChromiumRendersEveryFigure) {
     ++figures;
   }
   EXPECT_EQ(figures, 5);
+}
+
+// What a reader sees, in a real browser: each warning's note is visible inside its own row of the
+// parameter table (a warning pale yellow, "untrusted" pale red), a pixel signal's axes say px, and a
+// stage that was not run reads "not run" in grey.
+TEST_F(Report, ChromiumShowsTheNotesBesideTheirRowsPixelsAndNotRun) {
+  if (std::getenv("FLEXID_SANITIZED")) GTEST_SKIP() << "Chromium is too slow beside the sanitizers; Release runs it";
+  ASSERT_TRUE(have("chromium")) << "headless Chromium is needed (scripts/setup.sh installs Debian's chromium)";
+  // The track without world coordinates (tracked without a calibration); identify on v_px.
+  fs::create_directories(dir_ / "px");
+  {
+    std::ifstream in(dir_ / "run" / "track.csv");
+    std::ofstream out(dir_ / "px" / "track.csv");
+    std::string line;
+    std::getline(in, line);
+    out << line << "\n";
+    while (std::getline(in, line)) {  // frame,t_s,u_px,v_px,x_m,y_m,quality: empty x_m, y_m
+      std::vector<std::string> c;
+      std::stringstream ss(line);
+      for (std::string x; std::getline(ss, x, ',');) c.push_back(x);
+      out << c[0] << "," << c[1] << "," << c[2] << "," << c[3] << ",,," << c[6] << "\n";
+    }
+  }
+  std::ofstream(dir_ / "px" / "identify.json") << R"({"signal": "v_px",
+ "modes": [{"f_hz": 2.5003, "zeta": 0.019, "zeta_std": 0.0007, "decay_rate_per_s": 0.3,
+            "peak_decrement": {"sliding_windows": {"cycles_per_window": 4, "amplitude": [8.0, 6.0, 4.0],
+                                                    "zeta": [0.020, 0.019, 0.018], "zeta_std": [0.001, 0.001, 0.001]}}},
+           {"f_hz": 5.0006, "zeta": 0.01, "harmonic_of": 1, "harmonic_order": 2, "possible_harmonic": true}],
+ "youngs_modulus_pa": 1.9876e11,
+ "warnings": [{"code": "harmonic", "severity": "warning", "text": "the 5 Hz peak is 2 x f1", "concerns": "modes[1]"},
+              {"code": "density_guess", "severity": "untrusted", "text": "E rests on a guessed density",
+               "concerns": "youngs_modulus_pa"}]})";
+  const std::string cmd = std::string(FLEXID_BINARY) + " report --track " + (dir_ / "px" / "track.csv").string() +
+                          " --identify " + (dir_ / "px" / "identify.json").string() + " --out " +
+                          (dir_ / "px").string() + " >/dev/null 2>" + (dir_ / "err.txt").string();
+  ASSERT_EQ(sh(cmd), 0) << slurp(dir_ / "err.txt");
+  ASSERT_EQ(chromium("--window-size=1100,3000 --dump-dom > " + (dir_ / "dom.html").string(),
+                     "file://" + (dir_ / "px" / "report.html").string()),
+            0);
+  const std::string dom = slurp(dir_ / "dom.html");
+  EXPECT_NE(dom.find("data-script-errors=\"0\""), std::string::npos);
+  auto attribute = [&](const std::string& name) {
+    const size_t at = dom.find(name + "=\"");
+    return at == std::string::npos ? std::string() : dom.substr(at + name.size() + 2, dom.find('"', at + name.size() + 2) - at - name.size() - 2);
+  };
+  // data-noted-rows: label|row top|row bottom|note top|note bottom|note width|visibility|background.
+  std::map<std::string, std::vector<std::string>> rows;
+  std::stringstream rs(attribute("data-noted-rows"));
+  for (std::string item; std::getline(rs, item, ';');) {
+    std::vector<std::string> f;
+    std::stringstream fs_(item);
+    for (std::string x; std::getline(fs_, x, '|');) f.push_back(x);
+    ASSERT_EQ(f.size(), 8u) << item;
+    rows[f[0]] = f;
+  }
+  const std::map<std::string, std::string> colour = {{"2 \u00d7 f1 (harmonic)", "rgb(255,246,214)"},
+                                                     {"E (Young's modulus)", "rgb(253,226,226)"}};
+  for (const auto& [label, background] : colour) {
+    ASSERT_TRUE(rows.count(label)) << label << " in " << attribute("data-noted-rows");
+    const std::vector<std::string>& f = rows[label];
+    EXPECT_GE(std::stoi(f[3]), std::stoi(f[1])) << label << ": the note starts inside its row";
+    EXPECT_LE(std::stoi(f[4]), std::stoi(f[2])) << label << ": the note ends inside its row";
+    EXPECT_GT(std::stoi(f[5]), 100) << label << ": the note has width";
+    EXPECT_EQ(f[6], "visible") << label;
+    EXPECT_EQ(f[7], background) << label;
+  }
+  // data-stage-states: stage|state text|colour; not run is grey (#888), never red.
+  const std::string states = attribute("data-stage-states");
+  EXPECT_NE(states.find("identify|ok|rgb(23,97,23)"), std::string::npos) << states;
+  EXPECT_NE(states.find("fit|not run|rgb(136,136,136)"), std::string::npos) << states;
+  // The rendered axes of the pixel signal say px, none says mm.
+  for (const char* title : {">amplitude [px]</text>", ">v_px - mean [px]</text>", ">u [px]</text>"})
+    EXPECT_NE(dom.find(title), std::string::npos) << title;
+  EXPECT_EQ(dom.find("[mm]</text>"), std::string::npos);
 }
 
 }  // namespace

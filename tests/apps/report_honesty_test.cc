@@ -228,6 +228,21 @@ TEST_F(ReportHonesty, PlainStringWarningsStillReachThePage) {
   }
 }
 
+// identify's possible_harmonic alone (no harmonic_order) keeps the mode's number and says so beside it.
+TEST_F(ReportHonesty, APossibleHarmonicKeepsItsNumberWithANote) {
+  report::ReportInput in = files(true, "y_m", nullptr);
+  json id = identify_json("y_m");
+  id["modes"][1] = {{"f_hz", 7.52}, {"zeta", 0.01}, {"possible_harmonic", true}};
+  id["warnings"] = json::array();
+  std::ofstream(dir_ / "identify.json") << id.dump();
+  const std::string html = page(in);
+  const std::string f2 = row_of(html, "f<sub>2</sub>");
+  EXPECT_NE(f2.find("7.52"), std::string::npos) << f2;
+  EXPECT_NE(f2.find("possibly a harmonic: 3.008 x f1"), std::string::npos) << f2;
+  EXPECT_NE(row_of(html, "f<sub>3</sub>").find("15.67"), std::string::npos);
+  EXPECT_EQ(html.find("(harmonic)</td>"), std::string::npos);
+}
+
 TEST_F(ReportHonesty, AnUncalibratedTrackIsShownInPixels) {
   const std::string html = page(files(false, "v_px", nullptr));
   const json specs = specs_of(html);

@@ -49,6 +49,15 @@ TEST_F(Run, RecoversTheSmallReleaseTruth) {
   const std::string err = slurp(dir_ / "err.txt");
   for (const char* stage : {"[1/4] track ok", "[2/4] identify ok", "[3/4] fit ok", "[4/4] writing the report"})
     EXPECT_NE(err.find(stage), std::string::npos) << stage;
+  // The page states the footage's rate and how to reproduce the run.
+  const std::string html = slurp(dir_ / "out" / "report.html");
+  const std::string video = (sample_ / "small_release.avi").string();
+  EXPECT_NE(html.find("<tr><td>how to reproduce</td><td><code>flexid run " + video + " --experiment " +
+                      (sample_ / "experiment.yaml").string() + " --calibration " +
+                      (sample_ / "calibration.yaml").string() + " --out " + (dir_ / "out").string() + "</code>"),
+            std::string::npos);
+  EXPECT_NE(html.find("frames/s: the file's header (container)</td>"), std::string::npos);
+  EXPECT_NE(html.find("<tr><td>made by</td><td><code>flexid run " + video), std::string::npos);
   const nlohmann::json fit = nlohmann::json::parse(slurp(dir_ / "out" / "fit.json"));
   EXPECT_NEAR(fit["youngs_modulus_pa"].get<double>(), 2.0e11, 0.005 * 2.0e11);
   EXPECT_NEAR(fit["alpha_per_s"].get<double>(), 0.2, 0.1 * 0.2);

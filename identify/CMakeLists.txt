@@ -5,6 +5,7 @@ flexid_library(identify
     src/damped_sinusoids.cc
     src/damped_sinusoids_start.cc
     src/fit.cc
+    src/fit_caveats.cc
     src/fit_covariance.cc
     src/fit_estimates.cc
     src/fit_inputs.cc

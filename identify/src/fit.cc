@@ -158,7 +158,10 @@ template <class Model>
 FitSummary fit(const ancf::Experiment<Model>& experiment, const MeasuredPath& track, const FitOptions& options,
                const Observation* observation) {
   const std::unique_ptr<Observation> own = observation ? nullptr : detail::default_observation(track);
-  return detail::fit_with_continuation(experiment, track, options, observation ? *observation : *own);
+  const Observation& obs = observation ? *observation : *own;
+  FitSummary s = detail::fit_with_continuation(experiment, track, options, obs);
+  detail::add_damping_caveat(track, obs, &s);
+  return s;
 }
 
 FitSummary fit(const ancf::AnyExperiment& experiment, const MeasuredPath& track, const FitOptions& options,

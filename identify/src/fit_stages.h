@@ -61,6 +61,10 @@ class LeastSquares {
   ceres::Solver::Summary ceres_summary_;
 };
 
+/// A caveat on alpha (fit_caveats.cc) when identify finds amplitude-dependent damping in the
+/// measured coordinate that moves most: Rayleigh damping cannot represent it.
+void add_damping_caveat(const MeasuredPath& track, const Observation& observation, FitSummary* summary);
+
 /// Untrusted warnings when the fitted motion is not the measured one: residuals that leave more
 /// than options.max_unexplained_share of the measured variance, or an alpha whose damping ratio at
 /// the track's period (estimation_window) exceeds options.max_damping_ratio (fit_plausibility.cc).

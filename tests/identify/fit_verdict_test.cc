@@ -79,3 +79,31 @@ TEST(Plausibility, YoungsModulusOutsideTheSolidsIsUntrusted) {
 
 }  // namespace
 }  // namespace flexid::identify
+
+namespace flexid::identify {
+namespace {
+
+// Rayleigh damping is linear in the motion; a clamp's friction is not. The strip's track (small
+// amplitude: linear) is given a decay that is fast while the amplitude is large: its motion about
+// the static sag multiplied by exp(-0.25 t) over the first 3 s, then held. The fit reports alpha with
+// the caveat that the measured damping depends on the amplitude; the unmodified track has none.
+TEST(FitVerdict, AmplitudeDependentDampingPutsACaveatOnAlpha) {
+  ancf::BeamExperiment truth = strip(8, 1e-3, 2.05e11);
+  truth.structure.damping.alpha_per_s = 0.1;
+  MeasuredPath track = testing::synthetic_track(truth, 100.0, 6.0, 0.0, 2e-5, 5);
+  const FitSummary plain = fit(truth, track, FitOptions{});
+  for (const Warning& w : plain.warnings) EXPECT_NE(w.code, "amplitude_dependent_damping") << w.text;
+  double mean = 0.0;
+  for (double y : track.y_m) mean += y / static_cast<double>(track.size());
+  for (size_t k = 0; k < track.size(); ++k)
+    track.y_m[k] = mean + (track.y_m[k] - mean) * std::exp(-0.25 * std::min(track.t_s[k], 3.0));
+  const FitSummary s = fit(truth, track, FitOptions{});
+  bool caveat = false;
+  for (const Warning& w : s.warnings)
+    caveat |= w.code == "amplitude_dependent_damping" && w.concerns == "alpha_per_s" &&
+              w.severity == Severity::kWarning;
+  EXPECT_TRUE(caveat) << s.brief_report();
+}
+
+}  // namespace
+}  // namespace flexid::identify

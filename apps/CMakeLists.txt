@@ -13,6 +13,7 @@ add_library(flexid_cli STATIC
   scene_camera.cc
   structure_geometry.cc
   track_csv.cc
+  track_window.cc
   verb_calibrate.cc
   verb_fit.cc
   verb_simulate.cc

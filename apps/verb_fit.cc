@@ -136,11 +136,21 @@ const tracker::PerspectiveCamera* single_camera(const std::optional<tracker::Cam
   return &c->cameras.front();
 }
 
+// The track's rows in the window, with the window's start as time 0 (the experiment's release).
+TrackTable windowed(const TrackTable& table, const TimeWindow& w) {
+  TrackTable out = window_rows(table, w);
+  for (double& t : out.columns.at("t_s")) t -= w.t0_s;
+  return out;
+}
+
 }  // namespace
 
-FitRun fit_track(const ExperimentFile& ex, const TrackTable& table,
+FitRun fit_track(const ExperimentFile& ex, const TrackTable& full_table,
                  const std::optional<tracker::CameraCalibration>& calibration, const FitArgs& a) {
   const identify::FitOptions o = fit_options(ex, a);
+  std::optional<TimeWindow> window;
+  if (!a.window.empty()) window = parse_time_window(a.window);
+  const TrackTable table = window ? windowed(full_table, *window) : full_table;
   const tracker::PerspectiveCamera* camera = single_camera(calibration, a.calibration);
   // A plate is fitted in 3D when the track has z_m; through a camera, in its pixels.
   const bool with_z = ex.is_plate() && !camera && has_values(table, "z_m");
@@ -159,6 +169,11 @@ FitRun fit_track(const ExperimentFile& ex, const TrackTable& table,
     throw InputError(table.file, e.what());
   }
   run.json = fit_json(run.summary, run.measured.size());
+  if (window) {
+    run.time_origin_s = window->t0_s;
+    run.json["window"] = {{"t0_s", window->t0_s}, {"t1_s", window->t1_s}};
+    run.json["time_origin_s"] = window->t0_s;
+  }
   return run;
 }
 
@@ -181,7 +196,7 @@ void write_trace(std::ostream& out, const FitRun& f) {
     }
   };
   for (size_t k = 0; k < m.size(); ++k) {
-    std::snprintf(cell, sizeof cell, "%.6f", m.t_s[k]);
+    std::snprintf(cell, sizeof cell, "%.6f", m.t_s[k] + f.time_origin_s);
     out << cell;
     put(world, world ? m.x_m[k] : 0.0, ",%.9e");
     put(world, world ? m.y_m[k] : 0.0, ",%.9e");
@@ -257,6 +272,8 @@ Verb add_fit(CLI::App& app) {
   cmd->add_option("--loss", a->loss, "squared (default), huber or cauchy");
   cmd->add_option("--loss-scale", a->loss_scale_m, "robust loss scale [m] (default 1e-3)")->check(check::positive());
   cmd->add_option("--max-iterations", a->max_iterations, "Ceres iterations (default 50)")->check(check::whole_at_least(1));
+  cmd->add_option("--window", a->window,
+                  "T0,T1: fit only the frames with T0 <= t_s <= T1 [s]; the experiment's release (t = 0) is at T0");
   cmd->add_flag("--no-estimates", a->no_estimates, "skip the period / lag / decay starting-value estimates");
   cmd->add_flag("-v,--verbose", a->verbose, "Ceres's iteration log on stdout");
   return {cmd, [a] { run_fit(*a); }};

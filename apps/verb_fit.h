@@ -11,6 +11,7 @@
 #include "flexid/identify/fit.h"
 #include "flexid/tracker/camera_model.h"
 #include "track_csv.h"
+#include "track_window.h"
 
 namespace flexid::app {
 
@@ -28,11 +29,14 @@ struct FitArgs {
   std::optional<int> max_iterations;
   bool no_estimates = false;
   bool verbose = false;
+  /// "T0,T1": only the frames with T0 <= t_s <= T1, and the experiment's t = 0 (its release) at T0.
+  std::string window;
 };
 
 /// A fit's inputs as values, and what it produced (for `flexid run`, which has them in memory).
 struct FitRun {
-  identify::MeasuredPath measured;
+  identify::MeasuredPath measured;  ///< in the fit's time: the track's t_s minus time_origin_s
+  double time_origin_s = 0.0;       ///< the window's T0 (0 without a window)
   identify::FitSummary summary;
   nlohmann::json json;
 };

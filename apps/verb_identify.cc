@@ -18,6 +18,7 @@
 #include "flexid/identify/rayleigh_estimate.h"
 #include "input_error.h"
 #include "track_csv.h"
+#include "track_window.h"
 #include "verbs.h"
 #include "warnings_json.h"
 
@@ -205,10 +206,14 @@ IdentifyResult identify_track(const TrackTable& table, const std::string& signal
 }
 
 void run_identify(const IdentifyArgs& a) {
-  const TrackTable table = read_track_csv(a.track);
+  std::optional<TimeWindow> window;
+  if (!a.window.empty()) window = parse_time_window(a.window);
+  TrackTable table = read_track_csv(a.track);
+  if (window) table = window_rows(table, *window);
   std::optional<ExperimentFile> ex;
   if (!a.experiment.empty()) ex = read_experiment_file(a.experiment);
-  const IdentifyResult r = identify_track(table, a.signal, ex ? &*ex : nullptr);
+  IdentifyResult r = identify_track(table, a.signal, ex ? &*ex : nullptr);
+  if (window) r.json["window"] = {{"t0_s", window->t0_s}, {"t1_s", window->t1_s}};
   const std::string text = r.json.dump(1) + "\n";
   if (a.output.empty()) {
     std::cout << text;
@@ -226,6 +231,7 @@ Verb add_identify(CLI::App& app) {
   cmd->add_option("--signal", args->signal, "the column to analyse (default y_m)");
   cmd->add_option("--experiment", args->experiment, "experiment.yaml: gives E (beam: three ways; plate: ANCF with and without gravity) and the length");
   cmd->add_option("-o,--output", args->output, "ID.json; default: stdout");
+  cmd->add_option("--window", args->window, "T0,T1: only the frames with T0 <= t_s <= T1 [s] (e.g. the free decay)");
   return {cmd, [args] { run_identify(*args); }};
 }
 

@@ -17,6 +17,7 @@ struct IdentifyArgs {
   std::string signal = "y_m";
   std::string experiment;  ///< experiment.yaml; empty: no E, no large-amplitude check against the length
   std::string output;      ///< ID.json; empty: stdout
+  std::string window;      ///< "T0,T1": only the frames with T0 <= t_s <= T1; empty: all
 };
 
 /// ID.json's content for one signal of a track (in memory: `flexid run` passes the track it made),

@@ -1,9 +1,10 @@
 // flexid fit through the binary: FIT.json's keys (interface.md), the trace, quality-0 frames left
-// out, exit codes (bad input 2 with one line; non-convergence 0 with one warning line).
+// out, exit codes (bad input 2 with one line; a result that cannot be trusted 3 with one line), --window.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -136,6 +137,51 @@ TEST_F(FitCli, BadInputIsExitTwoWithOneLineAndNoOutput) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_FALSE(std::filesystem::exists(path("fit.json")));
+}
+
+}  // namespace
+}  // namespace flexid::identify
+
+namespace flexid::identify {
+namespace {
+
+// A record that begins 0.4 s before the release (the tip held still): fitted whole, the model cannot
+// follow it (exit 3); with --window 0.4,4.0 the experiment's release is at the window's start and the
+// fit recovers the truth (same model: E within 0.5 %), the trace keeps the track's own times, and
+// identify analyses the window's frames only. A window that is not T0 < T1 is bad input.
+TEST_F(FitCli, WindowCutsTheRecordToTheFreeDecay) {
+  const double end = testing::sanitized() ? 3.0 : 4.0;  // at least 2.5 cycles of the 1.06 Hz swing
+  const std::string window = " --window 0.4," + std::to_string(end);
+  ancf::BeamExperiment ex = testing::paper_case(2, end);
+  const MeasuredPath m = testing::synthetic_track(ex, 250, end, -0.4, 1e-4, 4);
+  const std::string exp = write("exp.yaml", kExperiment);
+  const std::string trk = track_csv(m);
+  Result r = run("fit " + exp + " " + trk + " -o " + path("whole.json"));
+  EXPECT_EQ(r.code, 3) << r.err;
+  r = run("fit " + exp + " " + trk + window + " -o " + path("fit.json") + " --trace " + path("trace.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(path("fit.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_NEAR(j["youngs_modulus_pa"].get<double>(), 2e11, 0.005 * 2e11);
+  EXPECT_DOUBLE_EQ(j["window"]["t0_s"].get<double>(), 0.4);
+  std::ifstream tr(path("trace.csv"));
+  std::string header, first;
+  std::getline(tr, header);
+  std::getline(tr, first);
+  EXPECT_NEAR(std::stod(first.substr(0, first.find(','))), 0.4, 1e-9) << first;
+  r = run("identify " + trk + window + " -o " + path("id.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream id(path("id.json"));
+  const nlohmann::json k = nlohmann::json::parse(id);
+  const size_t frames = static_cast<size_t>(std::lround(end * 250)) - 100 + 1;  // 100 .. end * 250
+  const size_t in_window = frames - frames / 10;  // every 10th lost
+  EXPECT_EQ(k["samples"].get<size_t>(), in_window);
+  EXPECT_DOUBLE_EQ(k["window"]["t1_s"].get<double>(), end);
+  r = run("fit " + exp + " " + trk + " --window 2,1 -o " + path("bad.json"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("--window"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("bad.json")));
 }
 
 }  // namespace

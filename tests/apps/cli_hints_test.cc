@@ -61,7 +61,7 @@ TEST_F(CliHints, UnknownOptionSuggestsTheNearest) {
 
 TEST_F(CliHints, UnknownOptionFarFromAnyListsTheOptions) {
   expect_refused("identify track.csv --fps 5",
-                 "flexid identify: unknown option '--fps' (options: -h/--help, --signal, --experiment, -o/--output)");
+                 "flexid identify: unknown option '--fps' (options: -h/--help, --signal, --experiment, -o/--output, --window)");
 }
 
 TEST_F(CliHints, UnknownVerbSuggestsTheNearest) {

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "flexid/identify/free_decays.h"
 #include "input_error.h"
 
 namespace flexid::app {
@@ -42,6 +43,36 @@ TrackTable window_rows(const TrackTable& track, const TimeWindow& w) {
     throw InputError(track.file, s.str());
   }
   return out;
+}
+
+std::optional<TimeWindow> detected_free_decay(const TrackTable& track, const std::vector<std::string>& columns,
+                                              std::string* why) {
+  Samples best;
+  double best_var = -1.0;
+  for (const std::string& c : columns) {
+    if (!track.has_values(c)) continue;
+    Samples s = valid_samples(track, c);
+    if (s.value.size() < 16) continue;
+    double m = 0.0, v = 0.0;
+    for (double x : s.value) m += x / static_cast<double>(s.value.size());
+    for (double x : s.value) v += (x - m) * (x - m);
+    if (v > best_var) best_var = v, best = std::move(s);
+  }
+  if (best_var < 0.0) return std::nullopt;
+  identify::FreeDecays d;
+  try {
+    d = identify::find_free_decays({best.t_s, best.value, best.frame});
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;
+  }
+  const identify::FreeDecay& h = d.decays[d.longest()];
+  const bool held = h.start == "release" && h.start_s - best.t_s.front() > 0.5 * d.period_s;
+  if (!held && h.start != "after an event" && h.end != "another event") return std::nullopt;
+  std::ostringstream s;
+  s << d.decays.size() << " free decay(s) found; the fit uses the longest, " << h.start_s << " s (" << h.start
+    << ") to " << h.end_s << " s (" << h.end << ")";
+  *why = s.str();
+  return TimeWindow{h.start_s, h.end_s};
 }
 
 }  // namespace flexid::app

@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "track_csv.h"
 
@@ -18,5 +19,12 @@ TimeWindow parse_time_window(const std::string& text);
 /// The rows with T0 <= t_s <= T1, every column kept (frame numbers too: a gap stays a gap); an
 /// InputError naming the file when fewer than 2 rows are left.
 TrackTable window_rows(const TrackTable& track, const TimeWindow& window);
+
+/// The free decay a fit should use when the record is more than one (identify/free_decays.h on
+/// whichever of `columns` moves most): the longest, when it starts with a release after more than
+/// half a period at rest or after another event, or ends at another event; else none (the record
+/// is one free decay from its start). *why says what was found.
+std::optional<TimeWindow> detected_free_decay(const TrackTable& track, const std::vector<std::string>& columns,
+                                              std::string* why);
 
 }  // namespace flexid::app

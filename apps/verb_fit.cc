@@ -149,7 +149,12 @@ FitRun fit_track(const ExperimentFile& ex, const TrackTable& full_table,
                  const std::optional<tracker::CameraCalibration>& calibration, const FitArgs& a) {
   const identify::FitOptions o = fit_options(ex, a);
   std::optional<TimeWindow> window;
-  if (!a.window.empty()) window = parse_time_window(a.window);
+  std::string detected;
+  if (!a.window.empty()) {
+    window = parse_time_window(a.window);
+  } else if (!o.fit_time_shift) {  // a fitted t0 is the user's way to place the release
+    window = detected_free_decay(full_table, {"x_m", "y_m", "z_m", "u_px", "v_px"}, &detected);
+  }
   const TrackTable table = window ? windowed(full_table, *window) : full_table;
   const tracker::PerspectiveCamera* camera = single_camera(calibration, a.calibration);
   // A plate is fitted in 3D when the track has z_m; through a camera, in its pixels.
@@ -173,6 +178,12 @@ FitRun fit_track(const ExperimentFile& ex, const TrackTable& full_table,
     run.time_origin_s = window->t0_s;
     run.json["window"] = {{"t0_s", window->t0_s}, {"t1_s", window->t1_s}};
     run.json["time_origin_s"] = window->t0_s;
+    if (!detected.empty()) {
+      run.json["window_source"] = detected;
+      run.summary.warnings.push_back({"free_decays", identify::Severity::kWarning,
+                                      detected + "; --window T0,T1 chooses another", ""});
+      add_warnings(run.summary.warnings, &run.json);
+    }
   }
   return run;
 }

@@ -12,6 +12,7 @@
 
 #include "atomic_file.h"
 #include "experiment_yaml.h"
+#include "flexid/identify/free_decays.h"
 #include "flexid/identify/modal_identification.h"
 #include "flexid/identify/modulus_estimates.h"
 #include "flexid/identify/plausibility.h"
@@ -151,9 +152,71 @@ void add_modulus(const ExperimentFile& ex, const identify::FittedMode& m1, json*
   }
 }
 
+identify::Signal slice(const identify::Signal& s, const identify::FreeDecay& d) {
+  const auto a = static_cast<long>(d.first), b = static_cast<long>(d.first + d.count);
+  return {{s.t_s.begin() + a, s.t_s.begin() + b}, {s.value.begin() + a, s.value.begin() + b},
+          {s.frame.begin() + a, s.frame.begin() + b}};
+}
+
+// Each free decay with its own modes (the headline's are the result's; the others identified alone).
+json segments_json(const identify::FreeDecays& decays, size_t headline, const identify::Signal& sig,
+                   const identify::IdentifyOptions& opt, const identify::Identification& head) {
+  json out = json::array();
+  for (size_t k = 0; k < decays.decays.size(); ++k) {
+    const identify::FreeDecay& d = decays.decays[k];
+    json sj = {{"start_s", d.start_s}, {"end_s", d.end_s}, {"start", d.start}, {"end", d.end},
+               {"samples", d.count}, {"headline", k == headline}};
+    identify::Identification r;
+    try {
+      r = k == headline ? head : identify::Identifier(opt).identify(slice(sig, d));
+    } catch (const std::invalid_argument& e) {
+      sj["error"] = e.what();
+    }
+    json modes = json::array();
+    for (const auto& m : r.modes)
+      modes.push_back({{"f_hz", m.fit.f_hz}, {"f_std_hz", m.fit.f_std_hz}, {"zeta", m.fit.zeta},
+                       {"zeta_std", m.fit.zeta_std}, {"possible_harmonic", m.possible_harmonic}});
+    sj["modes"] = modes;
+    out.push_back(sj);
+  }
+  return out;
+}
+
+// The free decays of the signal, and the part identify analyses: the longest of them.
+struct Decays {
+  identify::FreeDecays found;
+  size_t headline = 0;
+  bool cut = false;  ///< the headline is not the whole record
+};
+Decays free_decays(const identify::Signal& sig, bool find) {
+  Decays d;
+  d.found.decays.push_back({0, sig.value.size(), sig.t_s.front(), sig.t_s.back(), "record start", "record end"});
+  if (!find || sig.value.size() < 16) return d;
+  try {
+    d.found = identify::find_free_decays(sig);
+  } catch (const std::invalid_argument&) {
+    return d;  // identify itself says what is wrong with the signal
+  }
+  d.headline = d.found.longest();
+  const identify::FreeDecay& h = d.found.decays[d.headline];
+  d.cut = h.first > 0 || h.count < sig.value.size();
+  return d;
+}
+
+void warn_decays(const Decays& d, std::vector<Warning>* warnings) {
+  if (!d.cut && d.found.decays.size() == 1) return;
+  const identify::FreeDecay& h = d.found.decays[d.headline];
+  std::ostringstream s;
+  s << "the record holds " << d.found.decays.size() << " free decay(s) (ID.json segments); the result is of the "
+    << "longest, " << h.start_s << " s (" << h.start << ") to " << h.end_s << " s (" << h.end
+    << "); --window T0,T1 chooses another";
+  warnings->push_back({"free_decays", Severity::kWarning, s.str(), ""});
+}
+
 }  // namespace
 
-IdentifyResult identify_track(const TrackTable& table, const std::string& signal, const ExperimentFile* ex) {
+IdentifyResult identify_track(const TrackTable& table, const std::string& signal, const ExperimentFile* ex,
+                              bool find_decays) {
   const Samples smp = valid_samples(table, signal);
   if (smp.t_s.empty())
     throw InputError(table.file, no_samples_message(table, signal));
@@ -161,9 +224,10 @@ IdentifyResult identify_track(const TrackTable& table, const std::string& signal
   if (ex) opt.reference_length_m = std::visit([](const auto& e) { return e.structure.length_m; }, ex->experiment);
   identify::Identifier id(opt);
   const identify::Signal sig{smp.t_s, smp.value, smp.frame};
+  const Decays decays = free_decays(sig, find_decays);
   identify::Identification r;
   try {
-    r = id.identify(sig);
+    r = id.identify(decays.cut ? slice(sig, decays.found.decays[decays.headline]) : sig);
   } catch (const std::invalid_argument& e) {
     throw InputError(table.file, "'" + signal + "': " + e.what());
   }
@@ -188,7 +252,10 @@ IdentifyResult identify_track(const TrackTable& table, const std::string& signal
                {"skipped_frames", smp.skipped_frames}, {"spectrum_first_frame", r.gaps.spectrum_first_frame},
                {"spectrum_samples", r.gaps.spectrum_samples}, {"method", r.gaps.method}};
   j["spectrum_bin_hz"] = r.spectrum_bin_hz;
+  j["segments"] = segments_json(decays.found, decays.headline, sig, opt, r);
+  j["noise_std"] = decays.found.noise_std;
   out.warnings = r.warnings;
+  warn_decays(decays, &out.warnings);
   if (ex && !r.modes.empty()) add_modulus(*ex, r.modes.front().fit, &j, &out.warnings);
   const json ray = rayleigh_json(r.modes);
   if (!ray.is_null()) j["rayleigh"] = ray;
@@ -212,7 +279,7 @@ void run_identify(const IdentifyArgs& a) {
   if (window) table = window_rows(table, *window);
   std::optional<ExperimentFile> ex;
   if (!a.experiment.empty()) ex = read_experiment_file(a.experiment);
-  IdentifyResult r = identify_track(table, a.signal, ex ? &*ex : nullptr);
+  IdentifyResult r = identify_track(table, a.signal, ex ? &*ex : nullptr, !window);
   if (window) r.json["window"] = {{"t0_s", window->t0_s}, {"t1_s", window->t1_s}};
   const std::string text = r.json.dump(1) + "\n";
   if (a.output.empty()) {

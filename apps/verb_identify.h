@@ -28,7 +28,10 @@ struct IdentifyResult {
   std::string summary;
   bool trusted() const { return identify::trusted(warnings); }
 };
-IdentifyResult identify_track(const TrackTable& track, const std::string& signal, const ExperimentFile* experiment);
+/// With find_decays, the free decays of the signal are found (identify/free_decays.h): ID.json lists
+/// them under `segments`, and the result is the longest one's.
+IdentifyResult identify_track(const TrackTable& track, const std::string& signal, const ExperimentFile* experiment,
+                              bool find_decays = true);
 
 /// Reads the track, identifies, writes ID.json (interface.md plus extra keys) atomically.
 /// Throws InputError on bad input (no valid samples, a missing column, no oscillation, ...), and

@@ -18,6 +18,7 @@ flexid_library(identify
     src/fit_start.cc
     src/fit_summary.cc
     src/fit_unknowns.cc
+    src/free_decays.cc
     src/log_decrement.cc
     src/material.cc
     src/modal_identification.cc

@@ -7,6 +7,7 @@ flexid_test(test_identify SOURCES
   ancf_modulus_test.cc
   identify_cli_test.cc
   spectrum_test.cc
+  free_decays_test.cc
   LIBS flexid::identify)
 target_link_libraries(test_identify PRIVATE nlohmann_json::nlohmann_json)
 flexid_test(test_fit SOURCES

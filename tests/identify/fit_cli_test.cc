@@ -186,3 +186,38 @@ TEST_F(FitCli, WindowCutsTheRecordToTheFreeDecay) {
 
 }  // namespace
 }  // namespace flexid::identify
+
+namespace flexid::identify {
+namespace {
+
+// Held still for 1 s (more than half the 0.94 s period), then released: fit and identify find the
+// release themselves (free_decays.h). The fit takes the release as t = 0 (same model: E within
+// 0.5 %) and says so in FIT.json; identify lists the decay under `segments`, starting within two
+// frames of 1 s.
+TEST_F(FitCli, TheReleaseIsFoundWithoutAWindow) {
+  const double end = testing::sanitized() ? 3.6 : 4.0;
+  ancf::BeamExperiment ex = testing::paper_case(2, end);
+  const MeasuredPath m = testing::synthetic_track(ex, 250, end, -1.0, 1e-4, 6);
+  const std::string exp = write("exp.yaml", kExperiment);
+  const std::string trk = track_csv(m);
+  Result r = run("fit " + exp + " " + trk + " -o " + path("fit.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(path("fit.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_NEAR(j["youngs_modulus_pa"].get<double>(), 2e11, 0.005 * 2e11);
+  EXPECT_NEAR(j["time_origin_s"].get<double>(), 1.0, 2.0 / 250);
+  EXPECT_NE(j["window_source"].get<std::string>().find("release"), std::string::npos);
+  r = run("identify " + trk + " -o " + path("id.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream id(path("id.json"));
+  const nlohmann::json k = nlohmann::json::parse(id);
+  ASSERT_EQ(k["segments"].size(), 1u) << k["segments"].dump(1);
+  EXPECT_EQ(k["segments"][0]["start"], "release");
+  EXPECT_NEAR(k["segments"][0]["start_s"].get<double>(), 1.0, 2.0 / 250);
+  bool said = false;
+  for (const auto& w : k["warnings"]) said |= w["code"] == "free_decays";
+  EXPECT_TRUE(said);
+}
+
+}  // namespace
+}  // namespace flexid::identify

@@ -53,6 +53,8 @@ target_link_libraries(flexid_cli PUBLIC flexid::ancf flexid::identify flexid::tr
 
 add_executable(flexid main.cc)
 target_link_libraries(flexid PRIVATE flexid_cli flexid_options)
+# The footage codecs are a module beside the binary (tracker/CMakeLists.txt), loaded on first use.
+add_dependencies(flexid flexid_footage)
 install(TARGETS flexid RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The report's charting library (Vega, Vega-Lite) from npm, inlined into the binary.

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "flexid/tracker/footage.h"
+#include "flexid/tracker/footage_io.h"
 #include "report/figures.h"
 #include "report/html_text.h"
 #include "report/vega_spec.h"
@@ -96,8 +96,7 @@ json shapes_spec(const cv::Mat& frame, const ShapeOverlays& shapes, const json& 
       for (size_t i = 0; i < s.polylines_px[part].size(); ++i)
         rows.push_back({{"u", s.polylines_px[part][i].x}, {"v", s.polylines_px[part][i].y}, {"i", i},
                         {"part", part}, {"instant", s.label}});
-  std::vector<unsigned char> buf;
-  cv::imencode(".png", frame, buf);
+  const std::vector<unsigned char> buf = tracker::footage_codecs().encode_image(".png", frame);
   json spec = base_spec(W, H);
   spec["autosize"] = {{"type", "none"}, {"contains", "padding"}};
   spec["padding"] = {{"left", 45}, {"top", 10}, {"right", 110}, {"bottom", 40}};
@@ -147,7 +146,7 @@ void shapes_figure(const ReportData& d, const ShapeOverlays& shapes, const std::
   }
   const json pts = marker_points(d, shapes.instants);
   const std::string png = (out->dir / "fig6_shapes.png").string();
-  if (cv::imwrite(png, draw_overlay(frame, shapes, pts))) out->pngs.push_back(png);
+  if (tracker::footage_codecs().write_image(png, draw_overlay(frame, shapes, pts), -1)) out->pngs.push_back(png);
   std::string caption = shapes.description;
   if (!caption.empty()) caption[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(caption[0])));
   out->figures.push_back({"fig-shapes", std::string(d.plate ? "Plate" : "Beam") + " shapes over the first frame (paper Fig. 6)",

@@ -1,5 +1,6 @@
 flexid_test(test_apps SOURCES
   cli_test.cc
+  footage_module_test.cc
   cli_hints_test.cc
   edit_distance_test.cc
   yaml_ranges_test.cc
@@ -15,7 +16,7 @@ flexid_test(test_apps SOURCES
   report_charts_test.cc
   report_honesty_test.cc
   report_experiment_test.cc
-  LIBS flexid_cli)
+  LIBS flexid_cli flexid_footage_builtin opencv_imgcodecs)
 add_dependencies(test_apps flexid)
 
 # The report's charting library fetched without npm (no network): an empty library and the reason.
@@ -23,3 +24,8 @@ add_test(NAME report_chart_assets_without_npm
   COMMAND ${CMAKE_COMMAND} -DSCRIPT=${PROJECT_SOURCE_DIR}/apps/report/chart_assets.cmake
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/report_chart_assets_without_npm
           -P ${CMAKE_CURRENT_SOURCE_DIR}/report_chart_assets_test.cmake)
+
+# The binary starts without OpenCV's videoio and imgcodecs: they are in the footage module.
+add_test(NAME FootageModuleLinks
+  COMMAND ${CMAKE_COMMAND} -DFLEXID=$<TARGET_FILE:flexid> -DMODULE=$<TARGET_FILE:flexid_footage>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/footage_module_links_test.cmake)

@@ -1,5 +1,5 @@
 # find_package(flexid) works after `cmake --install`: install into a scratch prefix, build and run
-# a consumer project against it.
+# a consumer project against it; the installed flexid tracks a bundled clip (its footage module found).
 set(prefix ${CMAKE_CURRENT_BINARY_DIR}/prefix)
 add_test(NAME Install.FindPackageConsumer
   COMMAND ${CMAKE_COMMAND}

@@ -10,3 +10,11 @@ foreach(step
   endif()
 endforeach()
 message(STATUS "consumer: ${out}")
+
+# The installed binary finds its footage module in the libdir beside its bindir.
+execute_process(COMMAND ${PREFIX}/bin/flexid track ${PREFIX}/share/flexid/videos/small_release/small_release.avi
+                        -o ${WORK}/track.csv --no-progress
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT EXISTS ${WORK}/track.csv)
+  message(FATAL_ERROR "the installed flexid track failed (${rc}): ${err}")
+endif()

@@ -13,10 +13,9 @@
 #include <fstream>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
+#include "flexid/tracker/footage_io.h"
 #include "flexid/tracker/photron.h"
 
 namespace fs = std::filesystem;
@@ -55,20 +54,20 @@ class VideoReader : public FootageReader {
     // FFmpeg's own messages would break the one-line error of a damaged file: keep them to panics
     // unless the user asked for a level.
     ::setenv("OPENCV_FFMPEG_LOGLEVEL", "0", 0);
-    cap_.open(path, cv::CAP_FFMPEG);
-    if (!cap_.isOpened()) throw FootageError("cannot be opened as a video by OpenCV's FFmpeg backend", 0);
+    cap_ = footage_codecs().open_video(path);
+    if (!cap_) throw FootageError("cannot be opened as a video by OpenCV's FFmpeg backend", 0);
+    const VideoProperties p = cap_->properties();
     info_.format = "video (FFmpeg)";
-    info_.width = static_cast<int>(cap_.get(cv::CAP_PROP_FRAME_WIDTH));
-    info_.height = static_cast<int>(cap_.get(cv::CAP_PROP_FRAME_HEIGHT));
-    const double n = cap_.get(cv::CAP_PROP_FRAME_COUNT);
-    info_.frame_count = n > 0 ? static_cast<long>(std::llround(n)) : -1;
-    info_.fps = cap_.get(cv::CAP_PROP_FPS);
+    info_.width = p.width;
+    info_.height = p.height;
+    info_.frame_count = p.frame_count > 0 ? static_cast<long>(std::llround(p.frame_count)) : -1;
+    info_.fps = p.fps;
     if (!(info_.fps > 0.0 && std::isfinite(info_.fps))) info_.fps = 0.0;
     info_.fps_source = "container";
   }
   bool read(cv::Mat& frame) override {
     if (keep_colour_) buf_ = cv::Mat();  // a buffer of its own for every frame: no copy downstream
-    if (!cap_.read(buf_) || buf_.empty()) {
+    if (!cap_->read(buf_) || buf_.empty()) {
       if (info_.frame_count > 0 && frames_read_ < info_.frame_count)
         throw FootageError("the video ends after " + std::to_string(frames_read_) + " of the " +
                                std::to_string(info_.frame_count) + " frames its container announces (truncated or damaged)",
@@ -92,7 +91,7 @@ class VideoReader : public FootageReader {
  private:
   std::string path_;
   bool keep_colour_;
-  cv::VideoCapture cap_;
+  std::unique_ptr<VideoInput> cap_;
   cv::Mat buf_, grey_;
 };
 
@@ -166,12 +165,7 @@ class ImageFolderReader : public FootageReader {
 
  private:
   void load(size_t i, cv::Mat& out) {
-    cv::Mat m;
-    try {
-      m = cv::imread(files_[i].string(), cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception&) {
-      m.release();
-    }
+    const cv::Mat m = footage_codecs().read_image(files_[i].string());
     if (m.empty()) throw FootageError("the image '" + files_[i].filename().string() + "' cannot be decoded", frames_read_);
     if (m.depth() != CV_8U && m.depth() != CV_16U)
       throw FootageError("the image '" + files_[i].filename().string() + "' is neither 8 nor 16 bit", frames_read_);

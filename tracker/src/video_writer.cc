@@ -9,7 +9,7 @@
 
 #include <unistd.h>
 
-#include <opencv2/imgcodecs.hpp>
+#include "flexid/tracker/footage_io.h"
 
 namespace flexid::tracker {
 
@@ -48,24 +48,22 @@ FootageWriter::FootageWriter(std::string path, double fps, cv::Size size, int bi
   if (bit_depth != 8)
     throw std::invalid_argument("16-bit frames need a PNG folder (an output path ending in '/'); " + ext +
                                 " holds 8 bit");
-  int fourcc = 0, api = cv::CAP_FFMPEG;
+  VideoCodec codec = VideoCodec::motion_jpeg;
   if (ext == ".avi") {
-    fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
     format_ = "Motion JPEG (.avi)";
   } else if (ext == ".mkv") {
-    fourcc = cv::VideoWriter::fourcc('F', 'F', 'V', '1');
+    codec = VideoCodec::ffv1;
     format_ = "FFV1 (.mkv)";
   } else if (ext == ".mp4") {
-    fourcc = cv::VideoWriter::fourcc('a', 'v', 'c', '1');
+    codec = VideoCodec::h264;
     format_ = "H.264 (.mp4)";
   } else {
     throw std::invalid_argument("unknown video extension '" + ext +
                                 "': use .avi (Motion JPEG), .mkv (FFV1), .mp4 (H.264) or a folder path ending in '/'");
   }
   tmp_ = (p.parent_path() / (p.stem().string() + ".tmp-" + pid + ext)).string();
-  video_ = std::make_unique<cv::VideoWriter>();
-  std::vector<int> params = {cv::VIDEOWRITER_PROP_IS_COLOR, 0};
-  if (!video_->open(tmp_, api, fourcc, fps, size, params) || !video_->isOpened())
+  video_ = footage_codecs().create_video(tmp_, codec, fps, size);
+  if (!video_)
     throw std::runtime_error("cannot open a " + format_ + " encoder for " + path_ +
                              (ext == ".mp4" ? " (this OpenCV/FFmpeg build may lack H.264: try .mkv or .avi)" : ""));
 }
@@ -85,7 +83,7 @@ void FootageWriter::write(const cv::Mat& frame) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%06ld.png", frames_);
     const std::string file = (fs::path(tmp_) / name).string();
-    if (!cv::imwrite(file, frame, {cv::IMWRITE_PNG_COMPRESSION, 6}))
+    if (!footage_codecs().write_image(file, frame, 6))
       throw std::runtime_error("cannot write " + file);
   } else {
     video_->write(frame);

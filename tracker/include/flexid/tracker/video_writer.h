@@ -6,9 +6,10 @@
 #include <string>
 
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 
 namespace flexid::tracker {
+
+class VideoOutput;
 
 /// The container and codec, chosen by the path:
 ///   *.avi  Motion JPEG (FFmpeg), 8 bit;
@@ -43,7 +44,7 @@ class FootageWriter {
   cv::Size size_;
   int depth_;
   long frames_ = 0;
-  std::unique_ptr<cv::VideoWriter> video_;
+  std::unique_ptr<VideoOutput> video_;  ///< the module's encoder (flexid/tracker/footage_io.h)
 };
 
 }  // namespace flexid::tracker

@@ -12,6 +12,7 @@ endif()
 option(FLEXID_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FLEXID_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FLEXID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# FLEXID_PYTHON (the Python module): see python/CMakeLists.txt; ON when pybind11 and NumPy are found.
 
 include(GNUInstallDirs)
 include(cmake/FlexidOptions.cmake)
@@ -31,6 +32,7 @@ add_subdirectory(ancf)
 add_subdirectory(identify)
 add_subdirectory(tracker)
 add_subdirectory(apps)
+add_subdirectory(python)  # `import flexid` (docs/python.md); off under FLEXID_SANITIZE
 
 if(FLEXID_BUILD_TESTS)
   enable_testing()

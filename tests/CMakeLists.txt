@@ -17,6 +17,9 @@ add_subdirectory(apps)
 if(NOT FLEXID_SANITIZE)
   add_subdirectory(install)  # the sanitizer flags are not part of the installed package
 endif()
+if(TARGET flexid_python)
+  add_subdirectory(python)  # pytest over the Python module
+endif()
 if(FLEXID_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

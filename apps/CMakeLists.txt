@@ -43,6 +43,7 @@ add_library(flexid_cli STATIC
   report/verb_report.cc
   shape_overlays.cc
   verb_run.cc
+  verb_batch.cc
   verb_demo.cc
   warnings_json.cc
   ${CMAKE_CURRENT_BINARY_DIR}/report/chart_assets.cc
@@ -65,3 +66,17 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/report/chart_assets.cc
 # The report states the version it was made by.
 set_source_files_properties(report/provenance.cc PROPERTIES COMPILE_DEFINITIONS FLEXID_VERSION="${PROJECT_VERSION}")
 set_source_files_properties(verb_demo.cc PROPERTIES COMPILE_DEFINITIONS FLEXID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# flexid batch runs the Snakemake workflow in workflow/: installed into share/flexid/workflow (found
+# beside the binary's prefix), read from the source tree by a build tree's flexid. snakemake as found
+# here is the first choice at run time (then PATH); Debian's runs on /usr/bin/python3.
+find_program(FLEXID_SNAKEMAKE_PROGRAM NAMES snakemake HINTS /usr/bin DOC "snakemake for flexid batch")
+if(NOT FLEXID_SNAKEMAKE_PROGRAM)
+  set(FLEXID_SNAKEMAKE_PROGRAM "")
+endif()
+set_source_files_properties(verb_batch.cc PROPERTIES COMPILE_DEFINITIONS
+  "FLEXID_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";FLEXID_SNAKEMAKE=\"${FLEXID_SNAKEMAKE_PROGRAM}\"")
+install(FILES ${PROJECT_SOURCE_DIR}/workflow/Snakefile ${PROJECT_SOURCE_DIR}/workflow/flexid_batch.py
+              ${PROJECT_SOURCE_DIR}/workflow/batch_summary.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/flexid/workflow)
+install(FILES ${PROJECT_SOURCE_DIR}/workflow/profile/slurm/config.yaml
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/flexid/workflow/profile/slurm)

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
       add_report(app),
       add_run(app),
       add_demo(app),
+      add_batch(app),
   };
   std::string verb_name = "flexid";
   if (argc > 1 && argv[1][0] != '-') {

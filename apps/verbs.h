@@ -23,5 +23,6 @@ Verb add_synth(CLI::App& app);
 Verb add_report(CLI::App& app);
 Verb add_run(CLI::App& app);
 Verb add_demo(CLI::App& app);
+Verb add_batch(CLI::App& app);
 
 }  // namespace flexid::app

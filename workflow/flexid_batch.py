@@ -87,7 +87,10 @@ def read_fps(path):
     """The number in an experiment's `fps` file, as text; raises ValueError when it is not one."""
     with open(path, encoding="utf-8") as f:
         text = f.read().strip()
-    value = float(text)
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
     if not value > 0 or value == float("inf"):
         raise ValueError("not a positive number: %r" % text)
     return text

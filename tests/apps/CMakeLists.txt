@@ -15,6 +15,7 @@ flexid_test(test_apps SOURCES
   report_charts_test.cc
   report_honesty_test.cc
   report_experiment_test.cc
+  batch_test.cc
   LIBS flexid_cli)
 add_dependencies(test_apps flexid)
 

@@ -1,0 +1,208 @@
+// flexid batch, run as a user runs it: experiment folders made from videos/small_release (5 s of
+// footage, about 4 s per run), one of them broken, through the Snakemake workflow with -j 2; the
+// summary's numbers against each run's fit.json and identify.json; a re-run that runs nothing; an
+// edited experiment.yaml that reruns that experiment only. Skipped when snakemake is not installed.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "../cli_fixture.h"
+
+namespace fs = std::filesystem;
+using flexid::testing::Outcome;
+
+namespace {
+
+const fs::path kSample = fs::path(FLEXID_SOURCE_DIR) / "videos" / "small_release";
+
+bool have_snakemake() { return std::system("command -v snakemake >/dev/null 2>&1 || test -x /usr/bin/snakemake") == 0; }
+
+// RFC 4180 rows (the message may be quoted).
+std::vector<std::vector<std::string>> read_rfc_csv(const std::string& path) {
+  const std::string text = flexid::testing::slurp(path);
+  std::vector<std::vector<std::string>> rows(1);
+  std::string cell;
+  bool quoted = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cell += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      rows.back().push_back(cell);
+      cell.clear();
+    } else if (c == '\n') {
+      rows.back().push_back(cell);
+      cell.clear();
+      rows.emplace_back();
+    } else {
+      cell += c;
+    }
+  }
+  if (rows.back().empty()) rows.pop_back();
+  return rows;
+}
+
+nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(flexid::testing::slurp(p)); }
+
+class BatchTest : public flexid::testing::CliTest {
+ protected:
+  BatchTest() : CliTest("flexid_batch") {}
+  // DIR/name: the sample's footage (a symlink), its calibration, its experiment.yaml with `edit`
+  // replacing the first `from`.
+  void experiment(const std::string& name, const std::string& from = "", const std::string& to = "") {
+    const fs::path d = dir_ / "in" / name;
+    fs::create_directories(d);
+    fs::create_symlink(kSample / "small_release.avi", d / "small_release.avi");
+    fs::copy_file(kSample / "calibration.yaml", d / "calibration.yaml");
+    write_experiment(name, from, to);
+  }
+  void write_experiment(const std::string& name, const std::string& from, const std::string& to) {
+    std::string yaml = flexid::testing::slurp(kSample / "experiment.yaml");
+    if (!from.empty()) yaml.replace(yaml.find(from), from.size(), to);
+    std::ofstream(dir_ / "in" / name / "experiment.yaml") << yaml;
+  }
+  fs::file_time_type mtime(const std::string& rel) const { return fs::last_write_time(dir_ / "out" / rel); }
+  Outcome batch(const std::string& extra = "") { return run("batch " + p("in") + " --out " + p("out") + " " + extra); }
+};
+
+TEST_F(BatchTest, BadInputIsOneLineAndExitTwo) {
+  Outcome o = run("batch " + p("missing") + " --out " + p("out"));
+  EXPECT_EQ(o.code, 2);
+  EXPECT_EQ(flexid::testing::lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("missing: no such folder"), std::string::npos) << o.err;
+
+  fs::create_directories(dir_ / "in");
+  o = batch();
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("holds no experiment folder"), std::string::npos) << o.err;
+
+  fs::create_directories(dir_ / "in" / "x");
+  o = run("batch " + p("in") + " --out " + p("out") + " -j 0");
+  EXPECT_EQ(o.code, 2) << o.err;
+
+  ::setenv("FLEXID_SNAKEMAKE", "/nonexistent/snakemake", 1);
+  o = batch();
+  ::unsetenv("FLEXID_SNAKEMAKE");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_EQ(flexid::testing::lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("/nonexistent/snakemake"), std::string::npos) << o.err;
+}
+
+// Folders that cannot be run fail with their reason, without flexid run: no footage, two cameras,
+// no calibration, a bad fps file.
+TEST_F(BatchTest, UnusableFoldersFailWithTheirReason) {
+  if (!have_snakemake()) GTEST_SKIP() << "snakemake not installed";
+  fs::create_directories(dir_ / "in" / "empty");
+  fs::create_directories(dir_ / "in" / "stereo");
+  std::ofstream(dir_ / "in" / "stereo" / "left.avi") << "x";
+  std::ofstream(dir_ / "in" / "stereo" / "right.avi") << "x";
+  experiment("nocal");
+  fs::remove(dir_ / "in" / "nocal" / "calibration.yaml");
+  experiment("badfps");
+  std::ofstream(dir_ / "in" / "badfps" / "fps") << "fast";
+  const Outcome o = batch();
+  EXPECT_EQ(o.code, 2) << o.err;
+  const auto rows = read_rfc_csv(p("out/summary.csv"));
+  ASSERT_EQ(rows.size(), 5u);
+  std::map<std::string, std::vector<std::string>> by;
+  for (size_t i = 1; i < rows.size(); ++i) by[rows[i][0]] = rows[i];
+  for (const auto& [name, r] : by) {
+    ASSERT_EQ(r.size(), 10u) << name;
+    EXPECT_EQ(r[1], "failed") << name;
+    for (int k = 2; k < 9; ++k) EXPECT_EQ(r[k], "") << name;
+  }
+  EXPECT_NE(by["empty"][9].find("no footage"), std::string::npos) << by["empty"][9];
+  EXPECT_NE(by["stereo"][9].find("not supported by this build"), std::string::npos) << by["stereo"][9];
+  EXPECT_NE(by["nocal"][9].find("no calibration.yaml"), std::string::npos) << by["nocal"][9];
+  EXPECT_NE(by["badfps"][9].find("not a positive number"), std::string::npos) << by["badfps"][9];
+}
+
+// Three good experiments and one with a misspelt key, two at a time; then nothing to do; then the
+// broken one repaired: only it runs again, and the batch ends with exit 0.
+TEST_F(BatchTest, FourExperimentsOneBrokenResumable) {
+  if (!have_snakemake()) GTEST_SKIP() << "snakemake not installed";
+  for (const char* n : {"a", "b", "c"}) experiment(n);
+  experiment("broken", "length_m", "lenght_m");
+  Outcome o = batch("-j 2");
+  EXPECT_EQ(o.code, 2) << o.err;
+  EXPECT_NE(o.err.find("1 experiment(s) failed: broken"), std::string::npos) << o.err;
+
+  const std::string header =
+      "name,status,youngs_modulus_pa,youngs_modulus_std_pa,alpha_per_s,alpha_std_per_s,f1_hz,zeta1,"
+      "rms_residual_m,message\n";
+  EXPECT_EQ(flexid::testing::slurp(p("out/summary.csv")).substr(0, header.size()), header);
+  auto rows = read_rfc_csv(p("out/summary.csv"));
+  ASSERT_EQ(rows.size(), 5u);
+  std::map<std::string, std::vector<std::string>> by;
+  for (size_t i = 1; i < rows.size(); ++i) by[rows[i][0]] = rows[i];
+  for (const char* n : {"a", "b", "c"}) {
+    const auto& r = by[n];
+    ASSERT_EQ(r.size(), 10u) << n;
+    EXPECT_EQ(r[1], "ok") << r[0];
+    EXPECT_EQ(r[9], "") << r[0];
+    // The summary carries the run's own numbers (repr round-trips a double exactly).
+    const nlohmann::json fit = read_json(dir_ / "out" / r[0] / "fit.json");
+    const nlohmann::json id = read_json(dir_ / "out" / r[0] / "identify.json");
+    EXPECT_EQ(std::stod(r[2]), fit["youngs_modulus_pa"].get<double>());
+    EXPECT_EQ(std::stod(r[3]), fit["youngs_modulus_std_pa"].get<double>());
+    EXPECT_EQ(std::stod(r[4]), fit["alpha_per_s"].get<double>());
+    EXPECT_EQ(std::stod(r[5]), fit["alpha_std_per_s"].get<double>());
+    EXPECT_EQ(std::stod(r[8]), fit["rms_residual_m"].get<double>());
+    ASSERT_FALSE(id["modes"][0].value("possible_harmonic", false));
+    EXPECT_EQ(std::stod(r[6]), id["modes"][0]["f_hz"].get<double>());
+    EXPECT_EQ(std::stod(r[7]), id["modes"][0]["zeta"].get<double>());
+    // Against the rendered truth (videos/README.md: E 200 GPa, alpha 0.2 1/s, f1 2.7293 Hz): 1 %, 5 %
+    // and 0.5 %, well outside the fit's statistical std but tight enough to catch a wrong column.
+    EXPECT_NEAR(std::stod(r[2]), 200e9, 2e9);
+    EXPECT_NEAR(std::stod(r[4]), 0.2, 0.01);
+    EXPECT_NEAR(std::stod(r[6]), 2.7293, 0.014);
+    EXPECT_TRUE(fs::exists(dir_ / "out" / r[0] / "report.html"));
+  }
+  const auto& broken = by["broken"];
+  ASSERT_EQ(broken.size(), 10u);
+  EXPECT_EQ(broken[1], "failed");
+  for (int k = 2; k < 9; ++k) EXPECT_EQ(broken[k], "");
+  EXPECT_NE(broken[9].find("unknown key 'beam.lenght_m'"), std::string::npos) << broken[9];
+  const std::string page = flexid::testing::slurp(p("out/summary.html"));
+  EXPECT_NE(page.find("<svg"), std::string::npos);
+  EXPECT_NE(page.find("lenght_m"), std::string::npos);
+  EXPECT_EQ(page.find("<script"), std::string::npos);  // self-contained: nothing to fetch or run
+
+  const std::vector<std::string> watched = {"summary.csv", "a/batch_status.json", "a/fit.json", "b/fit.json",
+                                            "c/fit.json", "broken/batch_status.json"};
+  std::map<std::string, fs::file_time_type> before;
+  for (const std::string& w : watched) before[w] = mtime(w);
+  o = batch("-j 2");
+  EXPECT_EQ(o.code, 2) << o.err;
+  EXPECT_NE(o.err.find("Nothing to be done"), std::string::npos) << o.err;
+  for (const std::string& w : watched) EXPECT_EQ(mtime(w), before[w]) << w;
+
+  write_experiment("broken", "", "");
+  o = batch("-j 2");
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.err.find("4 ok, 0 untrusted, 0 failed"), std::string::npos) << o.err;
+  for (const char* w : {"a/batch_status.json", "a/fit.json", "b/fit.json", "c/fit.json"})
+    EXPECT_EQ(mtime(w), before[w]) << w;
+  EXPECT_NE(mtime("broken/batch_status.json"), before["broken/batch_status.json"]);
+  rows = read_rfc_csv(p("out/summary.csv"));
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_EQ(rows[3][0], "broken");
+  EXPECT_EQ(rows[3][1], "ok");
+  EXPECT_EQ(rows[3][2], rows[1][2]);  // the same footage and experiment as a: the same E
+}
+
+}  // namespace

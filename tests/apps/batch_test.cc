@@ -205,4 +205,41 @@ TEST_F(BatchTest, FourExperimentsOneBrokenResumable) {
   EXPECT_EQ(rows[3][2], rows[1][2]);  // the same footage and experiment as a: the same E
 }
 
+// The four bundled samples (videos/), laid out with symlinks, two at a time: every one ok, the
+// summary's E and alpha against each clip's truth.yaml (videos/README.md). Tolerances: E 0.1 % and
+// alpha 5 % (the fits land within 0.03 % and 3.5 %: the plate's alpha is the loosest), f1 against the
+// linearised modes 0.1 % (the large release swings beyond the linear range: 3 %, it runs at 1.06 Hz).
+TEST_F(BatchTest, BundledSamples) {
+  if (!have_snakemake()) GTEST_SKIP() << "snakemake not installed";
+  const fs::path videos = fs::path(FLEXID_SOURCE_DIR) / "videos";
+  struct Truth { double alpha, f1, f1_tol; };
+  const std::map<std::string, Truth> truth = {{"large_release", {0.02, 1.0917, 0.033}},
+                                              {"small_release", {0.2, 2.7293, 0.003}},
+                                              {"impact", {0.3, 2.7293, 0.003}},
+                                              {"plate", {0.05, 0.0, 0.0}}};
+  for (const auto& [name, t] : truth) {
+    fs::create_directories(dir_ / "in" / name);
+    for (const std::string& f : {name + ".avi", std::string("experiment.yaml"), std::string("calibration.yaml")})
+      fs::create_symlink(videos / name / f, dir_ / "in" / name / f);
+  }
+  const Outcome o = batch("-j 2");
+  EXPECT_EQ(o.code, 0) << o.err;
+  const auto rows = read_rfc_csv(p("out/summary.csv"));
+  ASSERT_EQ(rows.size(), 5u);
+  for (size_t i = 1; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    ASSERT_EQ(r.size(), 10u);
+    const Truth& t = truth.at(r[0]);
+    EXPECT_EQ(r[1], "ok") << r[0] << ": " << r[9];
+    const nlohmann::json fit = read_json(dir_ / "out" / r[0] / "fit.json");
+    EXPECT_EQ(std::stod(r[2]), fit["youngs_modulus_pa"].get<double>()) << r[0];
+    EXPECT_EQ(std::stod(r[4]), fit["alpha_per_s"].get<double>()) << r[0];
+    EXPECT_NEAR(std::stod(r[2]), 200e9, 0.2e9) << r[0];
+    EXPECT_NEAR(std::stod(r[4]), t.alpha, 0.05 * t.alpha) << r[0];
+    if (t.f1 > 0) {
+      EXPECT_NEAR(std::stod(r[6]), t.f1, t.f1_tol * t.f1) << r[0];
+    }
+  }
+}
+
 }  // namespace

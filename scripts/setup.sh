@@ -6,7 +6,7 @@ PACKAGES="build-essential cmake pkg-config git
   libeigen3-dev libceres-dev libopencv-dev libfftw3-dev liblapack-dev liblapacke-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 universal-ctags
+  python3 universal-ctags snakemake
   ffmpeg
   gnuplot-nox fonts-dejavu-core chromium"
 # npm (the report's charting library is fetched at build time): Debian's only where none is installed

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../cli_fixture.h"
+#include "verb_batch.h"
 
 namespace fs = std::filesystem;
 using flexid::testing::Outcome;
@@ -205,12 +206,44 @@ TEST_F(BatchTest, FourExperimentsOneBrokenResumable) {
   EXPECT_EQ(rows[3][2], rows[1][2]);  // the same footage and experiment as a: the same E
 }
 
+// The summary of an untrusted run: its numbers and its reason; f1 and zeta1 from the first mode that
+// is not a harmonic; a message with a comma quoted. batch_summary.py on hand-made files.
+TEST_F(BatchTest, SummaryOfAnUntrustedRunKeepsItsNumbers) {
+  const fs::path run_dir = dir_ / "out" / "u";
+  fs::create_directories(run_dir);
+  std::ofstream(run_dir / "batch_status.json")
+      << R"({"name": "u", "exit_code": 3, "status": "untrusted", "message": "fit: alpha at a bound, E fine"})";
+  std::ofstream(run_dir / "fit.json") << R"({"youngs_modulus_pa": 1.5e11, "youngs_modulus_std_pa": null,
+      "alpha_per_s": 0.125, "alpha_std_per_s": 0.5, "rms_residual_m": 2.5e-5})";
+  std::ofstream(run_dir / "identify.json")
+      << R"({"modes": [{"f_hz": 3.0, "zeta": 0.5, "possible_harmonic": true}, {"f_hz": 4.25, "zeta": 0.0625}]})";
+  const std::string cmd = "/usr/bin/python3 " + std::string(FLEXID_SOURCE_DIR) + "/workflow/batch_summary.py --csv " +
+                          p("s.csv") + " --html " + p("s.html") + " " + (run_dir / "batch_status.json").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const auto rows = read_rfc_csv(p("s.csv"));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1], (std::vector<std::string>{"u", "untrusted", "150000000000.0", "", "0.125", "0.5", "4.25", "0.0625",
+                                               "2.5e-05", "fit: alpha at a bound, E fine"}));
+  EXPECT_NE(flexid::testing::slurp(p("s.csv")).find("\"fit: alpha at a bound, E fine\""), std::string::npos);
+
+  // The verb's count of statuses: a quoted name with a comma, an untrusted row.
+  std::ofstream(p("t.csv")) << "name,status,x\n\"a,b\",ok,1\nu,untrusted,2\nf,failed,\n";
+  const flexid::app::BatchCounts n = flexid::app::read_summary_statuses(p("t.csv"));
+  EXPECT_EQ(n.ok, 1);
+  EXPECT_EQ(n.untrusted, 1);
+  EXPECT_EQ(n.failed, 1);
+  EXPECT_EQ(n.untrusted_names, std::vector<std::string>{"u"});
+}
+
 // The four bundled samples (videos/), laid out with symlinks, two at a time: every one ok, the
 // summary's E and alpha against each clip's truth.yaml (videos/README.md). Tolerances: E 0.1 % and
 // alpha 5 % (the fits land within 0.03 % and 3.5 %: the plate's alpha is the loosest), f1 against the
 // linearised modes 0.1 % (the large release swings beyond the linear range: 3 %, it runs at 1.06 Hz).
 TEST_F(BatchTest, BundledSamples) {
   if (!have_snakemake()) GTEST_SKIP() << "snakemake not installed";
+  // The plate's run alone takes a minute in Release; the sanitized build checks the same code with
+  // the small experiments above.
+  if (std::getenv("FLEXID_SANITIZED")) GTEST_SKIP() << "the bundled samples are checked in Release only";
   const fs::path videos = fs::path(FLEXID_SOURCE_DIR) / "videos";
   struct Truth { double alpha, f1, f1_tol; };
   const std::map<std::string, Truth> truth = {{"large_release", {0.02, 1.0917, 0.033}},

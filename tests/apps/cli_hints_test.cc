@@ -65,7 +65,7 @@ TEST_F(CliHints, UnknownOptionFarFromAnyListsTheOptions) {
 }
 
 TEST_F(CliHints, UnknownVerbSuggestsTheNearest) {
-  const std::string verbs = "verbs: simulate track calibrate identify fit synth report run demo)";
+  const std::string verbs = "verbs: simulate track calibrate identify fit synth report run demo batch)";
   expect_refused("simulat exp.yaml", "flexid: unknown verb 'simulat' (did you mean 'simulate'? " + verbs);
   expect_refused("indentify t.csv", "flexid: unknown verb 'indentify' (did you mean 'identify'? " + verbs);
   expect_refused("xyzzy", "flexid: unknown verb 'xyzzy' (" + verbs);

@@ -94,9 +94,12 @@ def _bars_svg(rows, key, std_key, scale, label, unit):
     x = lambda v: left + (v - lo) / (hi - lo) * width
     bottom = top + row_h * len(pts)
     parts.append('<line x1="%d" y1="%d" x2="%d" y2="%d" stroke="#888"/>' % (left, bottom, left + width, bottom))
+    # Enough digits for the ticks to differ: the span against the magnitude.
+    digits = max(3, int(math.ceil(math.log10(max(abs(lo), abs(hi)) / (hi - lo)))) + 2)
     for k in range(5):
         v = lo + (hi - lo) * k / 4
-        parts.append('<text x="%.1f" y="%d" font-size="11" text-anchor="middle">%s</text>' % (x(v), bottom + 16, _fmt(v)))
+        parts.append('<text x="%.1f" y="%d" font-size="11" text-anchor="middle">%s</text>'
+                     % (x(v), bottom + 16, _fmt(v, digits)))
     for i, (name, v, s) in enumerate(pts):
         y = top + row_h * i + row_h / 2
         parts.append('<text x="%d" y="%.1f" font-size="12" text-anchor="end">%s</text>' % (left - 8, y + 4, html.escape(name)))
@@ -116,7 +119,7 @@ def html_text(rows):
         cells = []
         for c in COLUMNS:
             v = r[c]
-            text = _fmt(v, 6) if c in NUMBERS else (v or "")
+            text = _fmt(v, 7) if c in NUMBERS else (v or "")
             if c == "name" and r["status"] != "failed":
                 text = '<a href="%s/report.html">%s</a>' % (html.escape(r["name"], quote=True), html.escape(v))
             else:

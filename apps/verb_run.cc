@@ -38,7 +38,7 @@ struct Stage {
 };
 
 // Runs stage k of total unless an earlier one failed; its status, and the failure, into *r.
-void run_stage(const Stage& s, int k, int total, RunResult* r) {
+void run_stage(const Stage& s, int k, int total, const RunArgs& a, RunResult* r) {
   report::StageStatus st{s.name, "not run", "", 0.0};
   if (!r->failed_stage.empty()) {
     st.message = "not run: " + r->failed_stage + " failed";
@@ -46,6 +46,7 @@ void run_stage(const Stage& s, int k, int total, RunResult* r) {
     return;
   }
   std::cerr << "flexid run: [" << k << "/" << total << "] " << s.doing << " ..." << std::endl;
+  if (a.on_stage) a.on_stage(s.name);
   const auto t0 = std::chrono::steady_clock::now();
   try {
     const std::string untrusted = s.run();
@@ -132,9 +133,10 @@ RunResult run_pipeline(const RunArgs& a) {
   };
   const int total = static_cast<int>(stages.size()) + 1;
   int k = 0;
-  for (const Stage& s : stages) run_stage(s, ++k, total, &r);
+  for (const Stage& s : stages) run_stage(s, ++k, total, a, &r);
 
   std::cerr << "flexid run: [" << total << "/" << total << "] writing the report ..." << std::endl;
+  if (a.on_stage) a.on_stage("report");
   report::ReportInput in;
   in.out_dir = a.out;
   in.title = a.title.empty() ? "flexid report: " + fs::path(a.video).filename().string() : a.title;

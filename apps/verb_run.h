@@ -2,6 +2,7 @@
 // identify, fit (with its trace) and report, one after the other.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -19,6 +20,8 @@ struct RunArgs {
   std::string title;
   std::map<std::string, double> truth;  ///< true values for the report (the demo's synthetic footage)
   std::string truth_source;
+  /// Called with each stage's name ("track", "identify", "fit", "report") as it starts, when given.
+  std::function<void(const std::string& stage)> on_stage;
 };
 
 struct RunResult {

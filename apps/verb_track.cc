@@ -160,6 +160,7 @@ tracker::Track track_or_explain(const TrackArgs& a, const tracker::TrackingOptio
   const auto on_frame = [&](long frame, long total) {
     if (!progress) progress.emplace(a.progress, total);
     progress->update(frame);
+    if (a.on_frame) a.on_frame(frame, total);
   };
   try {
     Track t = track_footage(a.video, fo, o, on_frame);

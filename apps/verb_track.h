@@ -2,6 +2,7 @@
 // per frame (interface.md). Exposed so that `flexid run` can call it.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,9 @@ struct TrackArgs {
   double min_quality = 0.7;         ///< below: the frame is reported lost
   bool progress = true;             ///< progress bar on stderr (only when stderr is a terminal)
   bool quiet = false;               ///< no summary on stderr
+  /// Called after every frame with (frames done, frames announced or -1) when given (the Python
+  /// module's progress).
+  std::function<void(long frame, long total)> on_frame;
 };
 
 /// TRACK.csv's text and the summary for stderr (`flexid run` keeps the text in memory). Throws

@@ -6,7 +6,7 @@ PACKAGES="build-essential cmake pkg-config git
   libeigen3-dev libceres-dev libopencv-dev libfftw3-dev liblapack-dev liblapacke-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 universal-ctags
+  python3 universal-ctags snakemake
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
   ffmpeg
   gnuplot-nox fonts-dejavu-core chromium"

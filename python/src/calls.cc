@@ -193,6 +193,12 @@ py::dict track(py::object footage, const TrackOptions& o, py::object progress) {
     a.partial = o.partial;
     a.progress = false;
     report(progress, py::str("track"));
+    if (!progress.is_none())
+      a.on_frame = [&progress](long frame, long total) {
+        if (frame % 50 != 0 && frame + 1 != total) return;
+        py::gil_scoped_acquire locked;
+        report(progress, py::float_(total > 0 ? (frame + 1.0) / static_cast<double>(total) : -1.0));
+      };
     const app::TrackTable table = [&] {
       py::gil_scoped_release unlocked;
       const app::TrackResult r = app::track_to_csv(a);
@@ -224,6 +230,11 @@ py::dict run(py::object footage, py::object experiment, py::object calibration, 
       a.experiment = path_of(experiment, "experiment (a path or a dict)");
     }
     report(progress, py::str("run"));
+    if (!progress.is_none())
+      a.on_stage = [&progress](const std::string& stage) {
+        py::gil_scoped_acquire locked;
+        report(progress, py::str(stage));
+      };
     const app::RunResult r = [&] {
       py::gil_scoped_release unlocked;
       return app::run_pipeline(a);

@@ -44,7 +44,10 @@ pybind11_add_module(flexid_python MODULE NO_EXTRAS
   src/calls.cc)
 set_target_properties(flexid_python PROPERTIES OUTPUT_NAME flexid CXX_VISIBILITY_PRESET hidden
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
-target_link_libraries(flexid_python PRIVATE flexid_cli flexid_options)
+# The codecs linked in (python's own start-up is not flexid's to save; the footage module is looked
+# for next to the executable, which is python here).
+set_target_properties(flexid_footage_builtin PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(flexid_python PRIVATE flexid_cli flexid_footage_builtin flexid_options)
 target_compile_definitions(flexid_python PRIVATE FLEXID_VERSION="${PROJECT_VERSION}")
 set_property(GLOBAL PROPERTY FLEXID_PYTHON_MODULE_DIR ${PROJECT_BINARY_DIR}/python)
 

@@ -194,10 +194,10 @@ py::dict track(py::object footage, const TrackOptions& o, py::object progress) {
     a.progress = false;
     report(progress, py::str("track"));
     if (!progress.is_none())
-      a.on_frame = [&progress](long frame, long total) {
-        if (frame % 50 != 0 && frame + 1 != total) return;
+      a.on_frame = [&progress](long done, long total) {  // frames done so far, of total (-1: unknown)
+        if (done % 50 != 0 || done == total) return;  // the end is reported once, below
         py::gil_scoped_acquire locked;
-        report(progress, py::float_(total > 0 ? (frame + 1.0) / static_cast<double>(total) : -1.0));
+        report(progress, py::float_(total > 0 ? static_cast<double>(done) / static_cast<double>(total) : -1.0));
       };
     const app::TrackTable table = [&] {
       py::gil_scoped_release unlocked;

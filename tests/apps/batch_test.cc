@@ -235,21 +235,21 @@ TEST_F(BatchTest, SummaryOfAnUntrustedRunKeepsItsNumbers) {
   EXPECT_EQ(n.untrusted_names, std::vector<std::string>{"u"});
 }
 
-// The four bundled samples (videos/), laid out with symlinks, two at a time: every one ok, the
+// The bundled beam samples (videos/), laid out with symlinks, two at a time: every one ok, the
 // summary's E and alpha against each clip's truth.yaml (videos/README.md). Tolerances: E 0.1 % and
-// alpha 5 % (the fits land within 0.03 % and 3.5 %: the plate's alpha is the loosest), f1 against the
-// linearised modes 0.1 % (the large release swings beyond the linear range: 3 %, it runs at 1.06 Hz).
+// alpha 5 % (the fits land within 0.03 %), f1 against the linearised modes 0.1 % (the large release
+// swings beyond the linear range: 3 %, it runs at 1.06 Hz). The plate sample takes a minute of its
+// own through `run` and is checked by PlateRun.DemoPlateRecoversTheBundledTruth; its batch row is in
+// docs/batch.md.
 TEST_F(BatchTest, BundledSamples) {
   if (!have_snakemake()) GTEST_SKIP() << "snakemake not installed";
-  // The plate's run alone takes a minute in Release; the sanitized build checks the same code with
-  // the small experiments above.
+  // The sanitized build checks the same code with the small experiments above.
   if (std::getenv("FLEXID_SANITIZED")) GTEST_SKIP() << "the bundled samples are checked in Release only";
   const fs::path videos = fs::path(FLEXID_SOURCE_DIR) / "videos";
   struct Truth { double alpha, f1, f1_tol; };
   const std::map<std::string, Truth> truth = {{"large_release", {0.02, 1.0917, 0.033}},
                                               {"small_release", {0.2, 2.7293, 0.003}},
-                                              {"impact", {0.3, 2.7293, 0.003}},
-                                              {"plate", {0.05, 0.0, 0.0}}};
+                                              {"impact", {0.3, 2.7293, 0.003}}};
   for (const auto& [name, t] : truth) {
     fs::create_directories(dir_ / "in" / name);
     for (const std::string& f : {name + ".avi", std::string("experiment.yaml"), std::string("calibration.yaml")})
@@ -258,7 +258,7 @@ TEST_F(BatchTest, BundledSamples) {
   const Outcome o = batch("-j 2");
   EXPECT_EQ(o.code, 0) << o.err;
   const auto rows = read_rfc_csv(p("out/summary.csv"));
-  ASSERT_EQ(rows.size(), 5u);
+  ASSERT_EQ(rows.size(), 4u);
   for (size_t i = 1; i < rows.size(); ++i) {
     const auto& r = rows[i];
     ASSERT_EQ(r.size(), 10u);

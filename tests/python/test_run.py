@@ -26,7 +26,7 @@ def test_run_returns_its_files(tmp_path, clip):
     seen = []
     r = flexid.run(clip / "clip.avi", experiment=EXPERIMENT, calibration=LARGE / "calibration.yaml",
                    out=tmp_path / "out", progress=seen.append)
-    assert seen == ["run", 1.0]
+    assert seen == ["run", "track", "identify", "fit", "report", 1.0]
     out = tmp_path / "out"
     assert [s["name"] for s in r["stages"]] == ["track", "identify", "fit"]
     assert (out / "experiment.yaml").exists() and r["report"].endswith("report.html")

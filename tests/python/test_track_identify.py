@@ -11,7 +11,10 @@ def test_track_matches_the_command_line(large_cli):
     stored = read_csv(large_cli / "track.csv")
     seen = []
     track = flexid.track(LARGE / "large_release.avi", calibration=LARGE / "calibration.yaml", progress=seen.append)
-    assert seen == ["track", 1.0]
+    # The stage, then the fraction of frames done every 50 frames, then 1 at the end.
+    assert seen[0] == "track" and seen[-1] == 1.0
+    fractions = seen[1:]
+    assert len(fractions) >= 20 and all(0 < a <= b <= 1 for a, b in zip(fractions, fractions[1:]))
     assert list(track) == ["frame", "t_s", "u_px", "v_px", "x_m", "y_m", "quality"] == list(stored)
     for name, a in track.items():
         assert a.dtype == np.float64 and a.shape == (1000,), name

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "flexid/identify/fit_estimates.h"
@@ -89,6 +90,7 @@ FreeDecays find_free_decays(const Signal& s, const FreeDecayOptions& o) {
   }
   const double noise = std::max(R.noise_std, 1e-12 * (std::abs(s.value.front()) + 1.0));
   size_t from = 0;
+  std::optional<FreeDecay> longest_short;
   while (from < n) {
     const std::vector<Window> w = amplitude_windows(s, R.period_s, from);
     if (w.empty()) break;
@@ -119,7 +121,11 @@ FreeDecays find_free_decays(const Signal& s, const FreeDecayOptions& o) {
     d.count = end - d.first;
     d.start_s = s.t_s[d.first];
     d.end_s = s.t_s[end - 1];
-    if (d.end_s - d.start_s >= o.min_cycles * R.period_s) R.decays.push_back(d);
+    if (d.end_s - d.start_s >= o.min_cycles * R.period_s) {
+      R.decays.push_back(d);
+    } else if (!longest_short || d.count > longest_short->count) {
+      longest_short = d;  // used when no decay is long enough: still better than the hold before it
+    }
     if (d.end != "another event") break;
     // The next decay begins where the event's motion is largest (the second pluck's release).
     size_t peak = end;
@@ -130,6 +136,7 @@ FreeDecays find_free_decays(const Signal& s, const FreeDecayOptions& o) {
     }
     from = std::max(peak, end + 1);
   }
+  if (R.decays.empty() && longest_short) R.decays.push_back(*longest_short);
   if (R.decays.empty()) R.decays.push_back({0, n, s.t_s.front(), s.t_s.back(), "record start", "record end"});
   return R;
 }

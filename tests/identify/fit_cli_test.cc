@@ -195,7 +195,8 @@ namespace {
 // 0.5 %) and says so in FIT.json; identify lists the decay under `segments`, starting within two
 // frames of 1 s.
 TEST_F(FitCli, TheReleaseIsFoundWithoutAWindow) {
-  const double end = testing::sanitized() ? 3.6 : 4.0;
+  const double end = 4.0;  // 3 s of motion: a shorter one leaves E to less than 0.5 % (the release is
+                          // found a frame late: the straight beam starts to fall slowly)
   ancf::BeamExperiment ex = testing::paper_case(2, end);
   const MeasuredPath m = testing::synthetic_track(ex, 250, end, -1.0, 1e-4, 6);
   const std::string exp = write("exp.yaml", kExperiment);

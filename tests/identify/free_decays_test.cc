@@ -87,3 +87,18 @@ TEST(FreeDecays, BeatingModesAreOneDecay) {
 
 }  // namespace
 }  // namespace flexid::identify
+
+namespace flexid::identify {
+namespace {
+
+// Held for 3 s, then only 2 periods of motion (fewer than min_cycles): no decay is long enough, and
+// the short one is still given rather than the whole record with its hold.
+TEST(FreeDecays, AShortMotionAfterAHoldIsStillTheDecay) {
+  const FreeDecays d = find_free_decays(record(3.5, 3.0, 1e9, 0.005, 1e-5, 5));
+  ASSERT_EQ(d.decays.size(), 1u);
+  EXPECT_EQ(d.decays[0].start, "release");
+  EXPECT_NEAR(d.decays[0].start_s, 3.0, 2.0 / 500);
+}
+
+}  // namespace
+}  // namespace flexid::identify

@@ -19,7 +19,7 @@ struct FreeDecayOptions {
   /// of its smallest value since the decay began (beats of two modes with amplitude ratio r vary it
   /// by (1 + r) / (1 - r): 2.5 leaves r < 0.43 alone).
   double event_growth = 2.5;
-  double min_cycles = 3.0;  ///< shorter decays are not reported
+  double min_cycles = 3.0;  ///< shorter decays are not reported (unless no decay is longer: the longest)
 };
 
 struct FreeDecay {

@@ -2,6 +2,7 @@
 // the fit's: a 30 fps record of a 7.6 Hz strip (4 samples per period) fitted from starts 100 times
 // off, and the same record begun 0.5 s before the release, which no fit with t0 = 0 can follow.
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -43,7 +44,9 @@ bool has(const FitSummary& s, const std::string& code, Severity severity) {
 TEST(FitVerdict, FewSamplesPerPeriodAndAStartFarOffAreRescuedByTheScan) {
   const double h_truth = 1.0 / 3000.0;
   const MeasuredPath track = testing::synthetic_track(strip(16, h_truth, 2.05e11), 30.0, 5.0, 0.0, 2e-4, 3);
-  for (double start : {2.05e9, 2.05e13}) {
+  // The sanitized build runs the soft start only (the same scan; each start is a minute there).
+  const std::vector<double> starts = testing::sanitized() ? std::vector<double>{2.05e9} : std::vector<double>{2.05e9, 2.05e13};
+  for (double start : starts) {
     const FitSummary s = fit(strip(8, 1e-3, start), track, FitOptions{});
     std::printf("start %.3g Pa: E %.6g Pa, alpha %.5g 1/s\n", start, s.youngs_modulus_pa, s.alpha_per_s);
     EXPECT_NEAR(s.youngs_modulus_pa, 2.05e11, 0.003 * 2.05e11);
@@ -58,7 +61,8 @@ TEST(FitVerdict, FewSamplesPerPeriodAndAStartFarOffAreRescuedByTheScan) {
 // variance, and the alpha is beyond any free vibration's.
 TEST(FitVerdict, ATrackThatStartsBeforeTheReleaseIsNotTrusted) {
   const double h_truth = 1.0 / 3000.0;
-  const MeasuredPath track = testing::synthetic_track(strip(16, h_truth, 2.05e11), 30.0, 5.0, -0.5, 2e-4, 3);
+  const double seconds = testing::sanitized() ? 3.0 : 5.0;
+  const MeasuredPath track = testing::synthetic_track(strip(16, h_truth, 2.05e11), 30.0, seconds, -0.5, 2e-4, 3);
   const FitSummary s = fit(strip(8, 1e-3, 1.9e11), track, FitOptions{});
   std::printf("%s\n", s.brief_report().c_str());
   EXPECT_FALSE(s.trusted());
@@ -88,9 +92,10 @@ namespace {
 // the static sag multiplied by exp(-0.25 t) over the first 3 s, then held. The fit reports alpha with
 // the caveat that the measured damping depends on the amplitude; the unmodified track has none.
 TEST(FitVerdict, AmplitudeDependentDampingPutsACaveatOnAlpha) {
-  ancf::BeamExperiment truth = strip(8, 1e-3, 2.05e11);
+  // The sanitized build: 4 elements and 4 s (the check needs two amplitude bands of 8 peaks).
+  ancf::BeamExperiment truth = strip(testing::sanitized() ? 4 : 8, 1e-3, 2.05e11);
   truth.structure.damping.alpha_per_s = 0.1;
-  MeasuredPath track = testing::synthetic_track(truth, 100.0, 6.0, 0.0, 2e-5, 5);
+  MeasuredPath track = testing::synthetic_track(truth, 100.0, testing::sanitized() ? 4.0 : 6.0, 0.0, 2e-5, 5);
   const FitSummary plain = fit(truth, track, FitOptions{});
   for (const Warning& w : plain.warnings) EXPECT_NE(w.code, "amplitude_dependent_damping") << w.text;
   double mean = 0.0;

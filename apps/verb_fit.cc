@@ -155,7 +155,9 @@ FitRun fit_track(const ExperimentFile& ex, const TrackTable& full_table,
   } else if (!o.fit_time_shift) {  // a fitted t0 is the user's way to place the release
     window = detected_free_decay(full_table, {"x_m", "y_m", "z_m", "u_px", "v_px"}, &detected);
   }
-  const TrackTable table = window ? windowed(full_table, *window) : full_table;
+  std::optional<TrackTable> cut;  // the window's rows; without one the track is used as it is
+  if (window) cut = windowed(full_table, *window);
+  const TrackTable& table = cut ? *cut : full_table;
   const tracker::PerspectiveCamera* camera = single_camera(calibration, a.calibration);
   // A plate is fitted in 3D when the track has z_m; through a camera, in its pixels.
   const bool with_z = ex.is_plate() && !camera && has_values(table, "z_m");

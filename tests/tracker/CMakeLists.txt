@@ -8,5 +8,6 @@ flexid_test(test_tracker SOURCES
   track_footage_test.cc
   track_camera_cli_test.cc
   render_test.cc
+  hard_footage_test.cc
   LIBS flexid::tracker flexid_footage_builtin opencv_imgcodecs opencv_videoio)
 add_dependencies(test_tracker flexid)

@@ -189,18 +189,30 @@ std::optional<cv::Point2d> refine_centre(const cv::Mat& frame, cv::Point2d start
   return c;
 }
 
-double model_correlation(const cv::Mat& frame, cv::Point2d c, const TargetModel& m) {
+double model_correlation(const cv::Mat& frame, cv::Point2d c, const TargetModel& m, cv::Point2d streak) {
   const int h = m.model.rows / 2;
   const int cx = static_cast<int>(std::lround(c.x)), cy = static_cast<int>(std::lround(c.y));
   const cv::Rect box(cx - h, cy - h, 2 * h + 1, 2 * h + 1);
   if (!inside(frame, box)) return 0.0;
   cv::Mat1f f;
   roi_float(frame, box, f);
+  const int k = std::min(16, static_cast<int>(std::ceil(cv::norm(streak))) + 1);
   double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
   const double n = static_cast<double>(box.area());
   for (int y = 0; y < f.rows; ++y)
     for (int x = 0; x < f.cols; ++x) {
-      const double a = f(y, x), b = profile_at(m, std::hypot(box.x + x - c.x, box.y + y - c.y));
+      const double a = f(y, x), dx = box.x + x - c.x, dy = box.y + y - c.y;
+      double b;
+      if (k == 1) {
+        b = profile_at(m, std::hypot(dx, dy));
+      } else {  // the mean over the streak
+        b = 0;
+        for (int j = 0; j < k; ++j) {
+          const double s = static_cast<double>(j) / (k - 1) - 0.5;
+          b += profile_at(m, std::hypot(dx - s * streak.x, dy - s * streak.y));
+        }
+        b /= k;
+      }
       sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b;
     }
   const double va = saa - sa * sa / n, vb = sbb - sb * sb / n, cab = sab - sa * sb / n;

@@ -18,8 +18,40 @@ cv::Rect search_rect(cv::Point2d p, double search, int half, const cv::Mat& fram
 }
 }  // namespace
 
+cv::Point2d MotionPredictor::predict() const {
+  if (lost_ > 0 || run_ < 2) return p_[0];
+  const cv::Point2d v = p_[0] - p_[1];
+  if (run_ < 3) return p_[0] + v;
+  return p_[0] + v + (v - (p_[1] - p_[2]));
+}
+
+double MotionPredictor::search_px(const TrackerOptions& o) const {
+  double r = o.unknown_motion_px;
+  if (run_ >= 2) {
+    const cv::Point2d v = p_[0] - p_[1], a = run_ >= 3 ? v - (p_[1] - p_[2]) : cv::Point2d(0, 0);
+    r = 3.0 + 1.5 * (cv::norm(v) + cv::norm(a));
+  }
+  return std::min(o.max_search_px, r + 4.0 * lost_);
+}
+
+void MotionPredictor::found(cv::Point2d p) {
+  if (lost_ == 0 && run_ > 0) max_speed_ = std::max(max_speed_, cv::norm(p - p_[0]));
+  run_ = lost_ == 0 ? run_ + 1 : 1;
+  lost_ = 0;
+  p_[2] = p_[1], p_[1] = p_[0], p_[0] = p;
+}
+
+double TargetTracker::quality(const cv::Mat& frame, cv::Point2d c) const {
+  const double q = model_correlation(frame, c, model_);
+  const cv::Point2d v = motion_.last_found() ? c - motion_.last() : cv::Point2d(0, 0);
+  if (q >= 0.9 || cv::norm(v) < 2.0) return q;
+  double best = q;  // motion blur: the streak is the travel over an unknown part of the frame interval
+  for (double part : {0.25, 0.5, 1.0}) best = std::max(best, model_correlation(frame, c, model_, part * v));
+  return best;
+}
+
 TargetTracker::TargetTracker(const Detection& first, const TrackerOptions& options)
-    : model_(first.model), opt_(options), last_(first.centre) {}
+    : model_(first.model), opt_(options), motion_(first.centre) {}
 
 TrackPoint TargetTracker::locate(const cv::Mat& frame, cv::Point2d pred, double search) {
   TrackPoint none;
@@ -35,45 +67,32 @@ TrackPoint TargetTracker::locate(const cv::Mat& frame, cv::Point2d pred, double 
   const cv::Point2d c0(r.x + loc.x + h, r.y + loc.y + h);
   const auto c = refine_centre(frame, c0, model_);
   if (!c || cv::norm(*c - c0) > 2.0) return none;
-  const double q = model_correlation(frame, *c, model_);
+  const double q = quality(frame, *c);
   if (q < opt_.min_quality) return none;
   return {true, *c, q};
 }
 
 TrackPoint TargetTracker::track(const cv::Mat& frame) {
-  const cv::Point2d pred = (last_found_ && have_velocity_) ? last_ + velocity_ : last_;
-  const double speed = std::hypot(velocity_.x, velocity_.y);
-  double search = std::min(opt_.max_search_px, 3.0 + 1.5 * speed);
-  if (lost_ > 0) search = std::min(opt_.max_search_px, search + 4.0 * lost_);
+  const cv::Point2d pred = motion_.predict();
   TrackPoint p;
-  if (last_found_) {  // fast path: the centroid converges from a good prediction; else search
+  if (motion_.last_found()) {  // fast path: the centroid converges from a good prediction; else search
     const auto c = refine_centre(frame, pred, model_);
     if (c && cv::norm(*c - pred) < 2.0) {
-      const double q = model_correlation(frame, *c, model_);
+      const double q = quality(frame, *c);
       if (q >= opt_.min_quality) p = {true, *c, q};
     }
   }
-  if (!p.found) p = locate(frame, pred, search);
-  if (!p.found && lost_ >= opt_.global_search_after && lost_ % 5 == 0) {
+  if (!p.found) p = locate(frame, pred, motion_.search_px(opt_));
+  const int lost = motion_.lost_frames();
+  if (!p.found && lost >= opt_.global_search_after && lost % 5 == 0) {
     p = locate(frame, {frame.cols / 2.0, frame.rows / 2.0}, std::max(frame.cols, frame.rows));
     // Continuity: only as far from where it was lost as it can have moved since.
-    if (p.found && cv::norm(p.uv - last_) > 10.0 + 1.5 * std::max(2.0, max_speed_) * lost_) p = TrackPoint{};
+    if (p.found && cv::norm(p.uv - motion_.last()) > 10.0 + 1.5 * std::max(2.0, motion_.max_speed()) * lost) p = TrackPoint{};
   }
   if (p.found) {
-    if (last_found_) {
-      velocity_ = p.uv - last_;
-      have_velocity_ = true;
-      max_speed_ = std::max(max_speed_, cv::norm(velocity_));
-    } else {
-      velocity_ = {0, 0};
-      have_velocity_ = false;
-    }
-    last_ = p.uv;
-    last_found_ = true;
-    lost_ = 0;
+    motion_.found(p.uv);
   } else {
-    last_found_ = false;
-    ++lost_;
+    motion_.lost();
   }
   return p;
 }
@@ -92,7 +111,7 @@ bool normalise(cv::Mat1f& m) {
 }  // namespace
 
 PatchTracker::PatchTracker(const cv::Mat& first, cv::Point2d seed, int patch_px, const TrackerOptions& options)
-    : opt_(options), patch_(patch_px | 1), last_(seed) {
+    : opt_(options), patch_(patch_px | 1), motion_(seed) {
   if (patch_ < 5) throw std::invalid_argument("the template patch must be at least 5 px");
   const int h = patch_ / 2;
   if (seed.x - h - 2 < 0 || seed.y - h - 2 < 0 || seed.x + h + 2 > first.cols - 1 || seed.y + h + 2 > first.rows - 1)
@@ -123,10 +142,8 @@ PatchTracker::PatchTracker(const cv::Mat& first, cv::Point2d seed, int patch_px,
 }
 
 TrackPoint PatchTracker::track(const cv::Mat& frame) {
-  const cv::Point2d pred = (last_found_ && have_velocity_) ? last_ + velocity_ : last_;
-  const double speed = std::hypot(velocity_.x, velocity_.y);
-  double search = std::min(opt_.max_search_px, 3.0 + 1.5 * speed);
-  if (lost_ > 0) search = std::min(opt_.max_search_px, search + 4.0 * lost_);
+  const cv::Point2d pred = motion_.predict();
+  const double search = motion_.search_px(opt_);
   TrackPoint p;
   const int h = patch_ / 2;
   const cv::Rect r = search_rect(pred, search + 2, h, frame);
@@ -170,19 +187,9 @@ TrackPoint PatchTracker::track(const cv::Mat& frame) {
     }
   }
   if (p.found) {
-    if (last_found_) {
-      velocity_ = p.uv - last_;
-      have_velocity_ = true;
-    } else {
-      velocity_ = {0, 0};
-      have_velocity_ = false;
-    }
-    last_ = p.uv;
-    last_found_ = true;
-    lost_ = 0;
+    motion_.found(p.uv);
   } else {
-    last_found_ = false;
-    ++lost_;
+    motion_.lost();
   }
   return p;
 }

@@ -72,6 +72,8 @@ std::optional<cv::Point2d> refine_centre(const cv::Mat& frame, cv::Point2d start
 
 /// Normalised cross-correlation (gain- and offset-invariant) between the frame around `centre` and
 /// the model rendered at that sub-pixel centre, clamped to [0, 1]; 0 when the patch leaves the frame.
-double model_correlation(const cv::Mat& frame, cv::Point2d centre, const TargetModel& model);
+/// With a `streak` (motion blur: the target's travel during the exposure [px]) the model is the mean
+/// of the sharp model over centre + s streak, s in [-1/2, 1/2] (one sample per px of streak, at most 16).
+double model_correlation(const cv::Mat& frame, cv::Point2d centre, const TargetModel& model, cv::Point2d streak = {0, 0});
 
 }  // namespace flexid::tracker

@@ -17,18 +17,46 @@ struct TrackPoint {
 struct TrackerOptions {
   double min_quality = 0.7;   ///< below this the frame is reported lost
   double max_search_px = 64;  ///< largest search radius around the prediction while tracking
+  /// Search radius while no motion is known (the first frame, the frame after a re-acquisition): the
+  /// target may already move this fast [px/frame].
+  double unknown_motion_px = 32;
   int global_search_after = 10;  ///< lost frames after which the whole frame is searched (every 5th frame)
 };
 
-/// Follows one circular target. Each frame: predict (constant velocity from the last two found
-/// positions) and refine the centre from the prediction (refine_centre); that is accepted when it
-/// converged within 2 px of the prediction with model_correlation >= min_quality. Otherwise the model
-/// is located by normalised correlation in a search window around the prediction (radius
-/// 3 + 1.5 |velocity| px, growing by 4 px per lost frame up to max_search_px), refined, and accepted
+/// Where the target should be in the next frame, from its last found positions: constant
+/// acceleration from three consecutive ones (p + v + a), constant velocity from two, else the last
+/// position. The search radius covers what that prediction can miss: 3 + 1.5 (|v| + |a|) px with a
+/// known motion, TrackerOptions::unknown_motion_px without; 4 px more per lost frame; at most
+/// max_search_px.
+class MotionPredictor {
+ public:
+  explicit MotionPredictor(cv::Point2d start) : p_{start, start, start} {}
+  cv::Point2d predict() const;
+  double search_px(const TrackerOptions& o) const;
+  void found(cv::Point2d p);
+  void lost() { run_ = 0, ++lost_; }
+  cv::Point2d last() const { return p_[0]; }
+  bool last_found() const { return lost_ == 0; }
+  int lost_frames() const { return lost_; }
+  double max_speed() const { return max_speed_; }  ///< the fastest frame-to-frame motion seen [px]
+
+ private:
+  cv::Point2d p_[3];  ///< the last found positions, newest first
+  int run_ = 0;       ///< consecutive found frames ending with p_[0] (0: p_[0] is the start, not a find)
+  int lost_ = 0;
+  double max_speed_ = 0.0;
+};
+
+/// Follows one circular target. Each frame: predict (MotionPredictor) and refine the centre from the
+/// prediction (refine_centre); that is accepted when it converged within 2 px of the prediction with
+/// model_correlation >= min_quality. Otherwise the model is located by normalised correlation in a
+/// search window around the prediction (MotionPredictor::search_px), refined, and accepted
 /// under the same quality test and within 2 px of the correlation peak. A target lost for
 /// global_search_after frames is looked for over the whole frame every 5th frame, and taken only
 /// within 10 + 1.5 max(2, fastest speed seen) x frames lost px of where it was lost (continuity: a
-/// look-alike far away does not take the track).
+/// look-alike far away does not take the track). The quality of a moving target (below 0.9 sharp, at
+/// least 2 px from the last find) is the best of the sharp model and the model blurred along its
+/// travel d since the last frame by a streak of d/4, d/2 or d (the exposure's part of the interval).
 class TargetTracker {
  public:
   TargetTracker(const Detection& first, const TrackerOptions& options = {});
@@ -37,18 +65,16 @@ class TargetTracker {
 
  private:
   TrackPoint locate(const cv::Mat& frame, cv::Point2d predicted, double search_px);
+  double quality(const cv::Mat& frame, cv::Point2d centre) const;
   TargetModel model_;
   TrackerOptions opt_;
-  cv::Point2d last_, velocity_{0, 0};
-  double max_speed_ = 0.0;
-  bool have_velocity_ = false, last_found_ = true;
-  int lost_ = 0;
+  MotionPredictor motion_;
   cv::Mat1f roi_f_, response_;
 };
 
 /// Follows an arbitrary textured patch (footage without a glued target): the P x P patch around the
 /// seed in the first frame is the template; each frame it is located by normalised correlation in a
-/// search window, then refined by Lucas-Kanade (translation, inverse compositional, gain and offset
+/// search window around the prediction (MotionPredictor), then refined by Lucas-Kanade (translation, inverse compositional, gain and offset
 /// normalised) against the first frame's patch. quality = the final normalised correlation.
 class PatchTracker {
  public:
@@ -60,9 +86,7 @@ class PatchTracker {
   int patch_;
   cv::Mat1f tmpl_, tmpl_int_, gx_, gy_;
   cv::Matx22d hessian_inv_;
-  cv::Point2d last_, velocity_{0, 0};
-  bool have_velocity_ = false, last_found_ = true;
-  int lost_ = 0;
+  MotionPredictor motion_;
 };
 
 }  // namespace flexid::tracker

@@ -48,6 +48,11 @@ bool TrackTable::has_values(const std::string& name) const {
   return false;
 }
 
+bool TrackTable::repeated(size_t i) const {
+  auto it = columns.find("repeated");
+  return it != columns.end() && i < it->second.size() && it->second[i] == 1.0;
+}
+
 const std::vector<double>& TrackTable::column(const std::string& name) const {
   auto it = columns.find(name);
   if (it == columns.end()) throw InputError(file, 1, missing_column_message(name, header));
@@ -107,12 +112,16 @@ TrackTable parse_track_csv(std::istream& in, const std::string& file) {
   const auto& frame = t.columns["frame"];
   const auto& ts = t.columns["t_s"];
   const auto& q = t.columns["quality"];
+  const auto rep_it = t.columns.find("repeated");
+  const std::vector<double>* rep = rep_it == t.columns.end() ? nullptr : &rep_it->second;
   if (frame.empty()) throw InputError(file, "no samples: the file has a header and no rows");
   for (size_t i = 0; i < frame.size(); ++i) {
     const int ln = static_cast<int>(i) + 2;
     if (std::isnan(frame[i]) || std::isnan(ts[i]) || std::isnan(q[i]))
       throw InputError(file, ln, "frame, t_s and quality must not be empty");
     if (q[i] < 0.0 || q[i] > 1.0) throw InputError(file, ln, "quality must be in [0, 1]");
+    if (rep && !std::isnan((*rep)[i]) && (*rep)[i] != 0.0 && (*rep)[i] != 1.0)
+      throw InputError(file, ln, "repeated must be 0 or 1");
     if (i > 0 && !(frame[i] > frame[i - 1])) throw InputError(file, ln, "frame numbers must increase");
     if (i > 0 && !(ts[i] > ts[i - 1])) throw InputError(file, ln, "t_s must increase");
   }
@@ -126,7 +135,9 @@ Samples valid_samples(const TrackTable& track, const std::string& signal) {
   const auto& f = track.column("frame");
   Samples s;
   for (size_t i = 0; i < v.size(); ++i) {
-    if (q[i] > 0.0 && !std::isnan(v[i])) {
+    const bool repeated = track.repeated(i);
+    s.repeated_frames += repeated;
+    if (q[i] > 0.0 && !std::isnan(v[i]) && !repeated) {
       s.t_s.push_back(t[i]);
       s.value.push_back(v[i]);
       s.frame.push_back(static_cast<long>(f[i]));

@@ -19,16 +19,20 @@ struct TrackTable {
   bool has(const std::string& name) const { return columns.count(name) != 0; }
   /// The column is there and has a value in at least one frame.
   bool has_values(const std::string& name) const;
+  /// Row i is flagged `repeated` (a column `repeated` holding 1 there: the frame repeats the previous one).
+  bool repeated(size_t i) const;
   /// A column; throws InputError naming the file, the column, the nearest name and the header when it is absent.
   const std::vector<double>& column(const std::string& name) const;
 };
 
-/// The samples of one signal column: the frames with quality > 0 and a value, in order.
+/// The samples of one signal column: the frames with quality > 0 and a value, not flagged repeated,
+/// in order (a repeated frame is a missing sample, not a stop of the motion).
 struct Samples {
   std::vector<double> t_s;
   std::vector<double> value;
   std::vector<long> frame;      ///< the frame number of each sample
-  size_t skipped_frames = 0;    ///< frames left out (quality 0 or an empty cell)
+  size_t skipped_frames = 0;    ///< frames left out (quality 0, an empty cell, or repeated)
+  size_t repeated_frames = 0;   ///< of those, the frames flagged repeated
 };
 
 /// Reads and checks a TRACK.csv: header `frame,t_s,...` with the columns of interface.md (extra

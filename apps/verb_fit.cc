@@ -28,7 +28,8 @@ bool has_values(const TrackTable& t, const std::string& name) {
   return std::any_of(c.begin(), c.end(), [](double v) { return !std::isnan(v); });
 }
 
-// The frames with quality > 0 and every column the fit reads (x_m, y_m; z_m; u_px, v_px).
+// The frames with quality > 0 and every column the fit reads (x_m, y_m; z_m; u_px, v_px), except
+// those flagged repeated (no sample of their own).
 identify::MeasuredPath measured_path(const TrackTable& t, bool world, bool with_z, bool pixels) {
   std::vector<std::string> names;
   if (world) names = {"x_m", "y_m"};
@@ -43,7 +44,7 @@ identify::MeasuredPath measured_path(const TrackTable& t, bool world, bool with_
   for (const std::string& n : names)
     out.push_back(n == "x_m" ? &m.x_m : n == "y_m" ? &m.y_m : n == "z_m" ? &m.z_m : n == "u_px" ? &m.u_px : &m.v_px);
   for (size_t i = 0; i < t.rows(); ++i) {
-    bool ok = q[i] > 0.0;
+    bool ok = q[i] > 0.0 && !t.repeated(i);
     for (const auto* c : cols) ok = ok && !std::isnan((*c)[i]);
     if (!ok) continue;
     m.t_s.push_back(ts[i]);

@@ -249,7 +249,7 @@ IdentifyResult identify_track(const TrackTable& table, const std::string& signal
               {"noise_std", r.fit.noise_std}, {"block_length", r.fit.block_length}, {"blocks", r.fit.blocks},
               {"iterations", r.fit.iterations}, {"converged", r.fit.converged}};
   j["gaps"] = {{"missing_frames", r.gaps.missing_frames}, {"segments", r.gaps.segments},
-               {"skipped_frames", smp.skipped_frames}, {"spectrum_first_frame", r.gaps.spectrum_first_frame},
+               {"skipped_frames", smp.skipped_frames}, {"repeated_frames", smp.repeated_frames}, {"spectrum_first_frame", r.gaps.spectrum_first_frame},
                {"spectrum_samples", r.gaps.spectrum_samples}, {"method", r.gaps.method}};
   j["spectrum_bin_hz"] = r.spectrum_bin_hz;
   j["segments"] = segments_json(decays.found, decays.headline, sig, opt, r);

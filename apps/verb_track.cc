@@ -88,7 +88,7 @@ void write_csv(std::ostream& out, const tracker::Track& t, const std::vector<std
   const int n = t.target_count();
   out << "frame,t_s,u_px,v_px,x_m,y_m,quality";
   for (int k = 2; k <= n; ++k) out << ",u" << k << "_px,v" << k << "_px,x" << k << "_m,y" << k << "_m,quality" << k;
-  out << "\n";
+  out << ",repeated\n";
   std::string line;
   char b[160];
   for (size_t i = 0; i < t.rows.size(); ++i) {
@@ -112,7 +112,7 @@ void write_csv(std::ostream& out, const tracker::Track& t, const std::vector<std
       std::snprintf(b, sizeof b, ",%.4f", p.quality);
       line += b;
     }
-    line += '\n';
+    line += i < t.repeated.size() && t.repeated[i] ? ",1\n" : ",0\n";
     out << line;
   }
 }
@@ -230,7 +230,7 @@ Verb add_track(CLI::App& app) {
                   "'cameras:', x_m, y_m then where the pixel's ray meets the world plane z = 0)");
   cmd->add_option("--fps", a->fps, "frame rate, overriding the footage's (an image folder needs it, or a file 'fps' in the folder)")
       ->check(check::positive());
-  cmd->add_option("-o,--output", a->output, "TRACK.csv (frame,t_s,u_px,v_px,x_m,y_m,quality); default: stdout");
+  cmd->add_option("-o,--output", a->output, "TRACK.csv (frame,t_s,u_px,v_px,x_m,y_m,quality,...,repeated); default: stdout");
   cmd->add_flag("--partial", a->partial, "on damaged footage, still write the frames read before the damage");
   cmd->add_option("--method", a->method, "target (a circular target, found automatically) or template (a patch at --seed)");
   cmd->add_option("--polarity", a->polarity, "auto, light (light disk, e.g. in a dark ring) or dark (dark dot on light)");

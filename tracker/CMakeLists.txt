@@ -10,6 +10,7 @@ flexid_library(tracker
     src/target.cc
     src/track_footage.cc
     src/tracker.cc
+    src/repeated_frames.cc
   PUBLIC_DEPENDS opencv_core opencv_imgproc opencv_calib3d
   PRIVATE_DEPENDS ${CMAKE_DL_LIBS})
 # Synthetic footage: the renderer and the footage writer.

@@ -32,6 +32,29 @@ TEST(TrackCsv, GapsAreNotSamples) {
   std::filesystem::remove(f);
 }
 
+// A frame flagged repeated is a missing sample (its position repeats the frame before); any value
+// but 0, 1 or empty there is an error naming the line.
+TEST(TrackCsv, RepeatedFramesAreNotSamples) {
+  std::istringstream in("frame,t_s,u_px,v_px,x_m,y_m,quality,repeated\n0,0,1,2,,,1,0\n1,0.01,3,2,,,1,0\n2,0.02,3,2,,,1,1\n3,0.03,7,2,,,1,0\n");
+  const TrackTable t = parse_track_csv(in, "r.csv");
+  const Samples s = valid_samples(t, "u_px");
+  ASSERT_EQ(s.frame.size(), 3u);
+  EXPECT_EQ(s.frame[2], 3);
+  EXPECT_DOUBLE_EQ(s.value[2], 7.0);
+  EXPECT_EQ(s.skipped_frames, 1u);
+  EXPECT_EQ(s.repeated_frames, 1u);
+  EXPECT_FALSE(t.repeated(1));
+  EXPECT_TRUE(t.repeated(2));
+  std::istringstream bad("frame,t_s,u_px,quality,repeated\n0,0,1,1,0\n1,0.01,3,1,2\n");
+  try {
+    parse_track_csv(bad, "r.csv");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("r.csv:3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("repeated must be 0 or 1"), std::string::npos) << e.what();
+  }
+}
+
 TEST(TrackCsv, NanCellIsAnErrorNamingLineAndColumn) {
   const std::string f = write("nan", "frame,t_s,u_px,v_px,x_m,y_m,quality\n0,0.0,1,2,0.1,0.2,1\n1,0.01,1,2,0.1,nan,1\n");
   try {

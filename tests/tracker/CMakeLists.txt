@@ -9,5 +9,6 @@ flexid_test(test_tracker SOURCES
   track_camera_cli_test.cc
   render_test.cc
   hard_footage_test.cc
-  LIBS flexid::tracker flexid_footage_builtin opencv_imgcodecs opencv_videoio)
+  repeated_frames_test.cc
+  LIBS flexid::tracker flexid_footage_builtin opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json)
 add_dependencies(test_tracker flexid)

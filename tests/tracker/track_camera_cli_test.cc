@@ -123,11 +123,12 @@ TEST_F(TrackCameraCli, OnePerspectiveCameraGivesTheRayOnTheWorldPlane) {
   ASSERT_EQ(o.code, 0) << o.err;
   const auto rows = read_csv(p("t.csv"));
   ASSERT_EQ(rows.size(), static_cast<size_t>(n) + 1);
-  EXPECT_EQ(rows[0], (std::vector<std::string>{"frame", "t_s", "u_px", "v_px", "x_m", "y_m", "quality"}));
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"frame", "t_s", "u_px", "v_px", "x_m", "y_m", "quality", "repeated"}));
   double worst_px = 0, worst_m = 0, worst_uv = 0;
   for (int i = 0; i < n; ++i) {
     const auto& row = rows[static_cast<size_t>(i) + 1];
-    ASSERT_EQ(row.size(), 7u);
+    ASSERT_EQ(row.size(), 8u);
+    EXPECT_EQ(row[7], "0");  // every frame of its own (rendered with noise)
     ASSERT_NE(row[4], "") << "frame " << i << " lost";
     const cv::Point3d& X = truth[static_cast<size_t>(i)];
     const double err = std::hypot(std::stod(row[4]) - X.x, std::stod(row[5]) - X.y);

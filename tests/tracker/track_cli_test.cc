@@ -109,11 +109,12 @@ TEST_F(TrackCli, TwoTargetsWithLostFramesKeepTheirRowsEmpty) {
   EXPECT_NE(r.err.find("lost in frames 5-10"), std::string::npos) << r.err;
   const auto rows = read_csv(p("t.csv"));
   ASSERT_EQ(rows.size(), 17u);
-  const std::vector<std::string> head{"frame", "t_s", "u_px", "v_px", "x_m", "y_m", "quality", "u2_px", "v2_px", "x2_m", "y2_m", "quality2"};
+  const std::vector<std::string> head{"frame", "t_s", "u_px", "v_px", "x_m", "y_m", "quality", "u2_px", "v2_px", "x2_m", "y2_m", "quality2", "repeated"};
   EXPECT_EQ(rows[0], head);
   for (int i = 0; i < 16; ++i) {
     const auto& row = rows[static_cast<size_t>(i) + 1];
-    ASSERT_EQ(row.size(), 12u);
+    ASSERT_EQ(row.size(), 13u);
+    EXPECT_EQ(row[12], "0");
     EXPECT_NEAR(std::stod(row[4]), (40.0 + 0.3 * i - 10.0) * 0.001, 5e-5);
     if (i >= 5 && i <= 10) {
       for (int k = 7; k < 11; ++k) EXPECT_EQ(row[static_cast<size_t>(k)], "") << i;
@@ -210,7 +211,7 @@ TEST_F(TrackCli, CalibrateThenTrackUndistortsTheCentre) {
   ASSERT_EQ(run("track " + p("t") + " --fps 1 --targets 4 --calibration " + p("planar.yaml") + " -o " + p("planar.csv")).code, 0);
   const auto lens = read_csv(p("lens.csv")), flat = read_csv(p("planar.csv"));
   ASSERT_EQ(lens.size(), 2u);
-  ASSERT_EQ(lens[1].size(), 22u);
+  ASSERT_EQ(lens[1].size(), 23u);  // four groups and repeated
   double worst_lens = 0, worst_flat = 0;
   for (const auto& c : centres) {
     // World: x along the board's first row, y up = against the board's row index.

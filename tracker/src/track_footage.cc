@@ -1,5 +1,7 @@
 #include "flexid/tracker/track_footage.h"
 
+#include "flexid/tracker/repeated_frames.h"
+
 #include <algorithm>
 #include <memory>
 #include <optional>
@@ -14,7 +16,7 @@ class AnyTracker {
  public:
   explicit AnyTracker(TargetTracker t) : target_(std::move(t)) {}
   explicit AnyTracker(PatchTracker p) : patch_(std::move(p)) {}
-  TrackPoint track(const cv::Mat& f) { return target_ ? target_->track(f) : patch_->track(f); }
+  TrackPoint track(const cv::Mat& f, bool repeated) { return target_ ? target_->track(f, repeated) : patch_->track(f, repeated); }
 
  private:
   std::optional<TargetTracker> target_;
@@ -67,14 +69,17 @@ Track track_footage(const std::string& path, const FootageOptions& footage, cons
   if (options.prefetch_depth > 0) reader = prefetch(std::move(reader), options.prefetch_depth);
   if (t.info.frame_count > 0) t.rows.reserve(static_cast<size_t>(t.info.frame_count));
   std::vector<AnyTracker> trackers;
+  RepeatedFrames repeats(t.info.bit_depth);
   cv::Mat frame;
   try {
     while (reader->read(frame)) {
       if (trackers.empty()) trackers = start_trackers(frame, options);
+      const bool repeated = options.flag_repeated && repeats.next(frame);
       std::vector<TrackPoint> row;
       row.reserve(trackers.size());
-      for (AnyTracker& k : trackers) row.push_back(k.track(frame));
+      for (AnyTracker& k : trackers) row.push_back(k.track(frame, repeated));
       t.rows.push_back(std::move(row));
+      t.repeated.push_back(repeated);
       if (progress) progress(static_cast<long>(t.rows.size()), t.info.frame_count);
     }
   } catch (const FootageError& e) {
@@ -84,6 +89,8 @@ Track track_footage(const std::string& path, const FootageOptions& footage, cons
   if (t.rows.empty()) throw FootageError("holds no frames", 0);
   return t;
 }
+
+long Track::repeated_frames() const { return static_cast<long>(std::count(repeated.begin(), repeated.end(), true)); }
 
 TargetSummary Track::summary(int target) const {
   TargetSummary s;
@@ -106,6 +113,12 @@ std::string Track::brief_report(const std::string& prefix) const {
   std::ostringstream msg;
   msg << prefix << rows.size() << " frames at " << fps << " fps (" << info.fps_source << "), " << info.format;
   for (const std::string& note : info.notes) msg << "\n" << prefix << "note: " << note;
+  if (const long n = repeated_frames()) {
+    msg << "\n" << prefix << n << " frame(s) repeat the previous one (column repeated = 1; identify leaves them out):";
+    for (size_t i = 0, shown = 0; i < repeated.size() && shown < 8; ++i)
+      if (repeated[i]) msg << (shown++ ? ", " : " ") << i;
+    if (n > 8) msg << ", ...";
+  }
   for (int k = 0; k < target_count(); ++k) {
     const TargetSummary s = summary(k);
     msg << "\n" << prefix << "target " << k + 1 << ": found in " << s.found << " of " << rows.size() << " frames";

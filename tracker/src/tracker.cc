@@ -18,27 +18,37 @@ cv::Rect search_rect(cv::Point2d p, double search, int half, const cv::Mat& fram
 }
 }  // namespace
 
+// v: the motion per frame over the last interval (dt0 frames); a: its change per frame, from the
+// interval before (dt1 frames). Predicting g frames past the last find (the exposure-centred
+// velocity v holds at t0 - dt0/2): p0 + g v + a g (g + dt0) / 2.
 cv::Point2d MotionPredictor::predict() const {
   if (lost_ > 0 || run_ < 2) return p_[0];
-  const cv::Point2d v = p_[0] - p_[1];
-  if (run_ < 3) return p_[0] + v;
-  return p_[0] + v + (v - (p_[1] - p_[2]));
+  const double g = gap_;
+  const cv::Point2d v = (p_[0] - p_[1]) * (1.0 / dt_[0]);
+  if (run_ < 3) return p_[0] + g * v;
+  const cv::Point2d a = (v - (p_[1] - p_[2]) * (1.0 / dt_[1])) * (2.0 / (dt_[0] + dt_[1]));
+  return p_[0] + g * v + a * (0.5 * g * (g + dt_[0]));
 }
 
 double MotionPredictor::search_px(const TrackerOptions& o) const {
   double r = o.unknown_motion_px;
   if (run_ >= 2) {
-    const cv::Point2d v = p_[0] - p_[1], a = run_ >= 3 ? v - (p_[1] - p_[2]) : cv::Point2d(0, 0);
-    r = 3.0 + 1.5 * (cv::norm(v) + cv::norm(a));
+    const double g = gap_;
+    const cv::Point2d v = (p_[0] - p_[1]) * (1.0 / dt_[0]);
+    const cv::Point2d a =
+        run_ >= 3 ? (v - (p_[1] - p_[2]) * (1.0 / dt_[1])) * (2.0 / (dt_[0] + dt_[1])) : cv::Point2d(0, 0);
+    r = 3.0 + 1.5 * (g * cv::norm(v) + 0.5 * g * (g + dt_[0]) * cv::norm(a));
   }
   return std::min(o.max_search_px, r + 4.0 * lost_);
 }
 
 void MotionPredictor::found(cv::Point2d p) {
-  if (lost_ == 0 && run_ > 0) max_speed_ = std::max(max_speed_, cv::norm(p - p_[0]));
+  if (lost_ == 0 && run_ > 0) max_speed_ = std::max(max_speed_, cv::norm(p - p_[0]) / gap_);
   run_ = lost_ == 0 ? run_ + 1 : 1;
   lost_ = 0;
   p_[2] = p_[1], p_[1] = p_[0], p_[0] = p;
+  dt_[1] = dt_[0], dt_[0] = gap_;
+  gap_ = 1;
 }
 
 double TargetTracker::quality(const cv::Mat& frame, cv::Point2d c) const {
@@ -72,7 +82,17 @@ TrackPoint TargetTracker::locate(const cv::Mat& frame, cv::Point2d pred, double 
   return {true, *c, q};
 }
 
-TrackPoint TargetTracker::track(const cv::Mat& frame) {
+TrackPoint TargetTracker::track(const cv::Mat& frame, bool repeated) {
+  if (repeated && motion_.last_found()) {  // the previous image again: measured where it was, no motion learnt
+    TrackPoint p;
+    const auto c = refine_centre(frame, motion_.last(), model_);
+    if (c && cv::norm(*c - motion_.last()) < 2.0) {
+      const double q = model_correlation(frame, *c, model_);
+      if (q >= opt_.min_quality) p = {true, *c, q};
+    }
+    motion_.skip();
+    return p;
+  }
   const cv::Point2d pred = motion_.predict();
   TrackPoint p;
   if (motion_.last_found()) {  // fast path: the centroid converges from a good prediction; else search
@@ -141,9 +161,7 @@ PatchTracker::PatchTracker(const cv::Mat& first, cv::Point2d seed, int patch_px,
   hessian_inv_ = cv::Matx22d(hyy, -hxy, -hxy, hxx) * (1.0 / det);
 }
 
-TrackPoint PatchTracker::track(const cv::Mat& frame) {
-  const cv::Point2d pred = motion_.predict();
-  const double search = motion_.search_px(opt_);
+TrackPoint PatchTracker::measure(const cv::Mat& frame, cv::Point2d pred, double search) const {
   TrackPoint p;
   const int h = patch_ / 2;
   const cv::Rect r = search_rect(pred, search + 2, h, frame);
@@ -186,6 +204,16 @@ TrackPoint PatchTracker::track(const cv::Mat& frame) {
         p = {true, uv, std::clamp(ncc, 0.0, 1.0)};
     }
   }
+  return p;
+}
+
+TrackPoint PatchTracker::track(const cv::Mat& frame, bool repeated) {
+  if (repeated && motion_.last_found()) {  // the previous image again: measured where it was, no motion learnt
+    const TrackPoint p = measure(frame, motion_.last(), 3.0);
+    motion_.skip();
+    return p;
+  }
+  const TrackPoint p = measure(frame, motion_.predict(), motion_.search_px(opt_));
   if (p.found) {
     motion_.found(p.uv);
   } else {

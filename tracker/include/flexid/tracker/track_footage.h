@@ -28,6 +28,9 @@ struct TrackingOptions {
   /// On damaged footage (FootageError after some frames), keep the frames before the damage and
   /// return them with Track::damage set, instead of throwing.
   bool partial = false;
+  /// Flag frames that repeat the previous one (RepeatedFrames): Track::repeated; their positions are
+  /// measured where the target was, and the motion is carried over them.
+  bool flag_repeated = true;
   size_t prefetch_depth = 8;  ///< frames decoded ahead on a second thread (0: none)
 
   /// The number of targets followed: one per seed, else detect.count.
@@ -69,14 +72,18 @@ struct Track {
   /// rows[frame][target]: every frame read, in order; targets in detection order (sorted by u then
   /// v; with seeds, seed order).
   std::vector<std::vector<TrackPoint>> rows;
+  /// repeated[frame]: the frame repeats the previous one (RepeatedFrames); as long as rows.
+  std::vector<bool> repeated;
   /// Empty when the footage was read to its end; else (TrackingOptions::partial) what damaged it,
   /// and rows holds the frames before the damage.
   std::string damage;
 
   int target_count() const { return rows.empty() ? 0 : static_cast<int>(rows.front().size()); }
   TargetSummary summary(int target) const;
+  long repeated_frames() const;  ///< frames flagged repeated
   /// Lines without a trailing newline, each starting with `prefix`: "N frames at F fps (source),
-  /// format"; "note: ..." per footage note; per target "target k: found in n of N frames[, lowest
+  /// format"; "note: ..." per footage note; "n frame(s) repeat the previous one ...: a, b, ..." (the
+  /// first 8) when some do; per target "target k: found in n of N frames[, lowest
   /// quality q, m frames below 0.9][; lost in frames a-b, c[, ... (r runs)]]" (the first 8 runs).
   /// The damage is not in it (see `damage`).
   std::string brief_report(const std::string& prefix = "") const;

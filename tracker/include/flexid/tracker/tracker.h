@@ -27,14 +27,17 @@ struct TrackerOptions {
 /// acceleration from three consecutive ones (p + v + a), constant velocity from two, else the last
 /// position. The search radius covers what that prediction can miss: 3 + 1.5 (|v| + |a|) px with a
 /// known motion, TrackerOptions::unknown_motion_px without; 4 px more per lost frame; at most
-/// max_search_px.
+/// max_search_px. A repeated frame (skip()) is no observation: the motion is carried over it (the
+/// next prediction is g = 2 frames ahead: p + g v + a g (g + 1) / 2, the radius scaled alike).
 class MotionPredictor {
  public:
   explicit MotionPredictor(cv::Point2d start) : p_{start, start, start} {}
   cv::Point2d predict() const;
   double search_px(const TrackerOptions& o) const;
   void found(cv::Point2d p);
-  void lost() { run_ = 0, ++lost_; }
+  void lost() { run_ = 0, ++lost_, gap_ = 1; }
+  /// A frame that repeats the previous image: the next find is one frame further away.
+  void skip() { gap_ += lost_ == 0 ? 1 : 0; }
   cv::Point2d last() const { return p_[0]; }
   bool last_found() const { return lost_ == 0; }
   int lost_frames() const { return lost_; }
@@ -44,6 +47,8 @@ class MotionPredictor {
   cv::Point2d p_[3];  ///< the last found positions, newest first
   int run_ = 0;       ///< consecutive found frames ending with p_[0] (0: p_[0] is the start, not a find)
   int lost_ = 0;
+  int gap_ = 1;               ///< frames from p_[0] to the frame being predicted
+  double dt_[2] = {1, 1};     ///< frames between p_[1] and p_[0], p_[2] and p_[1]
   double max_speed_ = 0.0;
 };
 
@@ -60,7 +65,9 @@ class MotionPredictor {
 class TargetTracker {
  public:
   TargetTracker(const Detection& first, const TrackerOptions& options = {});
-  TrackPoint track(const cv::Mat& frame);
+  /// `repeated`: the frame repeats the previous image (RepeatedFrames): the centre is refined where
+  /// it was found last and the motion is carried over the frame, not learnt from it.
+  TrackPoint track(const cv::Mat& frame, bool repeated = false);
   const TargetModel& model() const { return model_; }
 
  private:
@@ -79,9 +86,11 @@ class TargetTracker {
 class PatchTracker {
  public:
   PatchTracker(const cv::Mat& first_frame, cv::Point2d seed, int patch_px = 21, const TrackerOptions& options = {});
-  TrackPoint track(const cv::Mat& frame);
+  /// `repeated`: as TargetTracker::track.
+  TrackPoint track(const cv::Mat& frame, bool repeated = false);
 
  private:
+  TrackPoint measure(const cv::Mat& frame, cv::Point2d predicted, double search_px) const;
   TrackerOptions opt_;
   int patch_;
   cv::Mat1f tmpl_, tmpl_int_, gx_, gy_;

@@ -58,7 +58,7 @@ void run_calibrate(const CalibrateArgs& a) {
   long i = 0;
   try {
     for (; reader->read(f); ++i) {
-      if (i % step != 0 && i != a.plane_view) continue;
+      if (f.empty() || (i % step != 0 && i != a.plane_view)) continue;  // empty: a frame that cannot be read
       auto c = find_checkerboard(f, o.inner);
       if (!c) continue;
       views.push_back(*c);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -173,21 +174,77 @@ TEST(Footage, ImageFolderNeedsFpsOrAnFpsFile) {
   EXPECT_THROW(open_footage(d / "f"), std::invalid_argument);
 }
 
-TEST(Footage, CorruptImageStopsWithTheFramesBefore) {
-  TempDir d;
-  write_folder(d, "png", CV_8U, 6);
-  std::ofstream(d / "f/img_4.png", std::ios::trunc) << "not a png";
-  auto r = open_footage(d / "f", {100.0});
+/// Frames that are there but cannot be read come as empty frames; `lost` lists them, and every other
+/// frame must be its own source frame (bit-exact, or nearest within `tolerance` for a lossy codec).
+void expect_lost_frames(FootageReader& r, int n, const std::set<int>& lost, double tolerance) {
   cv::Mat f;
-  int n = 0;
-  try {
-    while (r->read(f)) ++n;
-    FAIL() << "no error";
-  } catch (const FootageError& e) {
-    EXPECT_EQ(e.frames_read(), 4);
-    EXPECT_NE(std::string(e.what()).find("img_4.png"), std::string::npos);
+  int i = 0;
+  for (; r.read(f); ++i) {
+    ASSERT_LT(i, n);
+    EXPECT_EQ(f.empty(), lost.count(i) == 1) << "frame " << i;
+    if (f.empty()) continue;
+    if (f.channels() == 3) cv::cvtColor(f, f, cv::COLOR_BGR2GRAY);
+    const double own = mean_abs_diff(f, frame_of(i, 96, 64, CV_8U));
+    EXPECT_LE(own, tolerance) << "frame " << i;
+    for (int j : {i - 1, i + 1})
+      if (j >= 0 && j < n && tolerance > 0) {
+        EXPECT_LT(own, mean_abs_diff(f, frame_of(j, 96, 64, CV_8U))) << "frame " << i;
+      }
   }
-  EXPECT_EQ(n, 4);
+  EXPECT_EQ(i, n);
+}
+
+/// A file missing from the numbering and a garbage PNG: both frames lost (empty), the others in
+/// their places; the reader notes the gap.
+TEST(Footage, MissingAndCorruptImagesAreLostFrames) {
+  TempDir d;
+  write_folder(d, "png", CV_8U, 8);
+  fs::remove(d / "f/img_3.png");
+  std::ofstream(d / "f/img_5.png", std::ios::trunc) << "not a png";
+  auto r = open_footage(d / "f", {100.0});
+  EXPECT_EQ(r->info().frame_count, 8);
+  EXPECT_EQ(r->info().missing_files, 1);
+  ASSERT_EQ(r->info().notes.size(), 1u);
+  EXPECT_NE(r->info().notes[0].find("skips 1 number(s) (3)"), std::string::npos) << r->info().notes[0];
+  expect_lost_frames(*r, 8, {3, 5}, 0.0);
+  // Numbered in steps of 10 (0, 10, ...; 40 missing): the step is the numbering's.
+  TempDir e;
+  fs::create_directories(e.path() / "g");
+  for (int i = 0; i < 7; ++i)
+    if (i != 4) cv::imwrite(e / ("g/" + std::to_string(10 * i) + ".png"), frame_of(i, 96, 64, CV_8U));
+  expect_lost_frames(*open_footage(e / "g", {100.0}), 7, {4}, 0.0);
+  // No image decodes: an error.
+  TempDir g;
+  fs::create_directories(g.path() / "h");
+  std::ofstream(g / "h/0.png") << "x";
+  std::ofstream(g / "h/1.png") << "y";
+  EXPECT_THROW(open_footage(g / "h", {100.0}), FootageError);
+}
+
+/// A corrupt frame in a video: the JPEG header of frame 10 of an MJPG .avi overwritten. OpenCV's
+/// read fails on it and goes on with frame 11; the reader delivers frame 10 empty (lost) and the
+/// rest in their places (frame 11's time stamp says 11), MJPG within 3 grey levels as above.
+TEST(Footage, CorruptVideoFrameIsLost) {
+  TempDir d;
+  write_video(d / "a.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 20, 500.0);
+  std::ifstream in(d / "a.avi", std::ios::binary);
+  std::vector<char> b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  std::vector<size_t> soi;  // the start of each JPEG: FF D8 FF
+  for (size_t i = 0; i + 2 < b.size(); ++i)
+    if (static_cast<unsigned char>(b[i]) == 0xFF && static_cast<unsigned char>(b[i + 1]) == 0xD8 && static_cast<unsigned char>(b[i + 2]) == 0xFF)
+      soi.push_back(i);
+  ASSERT_EQ(soi.size(), 20u);
+  for (size_t i = soi[10]; i < soi[10] + 200; ++i) b[i] = 0x5A;
+  std::ofstream(d / "c.avi", std::ios::binary).write(b.data(), static_cast<std::streamsize>(b.size()));
+  for (bool colour : {false, true}) {
+    FootageOptions o;
+    o.keep_colour = colour;
+    auto r = open_footage(d / "c.avi", o);
+    expect_lost_frames(*r, 20, {10}, 3.0);
+    auto p = prefetch(open_footage(d / "c.avi", o));
+    expect_lost_frames(*p, 20, {10}, 3.0);
+  }
 }
 
 std::string cih_text(int w, int h, int bits, long frames, double rate, long step) {

@@ -62,6 +62,33 @@ TEST_F(TrackCli, ImageFolderTakesFpsFromAFileOrRefusesWithOneLine) {
   EXPECT_EQ(rows[11][4], "");  // no calibration: x_m, y_m empty
 }
 
+/// A folder with frame 4's file deleted and frame 7's a truncated PNG: every frame has its row, those
+/// two lost (empty cells, quality 0), the others where the target is; the summary counts them.
+TEST_F(TrackCli, MissingAndTruncatedImagesAreLostFrames) {
+  cv::RNG rng(2);
+  fs::create_directories(p("frames"));
+  for (int i = 0; i < 12; ++i) cv::imwrite(p("frames/f" + std::to_string(i) + ".png"), target_frame({50.0 + 1.5 * i, 45.0}, rng));
+  fs::remove(p("frames/f4.png"));
+  fs::resize_file(p("frames/f7.png"), fs::file_size(p("frames/f7.png")) / 3);
+  const Outcome r = run("track " + p("frames") + " --fps 100 -o " + p("t.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("the numbering skips 1 number(s) (4)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("2 frame(s) cannot be read (lost): 4, 7"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("found in 10 of 12 frames"), std::string::npos) << r.err;
+  const auto rows = read_csv(p("t.csv"));
+  ASSERT_EQ(rows.size(), 13u);
+  for (int i = 0; i < 12; ++i) {
+    const auto& row = rows[static_cast<size_t>(i) + 1];
+    EXPECT_EQ(row[0], std::to_string(i));
+    if (i == 4 || i == 7) {
+      EXPECT_EQ(row[2], "") << i;
+      EXPECT_EQ(row[6], "0") << i;
+    } else {
+      EXPECT_NEAR(std::stod(row[2]), 50.0 + 1.5 * i, 0.05) << i;  // noise 1 grey level: ~0.01 px
+    }
+  }
+}
+
 TEST_F(TrackCli, TruncatedMrawNeedsPartialAndThenKeepsTheFramesBefore) {
   cv::RNG rng(2);
   const std::string cih =

@@ -28,14 +28,19 @@ class TrackFootage : public testing::CliTest {
  protected:
   TrackFootage() : CliTest("flexid_track_footage") {}
   // 16 frames of 200 x 90: target 1 moves along u by 0.3 px per frame, target 2 along v by 0.2 px
-  // and is covered in frames 5-10; `bad_frame` >= 0 is written as bytes no decoder reads.
-  std::string two_targets(int bad_frame = -1) const {
+  // and is covered in frames 5-10; `bad_frame` >= 0 is written as bytes no decoder reads, `odd_frame`
+  // >= 0 as an image of another size (damage that ends the footage).
+  std::string two_targets(int bad_frame = -1, int odd_frame = -1) const {
     cv::RNG rng(3);
     fs::create_directories(p("f"));
     for (int i = 0; i < 16; ++i) {
       const std::string file = p("f/" + std::to_string(i) + ".png");
       if (i == bad_frame) {
         std::ofstream(file) << "not an image";
+        continue;
+      }
+      if (i == odd_frame) {
+        cv::imwrite(file, cv::Mat(40, 40, CV_8U, cv::Scalar(120)));
         continue;
       }
       test::Scene s(200, 90, 120.0);
@@ -87,8 +92,33 @@ TEST_F(TrackFootage, FollowsTwoTargetsAndSummarisesTheLostRun) {
   EXPECT_NE(report.back(), '\n');
 }
 
+/// An image that does not decode is a lost frame for every target, counted in the summary, and the
+/// track goes on; an unreadable first frame too (the targets are found in the first one that reads).
+TEST_F(TrackFootage, UnreadableFramesAreLostAndTheTrackGoesOn) {
+  for (int bad : {12, 0}) {
+    fs::remove_all(p("f"));
+    TrackingOptions o;
+    o.detect.count = 2;
+    const Track t = track_footage(two_targets(bad), {}, o);
+    ASSERT_EQ(t.rows.size(), 16u);
+    EXPECT_TRUE(t.damage.empty());
+    EXPECT_EQ(t.unreadable, std::vector<long>{bad});
+    for (int i = 0; i < 16; ++i) {
+      EXPECT_EQ(t.rows[static_cast<size_t>(i)][0].found, i != bad) << i;
+      EXPECT_EQ(t.rows[static_cast<size_t>(i)][0].quality, i == bad ? 0.0 : t.rows[static_cast<size_t>(i)][0].quality);
+      if (i != bad) {
+        EXPECT_NEAR(t.rows[static_cast<size_t>(i)][0].uv.x, 40.0 + 0.3 * i, 0.05) << i;
+      }
+    }
+    EXPECT_EQ(t.summary(0).found, 15);
+    EXPECT_EQ(t.summary(0).lost_runs, (std::vector<std::pair<long, long>>{{bad, bad}}));
+    const std::string report = t.brief_report();
+    EXPECT_NE(report.find("1 frame(s) cannot be read (lost): " + std::to_string(bad)), std::string::npos) << report;
+  }
+}
+
 TEST_F(TrackFootage, DamageThrowsUnlessPartialThenKeepsTheFramesBefore) {
-  const std::string f = two_targets(12);
+  const std::string f = two_targets(-1, 12);
   TrackingOptions o;
   try {
     track_footage(f, {}, o);
@@ -100,15 +130,7 @@ TEST_F(TrackFootage, DamageThrowsUnlessPartialThenKeepsTheFramesBefore) {
   o.partial = true;
   const Track t = track_footage(f, {}, o);
   EXPECT_EQ(t.rows.size(), 12u);
-  EXPECT_NE(t.damage.find("cannot be decoded"), std::string::npos) << t.damage;
-  // The first frame damaged: nothing to keep, an error even with partial.
-  fs::remove_all(p("f"));
-  try {
-    track_footage(two_targets(0), {}, o);
-    ADD_FAILURE() << "no error";
-  } catch (const FootageError& e) {
-    EXPECT_EQ(e.frames_read(), 0);
-  }
+  EXPECT_NE(t.damage.find("differs in size"), std::string::npos) << t.damage;
 }
 
 TEST_F(TrackFootage, TargetsNotFoundAndBadOptionsAreErrors) {

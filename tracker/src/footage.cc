@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <opencv2/imgproc.hpp>
@@ -63,17 +64,55 @@ class VideoReader : public FootageReader {
     info_.frame_count = p.frame_count > 0 ? static_cast<long>(std::llround(p.frame_count)) : -1;
     info_.fps = p.fps;
     if (!(info_.fps > 0.0 && std::isfinite(info_.fps))) info_.fps = 0.0;
+    container_fps_ = info_.fps;
     info_.fps_source = "container";
   }
   bool read(cv::Mat& frame) override {
-    if (keep_colour_) buf_ = cv::Mat();  // a buffer of its own for every frame: no copy downstream
-    if (!cap_->read(buf_) || buf_.empty()) {
-      if (info_.frame_count > 0 && frames_read_ < info_.frame_count)
-        throw FootageError("the video ends after " + std::to_string(frames_read_) + " of the " +
-                               std::to_string(info_.frame_count) + " frames its container announces (truncated or damaged)",
-                           frames_read_);
-      return false;
+    if (pending_lost_ > 0 || held_) {  // frames that did not decode, then the one read after them
+      if (pending_lost_ > 0) {
+        --pending_lost_;
+        frame = cv::Mat();
+        ++frames_read_;
+        return true;
+      }
+      held_ = false;
+      return deliver(frame);
     }
+    if (keep_colour_) buf_ = cv::Mat();  // a buffer of its own for every frame: no copy downstream
+    long failed = 0;
+    while (!cap_->read(buf_) || buf_.empty()) {
+      ++failed;
+      const bool counted_out = info_.frame_count > 0 && frames_read_ + failed >= info_.frame_count;
+      if (counted_out || failed > kMaxFailedReads || info_.frame_count <= 0) {
+        if (info_.frame_count > 0 && frames_read_ < info_.frame_count)
+          throw FootageError("the video ends after " + std::to_string(frames_read_) + " of the " +
+                                 std::to_string(info_.frame_count) + " frames its container announces (truncated or damaged)",
+                             frames_read_);
+        return false;
+      }
+      if (keep_colour_) buf_ = cv::Mat();
+    }
+    if (failed == 0) return deliver(frame);
+    // Frames that did not decode: as many as the time stamp of the one after them says (else one per
+    // failed read); each is delivered empty (lost), then that frame.
+    long lost = failed;
+    const double ms = cap_->position_ms();
+    if (container_fps_ > 0 && ms > 0 && std::isfinite(ms)) {
+      const long index = std::lround(ms * container_fps_ / 1000.0);
+      if (index > frames_read_ && index - frames_read_ <= 4 * failed + 16) lost = index - frames_read_;
+    }
+    pending_lost_ = lost - 1;
+    held_ = true;
+    frame = cv::Mat();
+    ++frames_read_;
+    return true;
+  }
+  bool fresh_frames() const override { return keep_colour_ && (buf_.empty() || buf_.depth() == CV_8U); }
+
+ private:
+  static constexpr long kMaxFailedReads = 64;  ///< failed reads in a row taken for the end (no frame count)
+  /// buf_ as the next frame.
+  bool deliver(cv::Mat& frame) {
     if (buf_.depth() != CV_8U && buf_.depth() != CV_16U)
       throw FootageError("frame " + std::to_string(frames_read_) + " has an unsupported pixel depth", frames_read_);
     if (keep_colour_ && buf_.depth() == CV_8U) {
@@ -82,15 +121,15 @@ class VideoReader : public FootageReader {
       to_grey(buf_, grey_);
       frame = grey_;
     }
-    if (frames_read_ == 0) info_.bit_depth = frame.depth() == CV_16U ? 16 : 8;
+    if (!depth_known_) info_.bit_depth = frame.depth() == CV_16U ? 16 : 8, depth_known_ = true;
     ++frames_read_;
     return true;
   }
-  bool fresh_frames() const override { return keep_colour_ && (buf_.empty() || buf_.depth() == CV_8U); }
-
- private:
   std::string path_;
   bool keep_colour_;
+  double container_fps_ = 0.0;
+  long pending_lost_ = 0;
+  bool held_ = false, depth_known_ = false;
   std::unique_ptr<VideoInput> cap_;
   cv::Mat buf_, grey_;
 };
@@ -123,7 +162,7 @@ class ImageFolderReader : public FootageReader {
         throw FootageError("two images carry the frame number " + std::to_string(files[i].first) + ": '" +
                                files[i - 1].second.filename().string() + "' and '" + files[i].second.filename().string() + "'",
                            0);
-    for (auto& f : files) files_.push_back(f.second);
+    number_frames(files);
     info_.format = "image folder";
     info_.frame_count = static_cast<long>(files_.size());
     const fs::path fps_file = fs::path(dir) / "fps";
@@ -141,38 +180,73 @@ class ImageFolderReader : public FootageReader {
       info_.fps_source = "fps file";
     }
     cv::Mat first;
-    load(0, first);
+    for (size_t i = 0; i < files_.size() && first.empty(); ++i) {
+      if (!files_[i].empty() && load(i, first)) first_index_ = static_cast<long>(i);
+    }
+    if (first.empty()) throw FootageError("no image in the folder can be decoded", 0);
     info_.width = first.cols;
     info_.height = first.rows;
     info_.bit_depth = first.depth() == CV_16U ? 16 : 8;
     first_ = first;
   }
   bool read(cv::Mat& frame) override {
-    if (static_cast<size_t>(frames_read_) >= files_.size()) return false;
-    if (frames_read_ == 0 && !first_.empty()) {
+    const size_t i = static_cast<size_t>(frames_read_);
+    if (i >= files_.size()) return false;
+    if (frames_read_ == first_index_ && !first_.empty()) {
       frame = first_;
       first_.release();
-    } else {
-      load(static_cast<size_t>(frames_read_), frame);
-      if (frame.cols != info_.width || frame.rows != info_.height || (frame.depth() == CV_16U) != (info_.bit_depth == 16))
-        throw FootageError("the image '" + files_[static_cast<size_t>(frames_read_)].filename().string() +
-                               "' differs in size or bit depth from the first",
-                           frames_read_);
+    } else if (files_[i].empty() || !load(i, frame)) {
+      frame = cv::Mat();  // a number missing from the numbering, or an image that does not decode: lost
+    } else if (frame.cols != info_.width || frame.rows != info_.height || (frame.depth() == CV_16U) != (info_.bit_depth == 16)) {
+      throw FootageError("the image '" + files_[i].filename().string() + "' differs in size or bit depth from the first",
+                         frames_read_);
     }
     ++frames_read_;
     return true;
   }
 
  private:
-  void load(size_t i, cv::Mat& out) {
+  /// files_[k] is frame k's file, empty where the numbering skips a number. The numbering's step is
+  /// its most common difference; when every difference is a multiple of it, frame k is the file
+  /// numbered first + k step (missing numbers are lost frames, at most as many as there are files);
+  /// otherwise frame k is the k-th file.
+  void number_frames(const std::vector<std::pair<long long, fs::path>>& files) {
+    std::map<long long, long> diffs;
+    for (size_t i = 1; i < files.size(); ++i) ++diffs[files[i].first - files[i - 1].first];
+    long long step = 1;
+    long most = 0;
+    for (const auto& [d, n] : diffs)
+      if (n > most) step = d, most = n;
+    const long long span = files.empty() ? 0 : (files.back().first - files.front().first) / step + 1;
+    bool regular = !files.empty() && span <= 2 * static_cast<long long>(files.size());
+    for (const auto& [d, n] : diffs) regular = regular && d % step == 0;
+    if (!regular) {
+      for (const auto& f : files) files_.push_back(f.second);
+      return;
+    }
+    files_.assign(static_cast<size_t>(span), fs::path());
+    for (const auto& f : files) files_[static_cast<size_t>((f.first - files.front().first) / step)] = f.second;
+    info_.missing_files = static_cast<long>(span - static_cast<long long>(files.size()));
+    if (info_.missing_files > 0) {
+      std::string which;
+      for (size_t k = 0, shown = 0; k < files_.size() && shown < 5; ++k)
+        if (files_[k].empty()) which += (shown++ ? ", " : "") + std::to_string(files.front().first + static_cast<long long>(k) * step);
+      info_.notes.push_back("the numbering skips " + std::to_string(info_.missing_files) + " number(s) (" + which +
+                            (info_.missing_files > 5 ? ", ..." : "") + "): those frames are lost");
+    }
+  }
+  /// False when the image cannot be decoded.
+  bool load(size_t i, cv::Mat& out) {
     const cv::Mat m = footage_codecs().read_image(files_[i].string());
-    if (m.empty()) throw FootageError("the image '" + files_[i].filename().string() + "' cannot be decoded", frames_read_);
+    if (m.empty()) return false;
     if (m.depth() != CV_8U && m.depth() != CV_16U)
       throw FootageError("the image '" + files_[i].filename().string() + "' is neither 8 nor 16 bit", frames_read_);
     to_grey(m, out);
+    return true;
   }
   std::vector<fs::path> files_;
   cv::Mat first_;
+  long first_index_ = 0;  ///< the first frame that decodes (first_ holds it until read)
 };
 
 // ---- Photron .cih + .mraw --------------------------------------------------------------------------

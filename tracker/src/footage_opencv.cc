@@ -22,6 +22,7 @@ class OpenCvVideoInput : public VideoInput {
     return p;
   }
   bool read(cv::Mat& frame) override { return cap_->read(frame); }
+  double position_ms() const override { return cap_->get(cv::CAP_PROP_POS_MSEC); }
 
  private:
   std::unique_ptr<cv::VideoCapture> cap_;

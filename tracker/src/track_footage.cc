@@ -73,6 +73,14 @@ Track track_footage(const std::string& path, const FootageOptions& footage, cons
   cv::Mat frame;
   try {
     while (reader->read(frame)) {
+      if (frame.empty()) {  // there, but unreadable: lost for every target
+        t.unreadable.push_back(static_cast<long>(t.rows.size()));
+        for (AnyTracker& k : trackers) k.track(frame, false);
+        t.rows.emplace_back(static_cast<size_t>(options.target_count()));
+        t.repeated.push_back(false);
+        if (progress) progress(static_cast<long>(t.rows.size()), t.info.frame_count);
+        continue;
+      }
       if (trackers.empty()) trackers = start_trackers(frame, options);
       const bool repeated = options.flag_repeated && repeats.next(frame);
       std::vector<TrackPoint> row;
@@ -87,6 +95,7 @@ Track track_footage(const std::string& path, const FootageOptions& footage, cons
     t.damage = e.what();
   }
   if (t.rows.empty()) throw FootageError("holds no frames", 0);
+  if (trackers.empty()) throw FootageError("holds no frame that can be read", static_cast<long>(t.rows.size()));
   return t;
 }
 
@@ -113,6 +122,11 @@ std::string Track::brief_report(const std::string& prefix) const {
   std::ostringstream msg;
   msg << prefix << rows.size() << " frames at " << fps << " fps (" << info.fps_source << "), " << info.format;
   for (const std::string& note : info.notes) msg << "\n" << prefix << "note: " << note;
+  if (!unreadable.empty()) {
+    msg << "\n" << prefix << unreadable.size() << " frame(s) cannot be read (lost):";
+    for (size_t i = 0; i < unreadable.size() && i < 8; ++i) msg << (i ? ", " : " ") << unreadable[i];
+    if (unreadable.size() > 8) msg << ", ...";
+  }
   if (const long n = repeated_frames()) {
     msg << "\n" << prefix << n << " frame(s) repeat the previous one (column repeated = 1; identify leaves them out):";
     for (size_t i = 0, shown = 0; i < repeated.size() && shown < 8; ++i)

@@ -83,6 +83,10 @@ TrackPoint TargetTracker::locate(const cv::Mat& frame, cv::Point2d pred, double 
 }
 
 TrackPoint TargetTracker::track(const cv::Mat& frame, bool repeated) {
+  if (frame.empty()) {  // a frame that cannot be read: lost
+    motion_.lost();
+    return {};
+  }
   if (repeated && motion_.last_found()) {  // the previous image again: measured where it was, no motion learnt
     TrackPoint p;
     const auto c = refine_centre(frame, motion_.last(), model_);
@@ -208,6 +212,10 @@ TrackPoint PatchTracker::measure(const cv::Mat& frame, cv::Point2d pred, double 
 }
 
 TrackPoint PatchTracker::track(const cv::Mat& frame, bool repeated) {
+  if (frame.empty()) {  // a frame that cannot be read: lost
+    motion_.lost();
+    return {};
+  }
   if (repeated && motion_.last_found()) {  // the previous image again: measured where it was, no motion learnt
     const TrackPoint p = measure(frame, motion_.last(), 3.0);
     motion_.skip();

@@ -29,6 +29,7 @@ struct FootageInfo {
   std::string fps_source;    ///< where fps came from: "--fps", "container", "fps file", "cih Record Rate / Save Step"
   std::string format;        ///< "video (FFmpeg)", "image folder", "Photron MRAW"
   std::vector<std::string> notes;  ///< warnings worth telling the user (e.g. a Save Step)
+  long missing_files = 0;    ///< image folder: numbers missing from the numbering (frames lost)
 };
 
 struct FootageOptions {
@@ -45,8 +46,11 @@ class FootageReader {
  public:
   virtual ~FootageReader() = default;
   const FootageInfo& info() const { return info_; }
-  /// The next frame into `frame`; false at the regular end. Throws FootageError on damage (a frame
-  /// that cannot be decoded, a file shorter than its header announces).
+  /// The next frame into `frame`; false at the regular end. An **empty** frame (true returned) is a
+  /// frame that is there but cannot be read: a missing number in an image folder's numbering, an
+  /// image that does not decode, a video frame that does not decode (the frames after it go on, at
+  /// the index its container's time stamps give). Throws FootageError on damage that ends the
+  /// footage (a file shorter than its header announces; no image of a folder decodes).
   virtual bool read(cv::Mat& frame) = 0;
   /// Frames delivered so far.
   long frames_read() const { return frames_read_; }

@@ -27,8 +27,11 @@ class VideoInput {
   virtual ~VideoInput() = default;
   virtual VideoProperties properties() const = 0;
   /// The next frame as decoded (8-bit BGR for colour video) into `frame`; false at the end or on a
-  /// frame that cannot be decoded.
+  /// frame that cannot be decoded (a later read may go on after it).
   virtual bool read(cv::Mat& frame) = 0;
+  /// The time stamp of the frame read last [ms] from the video's start (the container's); <= 0 or
+  /// not finite when it does not say.
+  virtual double position_ms() const = 0;
 };
 
 /// A video file being encoded, single-channel frames.

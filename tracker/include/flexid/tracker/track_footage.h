@@ -74,6 +74,10 @@ struct Track {
   std::vector<std::vector<TrackPoint>> rows;
   /// repeated[frame]: the frame repeats the previous one (RepeatedFrames); as long as rows.
   std::vector<bool> repeated;
+  /// The frames that are there but cannot be read (FootageReader::read's empty frames: a number
+  /// missing from an image folder's numbering, an image or a video frame that does not decode); they
+  /// are lost for every target and the track goes on.
+  std::vector<long> unreadable;
   /// Empty when the footage was read to its end; else (TrackingOptions::partial) what damaged it,
   /// and rows holds the frames before the damage.
   std::string damage;
@@ -82,7 +86,7 @@ struct Track {
   TargetSummary summary(int target) const;
   long repeated_frames() const;  ///< frames flagged repeated
   /// Lines without a trailing newline, each starting with `prefix`: "N frames at F fps (source),
-  /// format"; "note: ..." per footage note; "n frame(s) repeat the previous one ...: a, b, ..." (the
+  /// format"; "note: ..." per footage note; "n frame(s) cannot be read (lost): a, b, ..." and "n frame(s) repeat the previous one ...: a, b, ..." (the
   /// first 8) when some do; per target "target k: found in n of N frames[, lowest
   /// quality q, m frames below 0.9][; lost in frames a-b, c[, ... (r runs)]]" (the first 8 runs).
   /// The damage is not in it (see `damage`).

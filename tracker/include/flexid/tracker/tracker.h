@@ -66,7 +66,8 @@ class TargetTracker {
  public:
   TargetTracker(const Detection& first, const TrackerOptions& options = {});
   /// `repeated`: the frame repeats the previous image (RepeatedFrames): the centre is refined where
-  /// it was found last and the motion is carried over the frame, not learnt from it.
+  /// it was found last and the motion is carried over the frame, not learnt from it. An empty frame
+  /// (one that cannot be read) is lost.
   TrackPoint track(const cv::Mat& frame, bool repeated = false);
   const TargetModel& model() const { return model_; }
 

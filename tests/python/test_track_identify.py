@@ -15,7 +15,8 @@ def test_track_matches_the_command_line(large_cli):
     assert seen[0] == "track" and seen[-1] == 1.0
     fractions = seen[1:]
     assert len(fractions) >= 20 and all(0 < a <= b <= 1 for a, b in zip(fractions, fractions[1:]))
-    assert list(track) == ["frame", "t_s", "u_px", "v_px", "x_m", "y_m", "quality"] == list(stored)
+    assert list(track) == ["frame", "t_s", "u_px", "v_px", "x_m", "y_m", "quality", "repeated"] == list(stored)
+    assert not track["repeated"].any()  # every frame of the sample is its own (rendered with noise)
     for name, a in track.items():
         assert a.dtype == np.float64 and a.shape == (1000,), name
         np.testing.assert_array_equal(a, stored[name], err_msg=name)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -123,8 +124,8 @@ class HardFootageFile : public flexid::testing::CliTest {
 };
 
 /// The hard conditions: read noise 3 % of full scale (7.6 grey levels), a blur streak of 3 px at the
-/// fastest, 5 % flicker, a dark blob (r 5 px) 16 px below the path, H.264 (OpenCV's libx264 writer:
-/// crf 23). The tracker's RMS error against the exposure-averaged truth, and for comparison a
+/// fastest, 5 % flicker, a dark blob (r 5 px) 16 px below the path's lowest point (2 px outside the
+/// ring there), H.264 (OpenCV's libx264 writer, which sets crf 23: the stream's x264 options say so). The tracker's RMS error against the exposure-averaged truth, and for comparison a
 /// thresholded centroid (pixels brighter than halfway between disk and background, 13 px around the truth).
 TEST_F(HardFootageFile, HardConditionsH264) {
   HardScene s;
@@ -134,6 +135,7 @@ TEST_F(HardFootageFile, HardConditionsH264) {
   s.exposure = 0.75;  // 4.1 px/frame at the fastest: a 3.0 px streak
   s.subframes = 12;
   s.distractor = true;
+  s.distractor_px = {96.0 + 30.0 * std::cos(M_PI / 2 - 0.4), 48.0 + 12.0 + 16.0};  // the path's lowest point + 16 px
   s.render.read_noise = 0.03;
   s.render.flicker_amplitude = 0.05;
   const int n = test::frames(300, 60);
@@ -142,9 +144,17 @@ TEST_F(HardFootageFile, HardConditionsH264) {
   const std::string video = p("hard.mp4");
   {
     FootageWriter w(video, s.fps, s.render.size, 8);
-    for (int k = 0; k < n; ++k) w.write(test::render_hard(r, s, k, &truth[static_cast<size_t>(k)]));
+    std::ofstream csv(p("truth.csv"));  // for a look with FLEXID_KEEP=1
+    csv << "frame,u_px,v_px\n";
+    for (int k = 0; k < n; ++k) {
+      w.write(test::render_hard(r, s, k, &truth[static_cast<size_t>(k)]));
+      csv << k << "," << truth[static_cast<size_t>(k)].x << "," << truth[static_cast<size_t>(k)].y << "\n";
+    }
     w.commit();
   }
+  const std::string bytes = flexid::testing::slurp(video);
+  EXPECT_NE(bytes.find("rc=crf"), std::string::npos);
+  EXPECT_NE(bytes.find("crf=23.0"), std::string::npos);
   const Track t = track_footage(video, {}, {});
   ASSERT_EQ(t.rows.size(), static_cast<size_t>(n));
   double se = 0, se_thr = 0;

@@ -31,7 +31,8 @@ struct HardScene {
   double exposure = 0.25;   ///< fraction of the frame interval the shutter is open
   int subframes = 12;       ///< instants averaged over the exposure
   double fps = 500.0;       ///< for the flicker's time
-  bool distractor = false;  ///< a dark blob (r 5 px) 16 px below the path's centre line
+  bool distractor = false;  ///< a dark blob (r 5 px) at distractor_px
+  cv::Point2d distractor_px{0, 0};
   RenderOptions render;
   HardScene() {
     render.size = {192, 96};
@@ -50,7 +51,7 @@ inline cv::Mat render_hard(const FrameRenderer& r, const HardScene& s, long k, c
     RenderScene sc;
     if (s.distractor) {
       RenderTarget blob;
-      blob.centre_px = s.path.centre + cv::Point2d(-20.0, 16.0 + s.path.av);
+      blob.centre_px = s.distractor_px;
       blob.inner_radius_px = blob.outer_radius_px = 5.0;
       blob.disk_intensity = 0.08;
       sc.targets.push_back(blob);

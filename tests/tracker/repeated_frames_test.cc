@@ -160,7 +160,7 @@ TEST_F(RepeatedFramesTest, NearlyRepeatedH264Frames) {
     cv::Mat f;
     int hits = 0, false_alarms = 0;
     for (int k = 0; reader->read(f); ++k) {
-      const bool flagged = rep.next(f);
+      const bool flagged = rep.next(f.clone());  // the reader reuses its buffer
       hits += flagged && d.count(k);
       false_alarms += flagged && !d.count(k);
     }

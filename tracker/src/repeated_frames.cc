@@ -9,16 +9,13 @@ namespace flexid::tracker {
 
 namespace {
 
-constexpr int kRowStep = 4;
+constexpr int kExactRowStep = 4;   // rows compared byte for byte
+constexpr int kNearRowStep = 16;   // rows whose mean absolute difference is taken
 constexpr size_t kRecent = 15;
 
-// The mean |a - b| of two equally long buffers of 8- or 16-bit samples.
-double mean_abs_difference(const std::vector<unsigned char>& a, const std::vector<unsigned char>& b, int depth) {
-  const int size = depth == CV_8U ? 1 : 2;
-  const int n = static_cast<int>(a.size() / static_cast<size_t>(size));
-  if (n == 0) return 0.0;
-  const cv::Mat x(1, n, depth, const_cast<unsigned char*>(a.data())), y(1, n, depth, const_cast<unsigned char*>(b.data()));
-  return cv::norm(x, y, cv::NORM_L1) / n;
+// Every step-th row of m, as a matrix header over its data.
+cv::Mat every_row(const cv::Mat& m, int step) {
+  return cv::Mat((m.rows + step - 1) / step, m.cols, m.type(), const_cast<uchar*>(m.data), m.step[0] * static_cast<size_t>(step));
 }
 
 }  // namespace
@@ -27,16 +24,14 @@ RepeatedFrames::RepeatedFrames(int bit_depth) : level_((std::ldexp(1.0, std::cla
 
 bool RepeatedFrames::next(const cv::Mat& frame) {
   if (frame.depth() != CV_8U && frame.depth() != CV_16U) throw std::invalid_argument("frames must be 8 or 16 bit");
-  const size_t row_bytes = frame.cols * frame.elemSize();
-  cur_.resize(static_cast<size_t>((frame.rows + kRowStep - 1) / kRowStep) * row_bytes);
-  for (int y = 0, k = 0; y < frame.rows; y += kRowStep, ++k)
-    std::memcpy(cur_.data() + static_cast<size_t>(k) * row_bytes, frame.ptr(y), row_bytes);
   bool repeated = false;
-  if (prev_.size() == cur_.size()) {
-    if (std::memcmp(prev_.data(), cur_.data(), cur_.size()) == 0) {
-      repeated = true;
-    } else {
-      const double d = mean_abs_difference(cur_, prev_, frame.depth()) / level_;
+  if (!prev_.empty() && prev_.size() == frame.size() && prev_.type() == frame.type()) {
+    const size_t row_bytes = frame.cols * frame.elemSize();
+    repeated = true;
+    for (int y = 0; y < frame.rows && repeated; y += kExactRowStep) repeated = std::memcmp(frame.ptr(y), prev_.ptr(y), row_bytes) == 0;
+    if (!repeated) {
+      const cv::Mat a = every_row(frame, kNearRowStep), b = every_row(prev_, kNearRowStep);
+      const double d = cv::norm(a, b, cv::NORM_L1) / (static_cast<double>(a.total()) * a.channels()) / level_;
       if (recent_.size() >= 5) {
         std::vector<double> r(recent_.begin(), recent_.end());
         std::nth_element(r.begin(), r.begin() + static_cast<long>(r.size() / 2), r.end());
@@ -49,7 +44,7 @@ bool RepeatedFrames::next(const cv::Mat& frame) {
       }
     }
   }
-  prev_.swap(cur_);
+  prev_ = frame;  // shared, not copied: the caller gives every frame a buffer of its own
   return repeated;
 }
 

@@ -66,6 +66,8 @@ Track track_footage(const std::string& path, const FootageOptions& footage, cons
   t.info = reader->info();
   if (!(t.info.fps > 0)) throw TrackingError(TrackingError::Reason::no_frame_rate, "the footage carries no frame rate");
   t.fps = t.info.fps;
+  // RepeatedFrames keeps the previous frame: prefetched frames are copies of their own.
+  const bool own_buffers = options.prefetch_depth > 0 || reader->fresh_frames();
   if (options.prefetch_depth > 0) reader = prefetch(std::move(reader), options.prefetch_depth);
   if (t.info.frame_count > 0) t.rows.reserve(static_cast<size_t>(t.info.frame_count));
   std::vector<AnyTracker> trackers;
@@ -82,7 +84,7 @@ Track track_footage(const std::string& path, const FootageOptions& footage, cons
         continue;
       }
       if (trackers.empty()) trackers = start_trackers(frame, options);
-      const bool repeated = options.flag_repeated && repeats.next(frame);
+      const bool repeated = options.flag_repeated && repeats.next(own_buffers ? frame : frame.clone());
       std::vector<TrackPoint> row;
       row.reserve(trackers.size());
       for (AnyTracker& k : trackers) row.push_back(k.track(frame, repeated));

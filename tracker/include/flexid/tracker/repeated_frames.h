@@ -3,16 +3,15 @@
 #pragma once
 
 #include <deque>
-#include <vector>
 
 #include <opencv2/core.hpp>
 
 namespace flexid::tracker {
 
-/// Tells repeated frames from frames of their own, comparing every 4th row of each frame with the
-/// previous frame's. A frame is **repeated** when those rows are equal byte for byte, or **nearly
-/// repeated** (what a lossy codec makes of a duplicate: H.264 codes it again) when their mean
-/// absolute difference D is below 15 % of the median D of the last 15 frames not flagged, while that
+/// Tells repeated frames from frames of their own, comparing each frame with the previous one. A
+/// frame is **repeated** when every 4th row is equal byte for byte, or **nearly repeated** (what a
+/// lossy codec makes of a duplicate: H.264 codes it again) when the mean absolute difference D of
+/// every 16th row is below 15 % of the median D of the last 15 frames not flagged, while that
 /// median is at least one grey level (footage whose frames normally differ by noise or motion;
 /// grey levels in 8-bit units, 2^bits - 1 full scale). Footage without noise, whose frames differ
 /// only where the target moves, is judged by equality alone.
@@ -20,12 +19,13 @@ class RepeatedFrames {
  public:
   /// bit_depth: the footage's significant bits (8, 12, 16).
   explicit RepeatedFrames(int bit_depth = 8);
-  /// True when `frame` (any type and channels, the same for every frame) repeats the previous one.
+  /// True when `frame` (8 or 16 bit, any channels) repeats the previous one. The previous frame is
+  /// kept by reference: give every frame in a buffer of its own (or a copy).
   bool next(const cv::Mat& frame);
 
  private:
   double level_;                   ///< one 8-bit grey level in the footage's units
-  std::vector<unsigned char> prev_, cur_;
+  cv::Mat prev_;
   std::deque<double> recent_;      ///< D of the last frames not flagged
 };
 

@@ -46,6 +46,7 @@ add_library(flexid_cli STATIC
   verb_run.cc
   verb_batch.cc
   verb_demo.cc
+  uncertainty_json.cc
   warnings_json.cc
   ${CMAKE_CURRENT_BINARY_DIR}/report/chart_assets.cc
   yaml_section.cc)

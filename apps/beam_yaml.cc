@@ -6,15 +6,19 @@
 namespace flexid::app {
 
 const std::vector<std::string> kBeamTopKeys = {"beam",    "tip_body",   "marker_offset_m", "gravity_m_s2", "damping",
-                                               "initial", "simulation", "description",     "fit"};
+                                               "initial", "simulation", "description",     "fit",
+                                               "measurement"};
+
+double read_tolerance(const YamlSection& s, const std::string& key, const std::string& where) {
+  if (!s.has(key)) return identify::kToleranceNotGiven;
+  const double v = s.number(key);
+  if (!(v >= 0.0) || !std::isfinite(v)) s.fail(key, "'" + where + key + "' must be a non-negative number");
+  return v;
+}
 
 namespace {
-
-// A tolerance key (1 sigma): absent 0, else a non-negative number.
 double tolerance(const YamlSection& s, const std::string& key, const std::string& where) {
-  const double v = s.number_or(key, 0.0);
-  if (!(v >= 0.0)) s.fail(key, "'" + where + key + "' must be a non-negative number");
-  return v;
+  return read_tolerance(s, key, where);
 }
 
 ancf::CrossSection read_section(const YamlSection& beam, identify::SpecTolerances* tol) {
@@ -45,17 +49,30 @@ ancf::CantileverSpec read_beam_spec(const YamlSection& top, identify::SpecTolera
   b.clamp_angle_rad = beam.number_or("clamp_angle_deg", 0.0) * M_PI / 180.0;
   tol->length_m = tolerance(beam, "length_tolerance_m", "beam.");
   tol->density_kg_m3 = tolerance(beam, "density_tolerance_kg_m3", "beam.");
-  if (auto tip = top.optional_section("tip_body", {"mass_kg", "com_offset_m", "inertia_kg_m2", "mass_tolerance_kg"})) {
+  if (auto tip = top.optional_section("tip_body", {"mass_kg", "com_offset_m", "inertia_kg_m2", "mass_tolerance_kg",
+                                                   "com_offset_tolerance_m", "inertia_tolerance_kg_m2"})) {
     ancf::TipBodySpec t;
     t.mass_kg = tip->non_negative("mass_kg");
     t.com_offset_m = tip->vector2_or("com_offset_m", Eigen::Vector2d::Zero());
     t.inertia_kg_m2 = tip->non_negative_or("inertia_kg_m2", 0.0);
     tol->tip_mass_kg = tolerance(*tip, "mass_tolerance_kg", "tip_body.");
+    tol->tip_offset_m = tolerance(*tip, "com_offset_tolerance_m", "tip_body.");
+    tol->tip_inertia_kg_m2 = tolerance(*tip, "inertia_tolerance_kg_m2", "tip_body.");
     b.tip_body = t;
   }
   b.marker_offset_m = top.vector2_or("marker_offset_m", Eigen::Vector2d::Zero());
   b.gravity_m_s2 = Eigen::Vector2d(0.0, -top.number_or("gravity_m_s2", 9.81));
   return b;
+}
+
+void read_measurement_section(const YamlSection& top, identify::SpecTolerances* tol) {
+  const auto m = top.optional_section("measurement", {"scale_tolerance", "origin_tolerance_m", "angle_tolerance_deg",
+                                                      "frame_rate_tolerance"});
+  if (!m) return;
+  tol->scale = read_tolerance(*m, "scale_tolerance", "measurement.");
+  tol->origin_m = read_tolerance(*m, "origin_tolerance_m", "measurement.");
+  tol->angle_rad = read_tolerance(*m, "angle_tolerance_deg", "measurement.") * M_PI / 180.0;
+  tol->frame_rate = read_tolerance(*m, "frame_rate_tolerance", "measurement.");
 }
 
 }  // namespace flexid::app

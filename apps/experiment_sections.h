@@ -25,6 +25,10 @@ void read_fit_section(const YamlSection& top, identify::FitOptions* options);
 /// The top-level keys of a beam / plate file, and their `beam:` / `plate:` and `tip_body:` readers.
 extern const std::vector<std::string> kBeamTopKeys, kPlateTopKeys;
 ancf::CantileverSpec read_beam_spec(const YamlSection& top, identify::SpecTolerances* tolerances);
-ancf::PlateSpec read_plate_spec(const YamlSection& top);
+ancf::PlateSpec read_plate_spec(const YamlSection& top, identify::SpecTolerances* tolerances);
+/// `measurement:` (scale_tolerance, origin_tolerance_m, angle_tolerance_deg, frame_rate_tolerance).
+void read_measurement_section(const YamlSection& top, identify::SpecTolerances* tolerances);
+/// A tolerance key (1 sigma): absent kToleranceNotGiven (the default applies), else a non-negative number.
+double read_tolerance(const YamlSection& section, const std::string& key, const std::string& where);
 
 }  // namespace flexid::app

@@ -73,11 +73,13 @@ ExperimentFile read_experiment_file(const std::string& path) {
   f.path = path;
   f.description = top.text_or("description", "");
   if (plate) {
-    f.experiment = read_common<ancf::PlateModel>(top, read_plate_spec(top));
+    f.experiment = read_common<ancf::PlateModel>(top, read_plate_spec(top, &f.tolerances));
   } else {
     f.experiment = read_common<ancf::CantileverModel>(top, read_beam_spec(top, &f.tolerances));
   }
+  read_measurement_section(top, &f.tolerances);
   read_fit_section(top, &f.fit);
+  f.fit.uncertainty.tolerances = f.tolerances;
   return f;
 }
 

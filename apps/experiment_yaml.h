@@ -10,7 +10,7 @@
 namespace flexid::app {
 
 /// Everything an experiment.yaml says: the beam or plate experiment, the `fit:` section (over the
-/// fit's defaults) and the tolerance keys (1 sigma; 0 when absent).
+/// fit's defaults) and the tolerance keys (1 sigma; kToleranceNotGiven when absent: the default).
 struct ExperimentFile {
   std::string path;
   std::string description;

@@ -10,6 +10,8 @@
 //     loss_scale_m: 1.0e-3
 //     max_iterations: 50
 //     estimates: true          # period / decay / lag estimates before the least squares
+//     uncertainty_budget: true # the budget of every estimate (docs/uncertainty.md)
+//     refine_mesh: true        # its discretisation component (one simulation of a mesh twice as fine)
 #include "fit_yaml.h"
 
 #include <algorithm>
@@ -50,7 +52,7 @@ FitFlag fit_option_flag(const std::string& option) {
 void read_fit_section(const YamlSection& top, identify::FitOptions* o) {
   std::vector<std::string> keys = fit_unknown_options();
   for (const char* k : {"initial_time_shift_s", "max_time_shift_s", "loss", "loss_scale_m", "max_iterations",
-                        "estimates"})
+                        "estimates", "uncertainty_budget", "refine_mesh"})
     keys.push_back(k);
   const auto fit = top.optional_section("fit", keys);
   if (!fit) return;
@@ -66,6 +68,8 @@ void read_fit_section(const YamlSection& top, identify::FitOptions* o) {
   o->max_iterations = fit->integer_in_or("max_iterations", 1, INT_MAX, o->max_iterations);
   const bool estimates = fit->boolean_or("estimates", true);
   o->estimate_youngs_modulus = o->estimate_alpha = o->estimate_time_shift = estimates;
+  o->uncertainty.enabled = fit->boolean_or("uncertainty_budget", o->uncertainty.enabled);
+  o->uncertainty.refine_mesh = fit->boolean_or("refine_mesh", o->uncertainty.refine_mesh);
   try {
     o->validate();
   } catch (const std::exception& e) {

@@ -7,7 +7,7 @@ namespace flexid::app {
 
 const std::vector<std::string> kPlateTopKeys = {"plate",   "tip_body",   "marker_offset_m", "marker_attachment_m",
                                                 "gravity_m_s2", "damping", "initial", "simulation",
-                                                "description", "fit"};
+                                                "description", "fit", "measurement"};
 
 namespace {
 Eigen::Vector3d vector3_or(const YamlSection& s, const std::string& key, const Eigen::Vector3d& fallback) {
@@ -15,11 +15,16 @@ Eigen::Vector3d vector3_or(const YamlSection& s, const std::string& key, const E
 }
 }  // namespace
 
-ancf::PlateSpec read_plate_spec(const YamlSection& top) {
+ancf::PlateSpec read_plate_spec(const YamlSection& top, identify::SpecTolerances* tol) {
   ancf::PlateSpec p;
   const YamlSection plate =
       top.section("plate", {"length_m", "width_m", "thickness_m", "density_kg_m3", "youngs_modulus_pa", "poisson_ratio",
-                            "E11_pa", "E22_pa", "E12_pa", "nu12", "mesh", "clamped_edge"});
+                            "E11_pa", "E22_pa", "E12_pa", "nu12", "mesh", "clamped_edge", "length_tolerance_m",
+                            "width_tolerance_m", "thickness_tolerance_m", "density_tolerance_kg_m3"});
+  tol->length_m = read_tolerance(plate, "length_tolerance_m", "plate.");
+  tol->width_m = read_tolerance(plate, "width_tolerance_m", "plate.");
+  tol->thickness_m = read_tolerance(plate, "thickness_tolerance_m", "plate.");
+  tol->density_kg_m3 = read_tolerance(plate, "density_tolerance_kg_m3", "plate.");
   p.length_m = plate.positive("length_m");
   p.width_m = plate.positive("width_m");
   p.thickness_m = plate.positive("thickness_m");
@@ -43,7 +48,12 @@ ancf::PlateSpec read_plate_spec(const YamlSection& top) {
   const std::string edge = plate.text_or("clamped_edge", "x_min");
   if (edge != "x_min") plate.fail("clamped_edge", "'plate.clamped_edge' must be x_min (the edge x = 0, width_m long)");
 
-  if (auto tip = top.optional_section("tip_body", {"mass_kg", "attachment_m", "com_offset_m", "inertia_kg_m2"})) {
+  if (auto tip = top.optional_section("tip_body", {"mass_kg", "attachment_m", "com_offset_m", "inertia_kg_m2",
+                                                   "mass_tolerance_kg", "com_offset_tolerance_m",
+                                                   "inertia_tolerance_kg_m2"})) {
+    tol->tip_mass_kg = read_tolerance(*tip, "mass_tolerance_kg", "tip_body.");
+    tol->tip_offset_m = read_tolerance(*tip, "com_offset_tolerance_m", "tip_body.");
+    tol->tip_inertia_kg_m2 = read_tolerance(*tip, "inertia_tolerance_kg_m2", "tip_body.");
     ancf::PlateTipBodySpec t;
     t.mass_kg = tip->positive("mass_kg");
     t.attachment_m = tip->number_or("attachment_m", 0.0);

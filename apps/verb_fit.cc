@@ -15,6 +15,7 @@
 #include "input_error.h"
 #include "option_checks.h"
 #include "verbs.h"
+#include "uncertainty_json.h"
 #include "warnings_json.h"
 
 namespace flexid::app {
@@ -122,6 +123,7 @@ nlohmann::json fit_json(const identify::FitSummary& s, size_t samples) {
   j["simulations"] = {{"double", s.double_simulations}, {"jet", s.jet_simulations}, {"failed", s.failed_simulations}};
   j["seconds"] = {{"estimates", s.seconds_estimates}, {"least_squares", s.seconds_least_squares},
                   {"total", s.seconds_total}};
+  add_uncertainty(s.uncertainty, &j);
   j["report"] = s.brief_report();
   return j;
 }
@@ -249,8 +251,10 @@ void run_fit(const FitArgs& a) {
   const identify::FitSummary& s = f.summary;
   for (const identify::Warning& w : s.warnings)
     if (w.severity == identify::Severity::kWarning) std::cerr << "flexid fit: warning: " << w.text << std::endl;
-  std::cerr << "flexid fit: E " << s.youngs_modulus_pa << " +- " << s.youngs_modulus_std_pa << " Pa, alpha "
-            << s.alpha_per_s << " +- " << s.alpha_std_per_s << " 1/s, " << s.iterations << " iterations, "
+  std::cerr << "flexid fit: E " << with_uncertainty(s.youngs_modulus_pa, s.youngs_modulus_std_pa, 1e9, "GPa")
+            << ", alpha " << with_uncertainty(s.alpha_per_s, s.alpha_std_per_s, 1.0, "1/s")
+            << (s.uncertainty.empty() ? " (statistical only)" : " (total uncertainty)") << ", " << s.iterations
+            << " iterations, "
             << s.seconds_total << " s" << (a.output.empty() ? "" : "; wrote " + a.output) << std::endl;
   if (!s.trusted()) throw UntrustedResult(identify::untrusted_reason(s.warnings));
 }

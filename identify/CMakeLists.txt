@@ -1,3 +1,4 @@
+find_package(Threads REQUIRED)
 flexid_library(identify
   SOURCES
     src/ancf_modulus.cc
@@ -17,6 +18,7 @@ flexid_library(identify
     src/fit_plausibility.cc
     src/fit_start.cc
     src/fit_summary.cc
+    src/fit_uncertainty.cc
     src/fit_unknowns.cc
     src/free_decays.cc
     src/log_decrement.cc
@@ -24,10 +26,13 @@ flexid_library(identify
     src/modal_identification.cc
     src/plausibility.cc
     src/rayleigh_estimate.cc
+    src/robust_covariance.cc
     src/modulus_estimates.cc
     src/observation.cc
     src/signal.cc
     src/spectrum.cc
+    src/tolerances.cc
+    src/uncertainty.cc
     src/warning.cc
     src/youngs_modulus.cc
-  PUBLIC_DEPENDS flexid::ancf Eigen3::Eigen Ceres::ceres PkgConfig::FFTW3)
+  PUBLIC_DEPENDS flexid::ancf Eigen3::Eigen Ceres::ceres PkgConfig::FFTW3 Threads::Threads)

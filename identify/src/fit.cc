@@ -68,6 +68,8 @@ FitSummary fit_whole_track(const ancf::Experiment<Model>& ex, const MeasuredPath
   solver.solve();
   summarise_solution(*model, solver, o, x, x_start, x_initial,
                      internal_units(L, ex.structure.reference_youngs_modulus_pa(), tip_mass(ex)), &sum);
+  add_uncertainty_budget(ex, o, *model, x, internal_units(L, ex.structure.reference_youngs_modulus_pa(), tip_mass(ex)),
+                         &sum);
   if (model->failed_simulations > 0)
     sum.estimate_log.push_back(std::to_string(model->failed_simulations) +
                                " trial steps were rejected because the simulation failed: " + model->first_failure);
@@ -120,6 +122,7 @@ FitSummary fit_with_continuation(const ancf::Experiment<Model>& ex, const Measur
   ancf::Experiment<Model> start = ex;
   FitOptions stage = o;
   stage.continuation_window_s = 0.0;
+  stage.uncertainty.enabled = false;  // the budget of the last stage only
   std::vector<std::string> log;
   std::vector<Warning> fallbacks;  // the first stage's starting estimates' caveats
   int doubles = 0, jets = 0, failed = 0;
@@ -144,6 +147,7 @@ FitSummary fit_with_continuation(const ancf::Experiment<Model>& ex, const Measur
     log.push_back(m.str());
     take_fitted_values(s, &start, &stage);
   }
+  stage.uncertainty = o.uncertainty;
   FitSummary out = fit_whole_track(start, track, stage, obs);
   report_whole_continuation(ex, o, std::move(log), doubles, jets, failed, &out);
   out.warnings.insert(out.warnings.begin(), fallbacks.begin(), fallbacks.end());

@@ -152,4 +152,22 @@ void FitModel::fitted(const double* x, std::vector<Eigen::Vector3d>* world, std:
   }
 }
 
+std::vector<double> FitModel::residual_rates(const double* x) {
+  const bool cached = cache_path_ && !cache_x_.empty() && std::equal(x, x + L_.n, cache_x_.begin());
+  std::unique_ptr<PathSampler> fresh;
+  if (!cached) fresh = simulate_double(x, default_duration(x));
+  const PathSampler* path = cached ? cache_path_.get() : fresh.get();
+  const Correction k = correction(L_, x);
+  const double t0 = time_shift(x), w = obs_.metres_per_unit();
+  std::vector<double> out(static_cast<size_t>(num_residuals()));
+  Eigen::Matrix3d Jo;
+  for (size_t f = 0; f < track_.size(); ++f) {
+    const PathSample s = path->at(track_.t_s[f] + t0);
+    obs_.predict(k.R * s.parts.col(0) + k.c, &Jo);
+    const Eigen::Vector3d rate = w * Jo * (k.R * s.velocity_m_s);
+    for (int i = 0; i < d_; ++i) out[static_cast<size_t>(d_) * f + i] = rate[i];
+  }
+  return out;
+}
+
 }  // namespace flexid::identify::detail

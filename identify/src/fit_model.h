@@ -58,6 +58,9 @@ class FitModel {
   /// A double simulation at x to duration_s [s], for the lag search: the predicted coordinate c at t.
   std::unique_ptr<PathSampler> simulate_double(const double* x, double duration_s);
   Eigen::Vector3d predict(const PathSample& s, const double* x) const;
+  /// d(residual)/dt of every residual at x: how the residuals move when every sample's time moves
+  /// forward by 1 s (metres_per_unit() times the observation's derivative of the corrected velocity).
+  std::vector<double> residual_rates(const double* x);
 
   int double_simulations = 0, jet_simulations = 0, failed_simulations = 0;
   std::string first_failure;

@@ -78,6 +78,14 @@ void summarise_solution(FitModel& model, LeastSquares& solver, const FitOptions&
                         const std::vector<double>& x_start, const std::vector<double>& x_initial,
                         const Eigen::VectorXd& unit, FitSummary* summary);
 
+/// Stage 5: the uncertainty budget at the solution x (internal units; SI = x * unit):
+/// fit_uncertainty.cc. Puts it in summary->uncertainty and the totals in the parameters' std, the
+/// covariance and the E / alpha std. Does nothing when options.uncertainty.enabled is false or the
+/// covariance is not available (a rank-deficient fit keeps its NaN).
+template <class Model>
+void add_uncertainty_budget(const ancf::Experiment<Model>& experiment, const FitOptions& options, FitModel& model,
+                            const std::vector<double>& x, const Eigen::VectorXd& unit, FitSummary* summary);
+
 std::string format_number(double v);
 /// "CONVERGENCE: <Ceres's message>".
 std::string termination_text(const ceres::Solver::Summary& summary);

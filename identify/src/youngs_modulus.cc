@@ -43,27 +43,14 @@ std::vector<ModulusEstimate> youngs_modulus_estimates(const ancf::CantileverSpec
     // E ~ f^(1 / log_slope): sigma_E / E = sigma_f / (f log_slope).
     e.std_from_frequency_pa = e.youngs_modulus_pa * f1_std / (f1 * log_slope);
     double var_geo = 0;
-    auto vary = [&](double tolerance, const std::function<void(ancf::CantileverSpec&, double)>& apply) {
-      if (!(tolerance > 0)) return;
+    for (const InputTolerance& t : spec_input_tolerances(spec, tol)) {
+      if (!(t.std > 0)) continue;
       ancf::CantileverSpec a = spec, b = spec;
-      apply(a, tolerance);
-      apply(b, -tolerance);
+      perturb_spec(&a, t.name, t.std);
+      perturb_spec(&b, t.name, -t.std);
       const double d = 0.5 * (method(a, f1) - method(b, f1));  // dE/dp * sigma_p, central difference
       var_geo += d * d;
-    };
-    vary(tol.length_m, [](ancf::CantileverSpec& s, double h) { s.length_m += h; });
-    vary(tol.density_kg_m3, [](ancf::CantileverSpec& s, double h) { s.density_kg_m3 += h; });
-    if (spec.section.shape == ancf::CrossSection::Shape::kCircle) {
-      vary(tol.diameter_m, [](ancf::CantileverSpec& s, double h) { s.section.diameter_m += h; });
-    } else {
-      vary(tol.width_m, [](ancf::CantileverSpec& s, double h) { s.section.width_m += h; });
-      vary(tol.thickness_m, [](ancf::CantileverSpec& s, double h) { s.section.thickness_m += h; });
     }
-    if (spec.tip_body) vary(tol.tip_mass_kg, [](ancf::CantileverSpec& s, double h) {
-        ancf::TipBodySpec t = s.tip_body.value();
-        t.mass_kg += h;
-        s.tip_body = t;
-      });
     e.std_from_geometry_pa = std::sqrt(var_geo);
     e.std_pa = std::hypot(e.std_from_frequency_pa, e.std_from_geometry_pa);
     out.push_back(e);

@@ -8,6 +8,7 @@ flexid_test(test_identify SOURCES
   identify_cli_test.cc
   spectrum_test.cc
   free_decays_test.cc
+  robust_covariance_test.cc
   LIBS flexid::identify)
 target_link_libraries(test_identify PRIVATE nlohmann_json::nlohmann_json)
 flexid_test(test_fit SOURCES
@@ -17,5 +18,6 @@ flexid_test(test_fit SOURCES
   fit_cli_test.cc
   fit_plate_test.cc
   fit_plate_cli_test.cc
+  fit_uncertainty_test.cc
   LIBS flexid::identify nlohmann_json::nlohmann_json)
 add_dependencies(test_fit flexid)

@@ -157,6 +157,11 @@ TEST(FitCovariance, StandardDeviationsCoverTheTrueErrorIn95PercentOfTrials) {
   start.structure.damping.alpha_per_s = 0.015;
   FitOptions o;
   o.estimate_youngs_modulus = o.estimate_alpha = false;
+  // The statistical part alone: the inputs exact, the same mesh as the truth.
+  o.uncertainty.refine_mesh = false;
+  SpecTolerances& tol = o.uncertainty.tolerances;
+  tol.length_m = tol.diameter_m = tol.density_kg_m3 = tol.tip_mass_kg = tol.tip_offset_m = tol.tip_inertia_kg_m2 = 0;
+  tol.scale = tol.origin_m = tol.angle_rad = tol.frame_rate = 0;
   int e2 = 0, a2 = 0, e1 = 0, a1 = 0, conv = 0;
   std::mt19937_64 rng(95);
   std::normal_distribution<double> noise(0.0, 1e-4);

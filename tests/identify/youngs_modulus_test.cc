@@ -36,9 +36,10 @@ TEST(YoungsModulusEstimate, PaperBeamBesideThePapers200GPa) {
   EXPECT_EQ(youngs_modulus_tip_body(s, 4.315), E);
   // Standard errors: sigma_f / f = 1e-3 gives 2e-3 on E; a diameter tolerance of 1 % gives 2 %
   // (E ~ 1/d^2 for a circle: rho A L^4 / I = 16 rho L^4 / d^2); 1 mm length, 4 mm / 400 mm.
-  SpecTolerances tol;
+  SpecTolerances tol;  // the others exact (0), not their defaults
   tol.diameter_m = 1e-5;
   tol.length_m = 1e-3;
+  tol.density_kg_m3 = 0.0;
   const auto est = youngs_modulus_estimates(s, 4.315, 4.315e-3, tol);
   ASSERT_EQ(est.size(), 1u);
   EXPECT_NEAR(est[0].std_from_frequency_pa / E, 2e-3, 1e-9);

@@ -1,6 +1,8 @@
 // What a fit varies and how: Ceres-style options that validate themselves.
 #pragma once
 
+#include "flexid/identify/tolerances.h"
+
 namespace flexid::identify {
 
 /// Fill in, then validate() (the fit calls it). The unknowns and their order are fit_unknowns.h's
@@ -52,6 +54,16 @@ struct FitOptions {
   /// one plus a Jet one when the step is accepted): faster when few steps are rejected.
   bool derivatives_on_trial_steps = true;
   bool verbose = false;  ///< Ceres's per-iteration log on stdout
+
+  /// The uncertainty budget after the fit (FitSummary::uncertainty; docs/uncertainty.md).
+  struct Uncertainty {
+    bool enabled = true;
+    /// The discretisation component: the residuals re-evaluated on a mesh twice as fine (the plate's
+    /// twice in each direction) at the solution. Costs one simulation of that mesh.
+    bool refine_mesh = true;
+    SpecTolerances tolerances;  ///< the type B inputs (not given: the defaults of tolerances.h)
+    int bandwidth = -1;         ///< the robust covariance's lag window [samples]; < 0: chosen from the data
+  } uncertainty;
 
   /// Throws std::invalid_argument naming the first bad option.
   void validate() const;

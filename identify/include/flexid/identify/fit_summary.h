@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "flexid/identify/uncertainty.h"
 #include "flexid/identify/warning.h"
 
 namespace flexid::identify {
@@ -16,12 +17,16 @@ struct FitParameter {
   double start = 0.0;   ///< the value given (experiment / options)
   double initial = 0.0; ///< after the starting-value estimates, where the least squares began
   double value = 0.0;
-  double std = 0.0;     ///< standard deviation (covariance scaled by the residual variance); NaN if unknown
+  double std = 0.0;     ///< the total standard uncertainty (the budget's root-sum-square); NaN if unknown
 };
 
 struct FitSummary {
   std::vector<FitParameter> parameters;  ///< the unknowns in fit_unknowns.h's order
-  Eigen::MatrixXd covariance;            ///< of the unknowns in their SI units (NaN when not available)
+  Eigen::MatrixXd covariance;            ///< of the unknowns in their SI units, every component of the
+                                         ///< budget (NaN when not available)
+  /// The budget behind the std: statistical (robust), discretisation, each input (uncertainty.h).
+  /// Empty when FitOptions::uncertainty.enabled is false; then std is the white-noise standard error.
+  UncertaintyBudget uncertainty;
 
   // The interface's keys, for convenience (also in `parameters`).
   double youngs_modulus_pa = 0.0, youngs_modulus_std_pa = 0.0;

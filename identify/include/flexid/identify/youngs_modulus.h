@@ -6,6 +6,7 @@
 
 #include "flexid/ancf/cantilever.h"
 #include "flexid/identify/modulus_estimate.h"
+#include "flexid/identify/tolerances.h"
 
 namespace flexid::identify {
 
@@ -17,15 +18,6 @@ double youngs_modulus_bare(const ancf::CantileverSpec& spec, double f1_hz);
 /// (the coupling of a centre-of-mass offset with the translation is neglected). Gravity ignored [Pa].
 double youngs_modulus_tip_body(const ancf::CantileverSpec& spec, double f1_hz);
 
-/// Standard uncertainties (1 sigma) of the experiment's geometry and masses; 0 = exact.
-struct SpecTolerances {
-  double length_m = 0.0;
-  double diameter_m = 0.0;
-  double width_m = 0.0;
-  double thickness_m = 0.0;
-  double density_kg_m3 = 0.0;
-  double tip_mass_kg = 0.0;
-};
 
 
 /// All estimates that apply: the bare formula always, the frequency equation when there is a tip

@@ -1,0 +1,281 @@
+// Stage 5 of the fit: the uncertainty budget at the solution (uncertainty.h). Every component is a
+// parameter shift: the least squares linearised at the solution moves the unknowns by
+//   du = -(J^T J)^-1 J^T dr
+// when the residuals move by dr, so an input p with tolerance s_p contributes -(J^T J)^-1 J^T
+// (dr/dp) s_p (the implicit-function theorem on the normal equations), the refined mesh its
+// residuals' change, and the statistical part is the robust (Newey-West) covariance.
+// dr/dp s_p is the central difference over +-1 standard uncertainty (the GUM's numerical
+// sensitivity, 5.1.3 note 2): exact for a linear model, the secant over +-1 sigma otherwise.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <sstream>
+#include <thread>
+
+#include <Eigen/Cholesky>
+
+#include "fit_stages.h"
+#include "flexid/identify/robust_covariance.h"
+#include "flexid/identify/tolerances.h"
+
+namespace flexid::identify::detail {
+
+namespace {
+
+using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// The mesh twice as fine, and its description.
+void refine(ancf::CantileverSpec* s) { s->elements *= 2; }
+void refine(ancf::PlateSpec* s) {
+  s->elements_x *= 2;
+  s->elements_y *= 2;
+}
+std::string mesh_of(const ancf::CantileverSpec& s) { return std::to_string(s.elements) + " elements"; }
+std::string mesh_of(const ancf::PlateSpec& s) {
+  return std::to_string(s.elements_x) + " x " + std::to_string(s.elements_y) + " elements";
+}
+// The mesh whose error would be about `ratio` times smaller, for an error falling as h^2.
+std::string finer_mesh(const ancf::CantileverSpec& s, double ratio) {
+  return std::to_string(static_cast<int>(std::ceil(s.elements * std::sqrt(ratio)))) + " elements";
+}
+std::string finer_mesh(const ancf::PlateSpec& s, double ratio) {
+  const double k = std::sqrt(ratio);
+  return std::to_string(static_cast<int>(std::ceil(s.elements_x * k))) + " x " +
+         std::to_string(static_cast<int>(std::ceil(s.elements_y * k))) + " elements";
+}
+
+// The linearised least squares at the solution, in SI columns.
+class Linearised {
+ public:
+  Linearised(const RowMajor& J, const Eigen::VectorXd& unit) : Jsi_(J * unit.cwiseInverse().asDiagonal()) {
+    ldlt_.compute(Jsi_.transpose() * Jsi_);
+  }
+  bool ok() const { return ldlt_.info() == Eigen::Success && ldlt_.vectorD().minCoeff() > 0; }
+  const Eigen::MatrixXd& J() const { return Jsi_; }
+  /// The unknowns' shift (SI) for a shift dr of the residuals.
+  Eigen::VectorXd shift(const Eigen::VectorXd& dr) const { return -ldlt_.solve(Jsi_.transpose() * dr); }
+
+ private:
+  Eigen::MatrixXd Jsi_;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt_;
+};
+
+UncertaintyComponent input_component(const InputTolerance& t, const Eigen::VectorXd& shift, const std::string& what) {
+  UncertaintyComponent c;
+  c.name = t.name;
+  c.kind = "B";
+  c.description = what;
+  c.std = shift;
+  c.input_value = t.value;
+  c.input_std = t.std;
+  c.input_unit = t.unit;
+  c.defaulted = t.defaulted;
+  c.rule = t.rule;
+  return c;
+}
+
+// The measured coordinates' shift (in the residuals' unit) for a world-frame input.
+Eigen::VectorXd measurement_shift(const std::string& name, double s, const FitModel& model) {
+  const MeasuredPath& track = model.track();
+  const int d = model.dimensions();
+  Eigen::VectorXd dr(model.num_residuals());
+  for (size_t f = 0; f < track.size(); ++f) {
+    const Eigen::Vector3d m = model.observation().measured(track, f);
+    Eigen::Vector3d dm = Eigen::Vector3d::Zero();
+    if (name == "scale") dm = s * m;
+    if (name == "angle_rad") dm = s * Eigen::Vector3d(-m.y(), m.x(), 0.0);
+    for (int a = 0; a < 3; ++a)
+      if (name == std::string("origin_") + "xyz"[a] + "_m") dm[a] = s;
+    for (int i = 0; i < d; ++i) dr[d * static_cast<Eigen::Index>(f) + i] = -dm[i];  // r = prediction - measured
+  }
+  return dr;
+}
+
+struct BudgetContext {
+  FitModel& model;
+  const std::vector<double>& x;
+  const Linearised& lin;
+  const Eigen::VectorXd& r;
+};
+
+// The residuals at x of each experiment (same track, options, layout and observation), run on
+// the machine's cores; a failed simulation leaves its entry empty and its message in *errors.
+template <class Model>
+std::vector<Eigen::VectorXd> residuals_of(const std::vector<ancf::Experiment<Model>>& experiments,
+                                          const FitOptions& o, const BudgetContext& c,
+                                          std::vector<std::string>* errors) {
+  const size_t n = experiments.size();
+  std::vector<Eigen::VectorXd> out(n);
+  errors->assign(n, "");
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t i = next++; i < n; i = next++) {
+      try {
+        Eigen::VectorXd r(c.r.size());
+        make_fit_model(experiments[i], c.model.track(), o, c.model.layout(), c.model.observation())
+            ->evaluate(c.x.data(), r.data(), nullptr, true);
+        out[i] = std::move(r);
+      } catch (const std::exception& e) {
+        (*errors)[i] = e.what();
+      }
+    }
+  };
+  const size_t threads = std::min<size_t>(n, std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  return out;
+}
+
+template <class Model>
+void warn_discretisation(const ancf::Experiment<Model>& ex, const UncertaintyBudget& b, const UncertaintyComponent& d,
+                         std::vector<Warning>* warnings) {
+  const UncertaintyComponent& stat = b.components.front();
+  for (const char* key : {"youngs_modulus_pa", "alpha_per_s"}) {
+    const int p = b.index(key);
+    if (p < 0 || !(std::abs(d.std[p]) > stat.std[p])) continue;
+    const double ratio = std::abs(d.std[p]) * 4.0 / 3.0 / stat.std[p];  // the coarse mesh's error ~ 4/3 the shift
+    warnings->push_back({"discretisation", Severity::kWarning,
+                         std::string("the mesh's discretisation moves ") + key + " more than its statistical "
+                             "uncertainty (" + format_number(std::abs(d.std[p])) + " vs " + format_number(stat.std[p]) +
+                             "); a mesh of about " + finer_mesh(ex.structure, std::max(ratio, 4.0)) +
+                             " would make it smaller",
+                         key});
+  }
+}
+
+// The refined mesh (one simulation) and every structure input with a tolerance (two: the central
+// difference over +-1 standard uncertainty), in parallel. A one-sided increment (Kragten's) was
+// tried: at a 0.5 % length tolerance its second-order term, projected on alpha, made alpha's
+// sensitivity to the length 2.5 times that of whole refits (the central one: within 12 %).
+template <class Model>
+void add_simulated_components(const ancf::Experiment<Model>& ex, const FitOptions& o, const BudgetContext& c,
+                              UncertaintyBudget* b, std::vector<Warning>* warnings) {
+  std::vector<ancf::Experiment<Model>> runs;
+  std::vector<InputTolerance> inputs;
+  if (o.uncertainty.refine_mesh) {
+    runs.push_back(ex);
+    refine(&runs.back().structure);
+  }
+  for (const InputTolerance& t : spec_input_tolerances(ex.structure, o.uncertainty.tolerances)) {
+    if (!(t.std > 0) || (t.name == "tip_mass_kg" && o.fit_tip_mass)) continue;
+    for (int sign : {1, -1}) {
+      runs.push_back(ex);
+      perturb_spec(&runs.back().structure, t.name, sign * t.std);
+    }
+    inputs.push_back(t);
+  }
+  std::vector<std::string> errors;
+  const std::vector<Eigen::VectorXd> r = residuals_of(runs, o, c, &errors);
+  size_t k = 0;
+  if (o.uncertainty.refine_mesh) {
+    if (errors[0].empty()) {
+      UncertaintyComponent d;
+      d.name = "discretisation";
+      d.kind = "model";
+      d.description =
+          "the shift of the optimum from the " + mesh_of(ex.structure) + " mesh to " + mesh_of(runs[0].structure);
+      d.std = c.lin.shift(r[0] - c.r);
+      b->components.push_back(d);
+      warn_discretisation(ex, *b, d, warnings);
+    } else {
+      b->not_included.push_back("the discretisation: the " + mesh_of(runs[0].structure) + " mesh failed (" +
+                                errors[0] + ")");
+    }
+    k = 1;
+  }
+  for (size_t i = 0; i < inputs.size(); ++i, k += 2) {
+    const std::string& failed = errors[k].empty() ? errors[k + 1] : errors[k];
+    if (!failed.empty()) {
+      b->not_included.push_back(inputs[i].name + ": the simulation failed at its tolerance (" + failed + ")");
+      continue;
+    }
+    b->components.push_back(
+        input_component(inputs[i], c.lin.shift(0.5 * (r[k] - r[k + 1])), "the experiment's " + inputs[i].name));
+  }
+}
+
+// The measurement's inputs: their residual shifts are known without a simulation.
+void add_measurement_components(const FitOptions& o, const BudgetContext& c, UncertaintyBudget* b) {
+  const bool world = c.model.observation().name() == "world";
+  for (const InputTolerance& t : measurement_input_tolerances(o.uncertainty.tolerances, c.model.dimensions(), world)) {
+    if (!(t.std > 0)) continue;
+    Eigen::VectorXd dr;
+    if (t.name == "frame_rate") {
+      // Frame k's true time is t_k (1 + s): the residuals move by their rate times t_k s.
+      const std::vector<double> rate = c.model.residual_rates(c.x.data());
+      dr.resize(c.r.size());
+      const int d = c.model.dimensions();
+      for (Eigen::Index i = 0; i < dr.size(); ++i) dr[i] = rate[i] * c.model.track().t_s[i / d] * t.std;
+    } else {
+      dr = measurement_shift(t.name, t.std, c.model);
+    }
+    b->components.push_back(input_component(t, c.lin.shift(dr), "the measurement's " + t.name));
+  }
+  if (!world) b->not_included.push_back("the camera's intrinsics and pose (the calibration's own uncertainty)");
+}
+
+// The statistical component and the white-noise standard errors.
+bool add_statistical(const FitOptions& o, const BudgetContext& c, const FitSummary& s, UncertaintyBudget* b) {
+  RobustCovariance rc;
+  try {
+    rc = newey_west_covariance(c.lin.J(), c.r, c.model.dimensions(), o.uncertainty.bandwidth);
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+  UncertaintyComponent st;
+  st.name = "statistical";
+  st.kind = "A";
+  std::ostringstream d;
+  d << "the residuals' scatter, robust to their autocorrelation (Newey-West, " << rc.bandwidth << " samples)";
+  st.description = d.str();
+  st.std = rc.covariance.diagonal().cwiseSqrt();
+  b->components.push_back(st);
+  b->statistical_covariance = rc.covariance;
+  b->bandwidth = rc.bandwidth;
+  b->white_noise_std = s.covariance.diagonal().cwiseSqrt();
+  return true;
+}
+
+// The totals in place of the statistical standard errors.
+void apply_totals(const UncertaintyBudget& b, FitSummary* s) {
+  s->covariance = b.covariance();
+  const Eigen::VectorXd total = b.total();
+  for (size_t i = 0; i < s->parameters.size(); ++i) s->parameters[i].std = total[static_cast<Eigen::Index>(i)];
+  const int e = b.index("youngs_modulus_pa"), a = b.index("alpha_per_s");
+  s->youngs_modulus_std_pa = total[e];
+  s->alpha_std_per_s = total[a];
+  s->correlation_e_alpha = s->covariance(e, a) / std::sqrt(s->covariance(e, e) * s->covariance(a, a));
+}
+
+}  // namespace
+
+template <class Model>
+void add_uncertainty_budget(const ancf::Experiment<Model>& ex, const FitOptions& o, FitModel& model,
+                            const std::vector<double>& x, const Eigen::VectorXd& unit, FitSummary* s) {
+  if (!o.uncertainty.enabled || !(s->covariance.allFinite())) return;
+  const int m = model.num_residuals(), n = model.layout().n;
+  Eigen::VectorXd r(m);
+  RowMajor J(m, n);
+  model.evaluate(x.data(), r.data(), J.data());
+  const Linearised lin(J, unit);
+  if (!lin.ok()) return;
+  UncertaintyBudget b;
+  for (const FitParameter& p : s->parameters) b.parameters.push_back(p.name);
+  const BudgetContext c{model, x, lin, r};
+  if (!add_statistical(o, c, *s, &b)) return;
+  add_simulated_components(ex, o, c, &b, &s->warnings);
+  add_measurement_components(o, c, &b);
+  apply_totals(b, s);
+  s->uncertainty = std::move(b);
+}
+
+template void add_uncertainty_budget<ancf::CantileverModel>(const ancf::Experiment<ancf::CantileverModel>&,
+                                                            const FitOptions&, FitModel&, const std::vector<double>&,
+                                                            const Eigen::VectorXd&, FitSummary*);
+template void add_uncertainty_budget<ancf::PlateModel>(const ancf::Experiment<ancf::PlateModel>&, const FitOptions&,
+                                                       FitModel&, const std::vector<double>&, const Eigen::VectorXd&,
+                                                       FitSummary*);
+
+}  // namespace flexid::identify::detail

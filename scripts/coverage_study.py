@@ -1,0 +1,220 @@
+#!/usr/bin/env python3
+"""Coverage study of flexid's uncertainty budget (docs/uncertainty.md).
+
+Synthetic experiments whose truth is not the fitted model: the truth is a 32-element beam (flexid
+fits 8), its length, diameter, density, tip mass and tip offset drawn from normal distributions with
+the stated tolerances, the calibration's scale, origin and angle and the frame rate drawn likewise;
+half the tracks come from rendered footage (blur over the exposure, read noise, flicker, Motion JPEG
+or H.264 compression) tracked by `flexid track`, half from the simulated marker with AR(1)
+(correlated) tracker noise. Every experiment is fitted (`flexid fit`) and identified (`flexid
+identify`) from its nominal description; the study counts how often |error| <= 2 sigma_total and the
+median sigma_total / |error|.
+
+  scripts/coverage_study.py [--flexid build/release/apps/flexid] [--out DIR] [--cases 20] [--jobs 2]
+"""
+import argparse
+import concurrent.futures
+import csv
+import json
+import math
+import os
+import random
+import statistics
+import subprocess
+import sys
+
+NOMINAL = dict(length=0.400, diameter=1.0e-3, density=7850.0, tip_mass=0.020)
+TOL = dict(length=1e-3 * 0.400, diameter=2e-3 * 1.0e-3, density=5e-3 * 7850.0, tip_mass=1e-3 * 0.020,
+           tip_offset=5e-4, scale=1e-3, origin=1e-4, angle_deg=0.1, frame_rate=5e-5)  # the defaults
+MPP = 1.25e-3  # nominal metres per pixel
+ORIGIN_PX = (40.0, 40.0)
+
+
+def experiment_yaml(p, elements, e_pa, alpha, initial, duration):
+    return f"""description: coverage study
+beam:
+  length_m: {p['length']!r}
+  cross_section: {{shape: circle, diameter_m: {p['diameter']!r}}}
+  density_kg_m3: {p['density']!r}
+  youngs_modulus_pa: {e_pa!r}
+  elements: {elements}
+tip_body:
+  mass_kg: {p['tip_mass']!r}
+  com_offset_m: [{p['offset_t']!r}, {p['offset_n']!r}]
+  inertia_kg_m2: 0.0
+gravity_m_s2: 9.81
+damping: {{alpha_per_s: {alpha!r}, beta_s: 0.0}}
+initial: {initial}
+simulation: {{duration_s: {duration!r}, step_s: 1.0e-3, spectral_radius: 0.5}}
+"""
+
+
+def calibration_yaml(mpp, origin, angle_deg):
+    return f"origin_px: [{origin[0]!r}, {origin[1]!r}]\nmetres_per_px: {mpp!r}\nx_axis_deg: {angle_deg!r}\n"
+
+
+def run(cmd):
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode not in (0, 3):
+        raise RuntimeError(" ".join(cmd) + " failed: " + r.stderr.strip())
+    return r
+
+
+def draw_case(i, seed):
+    rng = random.Random(seed * 1000 + i)
+    truth = {k: rng.gauss(v, TOL[k]) for k, v in NOMINAL.items()}
+    truth["offset_t"] = rng.gauss(0.0, TOL["tip_offset"])
+    truth["offset_n"] = rng.gauss(0.0, TOL["tip_offset"])
+    case = dict(
+        index=i,
+        kind="rendered" if i % 2 == 0 else "simulated",
+        truth=truth,
+        e_pa=rng.uniform(1.9e11, 2.1e11),
+        alpha=rng.uniform(0.02, 0.3),
+        large=rng.random() < 0.5,
+        scale=rng.gauss(0.0, TOL["scale"]),
+        origin=(rng.gauss(0.0, TOL["origin"]), rng.gauss(0.0, TOL["origin"])),
+        angle_deg=rng.gauss(0.0, TOL["angle_deg"]),
+        frame_rate=rng.gauss(0.0, TOL["frame_rate"]),
+        ar1=rng.uniform(0.5, 0.95),
+        noise_m=rng.uniform(5e-5, 3e-4),
+        codec=".mp4" if rng.random() < 0.5 else ".avi",
+        read_noise=rng.uniform(0.005, 0.02),
+        seed=rng.randrange(1 << 30),
+    )
+    return case
+
+
+def initial_of(case):
+    if case["large"]:
+        return "{shape: straight}"
+    return "{shape: static_tip_force, tip_force_n: [0.0, 0.02]}"
+
+
+def track_rendered(case, d, flexid, fps, duration):
+    """Footage from the true experiment and the true camera, tracked with the nominal calibration."""
+    true_mpp = MPP * (1 + case["scale"])
+    o = case["origin"]
+    # The world origin sits at the true origin pixel; the nominal calibration states ORIGIN_PX.
+    true_origin_px = (ORIGIN_PX[0] - o[0] / MPP, ORIGIN_PX[1] + o[1] / MPP)
+    with open(f"{d}/true_cal.yaml", "w") as f:
+        f.write(calibration_yaml(true_mpp, true_origin_px, case["angle_deg"]))
+    video = f"{d}/footage{case['codec']}"
+    true_fps = fps * (1 + case["frame_rate"])
+    run([flexid, "synth", f"{d}/truth.yaml", "--calibration", f"{d}/true_cal.yaml", "-o", video, "--fps",
+         repr(true_fps), "--width", "400", "--height", "360", "--read-noise", repr(case["read_noise"]),
+         "--flicker", "0.01", "--target-diameter-m", "0.020", "--tip-length-m", "0.020", "--tip-height-m", "0.012",
+         "--seed", str(case["seed"]), "--duration-s", repr(duration), "-q"])
+    run([flexid, "track", video, "--calibration", f"{d}/nominal_cal.yaml", "--fps", repr(fps), "-o",
+         f"{d}/track.csv"])
+
+
+def track_simulated(case, d, flexid, fps, duration):
+    """The true marker path with the calibration's and clock's errors and AR(1) tracker noise."""
+    run([flexid, "simulate", f"{d}/truth.yaml", "-o", f"{d}/sim.csv"])
+    with open(f"{d}/sim.csv") as f:
+        rows = list(csv.DictReader(f))
+    t_sim = [float(r["t_s"]) for r in rows]
+    xs = [float(r["x_m"]) for r in rows]
+    ys = [float(r["y_m"]) for r in rows]
+    h = t_sim[1] - t_sim[0]
+    rng = random.Random(case["seed"])
+    rho, s = case["ar1"], case["noise_m"] * math.sqrt(1 - case["ar1"] ** 2)
+    ex = rng.gauss(0, case["noise_m"])
+    ey = rng.gauss(0, case["noise_m"])
+    a = math.radians(case["angle_deg"])
+    frames = int(duration * fps)
+    with open(f"{d}/track.csv", "w") as f:
+        f.write("frame,t_s,u_px,v_px,x_m,y_m,quality\n")
+        for k in range(frames):
+            t_true = k / (fps * (1 + case["frame_rate"]))
+            j = min(int(t_true / h), len(t_sim) - 2)
+            w = (t_true - t_sim[j]) / h
+            x = xs[j] * (1 - w) + xs[j + 1] * w
+            y = ys[j] * (1 - w) + ys[j + 1] * w
+            # measured = (1 + scale) R(angle) p + origin error (the calibration's errors)
+            xm = (1 + case["scale"]) * (math.cos(a) * x - math.sin(a) * y) + case["origin"][0]
+            ym = (1 + case["scale"]) * (math.sin(a) * x + math.cos(a) * y) + case["origin"][1]
+            if k:
+                ex = rho * ex + rng.gauss(0, s)
+                ey = rho * ey + rng.gauss(0, s)
+            f.write(f"{k},{k / fps:.9f},,,{xm + ex:.9e},{ym + ey:.9e},1\n")
+
+
+def one_case(case, out, flexid):
+    d = f"{out}/case{case['index']:02d}"
+    os.makedirs(d, exist_ok=True)
+    duration, fps = (6.0, 100.0) if case["kind"] == "rendered" else (6.0, 200.0)
+    nominal = dict(NOMINAL, offset_t=0.0, offset_n=0.0)
+    with open(f"{d}/truth.yaml", "w") as f:
+        f.write(experiment_yaml(case["truth"], 32, case["e_pa"], case["alpha"], initial_of(case), duration + 0.1))
+    with open(f"{d}/nominal.yaml", "w") as f:
+        f.write(experiment_yaml(nominal, 8, 1.9e11, 0.0, initial_of(case), duration))
+    with open(f"{d}/nominal_cal.yaml", "w") as f:
+        f.write(calibration_yaml(MPP, ORIGIN_PX, 0.0))
+    (track_rendered if case["kind"] == "rendered" else track_simulated)(case, d, flexid, fps, duration)
+    fit = run([flexid, "fit", f"{d}/nominal.yaml", f"{d}/track.csv", "-o", f"{d}/fit.json"])
+    ident = run([flexid, "identify", f"{d}/track.csv", "--experiment", f"{d}/nominal.yaml", "-o", f"{d}/id.json"])
+    with open(f"{d}/fit.json") as f:
+        fj = json.load(f)
+    with open(f"{d}/id.json") as f:
+        ij = json.load(f)
+    row = dict(case=case["index"], kind=case["kind"], codec=case["codec"] if case["kind"] == "rendered" else "",
+               e_true=case["e_pa"], alpha_true=case["alpha"], e_fit=fj["youngs_modulus_pa"],
+               e_std=fj["youngs_modulus_std_pa"], alpha_fit=fj["alpha_per_s"], alpha_std=fj["alpha_std_per_s"],
+               e_white=fj["uncertainty"]["youngs_modulus_pa"]["white_noise_std"],
+               alpha_white=fj["uncertainty"]["alpha_per_s"]["white_noise_std"], fit_exit=fit.returncode,
+               id_exit=ident.returncode)
+    for e in ij.get("youngs_modulus_estimates", []):
+        row[f"id_{e['method']}"] = e["youngs_modulus_pa"]
+        row[f"id_{e['method']}_std"] = e["std_pa"]
+    return row
+
+
+def summarise(rows, key, truth, std):
+    z = [abs(r[key] - r[truth]) / r[std] for r in rows if r.get(std)]
+    ratio = [r[std] / abs(r[key] - r[truth]) for r in rows if r.get(std) and r[key] != r[truth]]
+    return dict(n=len(z), within_2_sigma=sum(v <= 2 for v in z) / len(z), median_sigma_over_error=statistics.median(ratio),
+                median_abs_z=statistics.median(z))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--flexid", default="build/release/apps/flexid")
+    ap.add_argument("--out", default="coverage-study")
+    ap.add_argument("--cases", type=int, default=20)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--jobs", type=int, default=2)
+    a = ap.parse_args()
+    flexid = os.path.abspath(a.flexid)
+    os.makedirs(a.out, exist_ok=True)
+    cases = [draw_case(i, a.seed) for i in range(a.cases)]
+    with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
+        rows = list(pool.map(lambda c: one_case(c, a.out, flexid), cases))
+    keys = sorted({k for r in rows for k in r}, key=lambda k: (k not in rows[0], k))
+    with open(f"{a.out}/coverage.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+    for r in rows:
+        r["e_white_total"] = r["e_white"]
+        r["alpha_white_total"] = r["alpha_white"]
+    summary = {"fit_youngs_modulus": summarise(rows, "e_fit", "e_true", "e_std"),
+               "fit_alpha": summarise(rows, "alpha_fit", "alpha_true", "alpha_std"),
+               "fit_youngs_modulus_white_noise_only": summarise(rows, "e_fit", "e_true", "e_white"),
+               "fit_alpha_white_noise_only": summarise(rows, "alpha_fit", "alpha_true", "alpha_white")}
+    for m in sorted({k[3:] for r in rows for k in r if k.startswith("id_") and not k.endswith("_std")}):
+        have = [r for r in rows if f"id_{m}" in r]
+        summary[f"identify_{m}"] = summarise(have, f"id_{m}", "e_true", f"id_{m}_std")
+    with open(f"{a.out}/summary.json", "w") as f:
+        json.dump(summary, f, indent=2)
+    for k, v in summary.items():
+        print(f"{k:45s} n {v['n']:3d}  |err| <= 2 sigma: {100 * v['within_2_sigma']:5.1f} %   "
+              f"median sigma/|err| {v['median_sigma_over_error']:8.2f}")
+    ok = all(summary[k]["within_2_sigma"] >= 0.9 and summary[k]["median_sigma_over_error"] <= 5
+             for k in ("fit_youngs_modulus", "fit_alpha"))
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

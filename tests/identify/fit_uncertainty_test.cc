@@ -1,0 +1,160 @@
+// The fit's uncertainty budget, each component against an independent reference: an input's
+// sensitivity against central differences of whole refits (the input moved, the track fitted
+// again), the discretisation against a refit on the refined mesh, the statistical part against the
+// scatter of repeated fits over noise with a known autocorrelation.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "fit_test_util.h"
+#include "flexid/identify/fit.h"
+
+namespace flexid::identify {
+namespace {
+
+// No tolerance anywhere (each test gives the ones it checks), no mesh refinement.
+FitOptions exact_inputs() {
+  FitOptions o;
+  SpecTolerances& t = o.uncertainty.tolerances;
+  t.length_m = t.diameter_m = t.width_m = t.thickness_m = t.density_kg_m3 = t.tip_mass_kg = 0.0;
+  t.tip_offset_m = t.tip_inertia_kg_m2 = t.scale = t.origin_m = t.angle_rad = t.frame_rate = 0.0;
+  o.uncertainty.refine_mesh = false;
+  return o;
+}
+
+// Refits converged far below the sensitivities they check.
+FitOptions without_budget() {
+  FitOptions o;
+  o.uncertainty.enabled = false;
+  o.function_tolerance = o.parameter_tolerance = 1e-14;
+  return o;
+}
+
+double component(const FitSummary& s, const std::string& name, const std::string& parameter) {
+  const UncertaintyComponent* c = s.uncertainty.find(name);
+  EXPECT_NE(c, nullptr) << name;
+  return c ? c->std[s.uncertainty.index(parameter)] : NAN;
+}
+
+MeasuredPath transformed(MeasuredPath m, double time_factor, double scale) {
+  for (double& t : m.t_s) t *= time_factor;
+  for (double& x : m.x_m) x *= scale;
+  for (double& y : m.y_m) y *= scale;
+  return m;
+}
+
+struct Refits {
+  double e_plus, e_minus, a_plus, a_minus;
+};
+
+// Checks a component of E and alpha against half the difference of the refits at +- its tolerance.
+void expect_matches(const FitSummary& s, const std::string& name, const Refits& r) {
+  const double de = 0.5 * (r.e_plus - r.e_minus), da = 0.5 * (r.a_plus - r.a_minus);
+  const double ce = component(s, name, "youngs_modulus_pa"), ca = component(s, name, "alpha_per_s");
+  std::printf("  %-12s E: budget %+.4e Pa, refits %+.4e Pa;  alpha: budget %+.3e, refits %+.3e 1/s\n", name.c_str(),
+              ce, de, ca, da);
+  // First-order sensitivities against the secant of two refits: 5 % (the refits' nonlinearity over
+  // +-1 sigma and their convergence), plus 1e5 Pa and 2e-6 1/s (1e-4 of the smallest ones checked).
+  EXPECT_NEAR(ce, de, 0.05 * std::abs(de) + 1e5) << name;
+  EXPECT_NEAR(ca, da, 0.05 * std::abs(da) + 2e-6) << name;
+}
+
+TEST(FitUncertainty, InputSensitivitiesMatchWholeRefits) {
+  // Damped enough (alpha 0.3 1/s: the amplitude falls by 36 % in 3 s) for alpha to be determined
+  // well below its sensitivities.
+  ancf::BeamExperiment truth = testing::paper_case(4, 3.0);
+  truth.structure.damping.alpha_per_s = 0.3;
+  const MeasuredPath track = testing::synthetic_track(truth, 100.0, 3.0, 0.0, 1e-4, 1);
+  FitOptions o = exact_inputs();
+  o.function_tolerance = o.parameter_tolerance = 1e-14;
+  SpecTolerances& t = o.uncertainty.tolerances;
+  t.length_m = 4e-4;  // 0.1 %: E moves 0.4 %, where the least squares is still nearly linear
+  t.tip_mass_kg = 2e-5;
+  t.frame_rate = 1e-3;
+  t.scale = 2e-3;
+  const FitSummary s = fit(truth, track, o);
+  ASSERT_TRUE(s.trusted()) << s.brief_report();
+  auto refit_spec = [&](const std::string& input, double delta) {
+    ancf::BeamExperiment e = truth;
+    perturb_spec(&e.structure, input, delta);
+    return fit(e, track, without_budget());
+  };
+  auto refit_track = [&](double time_factor, double scale) {
+    return fit(truth, transformed(track, time_factor, scale), without_budget());
+  };
+  auto both = [](const FitSummary& p, const FitSummary& m) {
+    return Refits{p.youngs_modulus_pa, m.youngs_modulus_pa, p.alpha_per_s, m.alpha_per_s};
+  };
+  expect_matches(s, "length_m", both(refit_spec("length_m", 4e-4), refit_spec("length_m", -4e-4)));
+  expect_matches(s, "tip_mass_kg", both(refit_spec("tip_mass_kg", 2e-5), refit_spec("tip_mass_kg", -2e-5)));
+  expect_matches(s, "frame_rate", both(refit_track(1 + 1e-3, 1.0), refit_track(1 - 1e-3, 1.0)));
+  expect_matches(s, "scale", both(refit_track(1.0, 1 + 2e-3), refit_track(1.0, 1 - 2e-3)));
+  // The total is the root-sum-square of the components, and the inputs dominate the white noise.
+  const Eigen::VectorXd total = s.uncertainty.total();
+  EXPECT_DOUBLE_EQ(s.youngs_modulus_std_pa, total[0]);
+  EXPECT_GT(s.youngs_modulus_std_pa, 10 * s.uncertainty.white_noise_std[0]);
+}
+
+TEST(FitUncertainty, DiscretisationMatchesARefitOnTheRefinedMesh) {
+  // A track from a 16-element beam fitted with 4 elements: the component (one linearised step on
+  // 8 elements) against the 8-element refit, within 10 % (the linearisation of a 0.1 % shift).
+  const bool quick = testing::sanitized();
+  const ancf::BeamExperiment truth = testing::paper_case(16, 3.0);
+  const MeasuredPath track = testing::synthetic_track(truth, 100.0, 3.0, 0.0, 1e-4, 2);
+  FitOptions o = exact_inputs();
+  o.uncertainty.refine_mesh = true;
+  const FitSummary coarse = fit(testing::paper_case(4, 3.0), track, o);
+  const FitSummary fine = fit(testing::paper_case(8, 3.0), track, without_budget());
+  const double de = fine.youngs_modulus_pa - coarse.youngs_modulus_pa;
+  const double ce = component(coarse, "discretisation", "youngs_modulus_pa");
+  std::printf("  E: 4 elements %.6e, 8 elements %.6e (shift %+.4e), budget %+.4e Pa\n", coarse.youngs_modulus_pa,
+              fine.youngs_modulus_pa, de, ce);
+  EXPECT_NEAR(ce, de, 0.1 * std::abs(de));
+  EXPECT_GT(std::abs(de), 1e-4 * coarse.youngs_modulus_pa) << "the mesh must matter for the test to mean something";
+  (void)quick;
+}
+
+// Adds AR(1) noise (innovation std s, coefficient rho) to x and y.
+MeasuredPath with_ar1_noise(MeasuredPath m, double rho, double s, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, s);
+  double ex = g(rng) / std::sqrt(1 - rho * rho), ey = g(rng) / std::sqrt(1 - rho * rho);
+  for (size_t k = 0; k < m.size(); ++k) {
+    if (k > 0) {
+      ex = rho * ex + g(rng);
+      ey = rho * ey + g(rng);
+    }
+    m.x_m[k] += ex;
+    m.y_m[k] += ey;
+  }
+  return m;
+}
+
+TEST(FitUncertainty, StatisticalPartMatchesTheScatterOfRepeatedFits) {
+  // Tracker-like noise correlated over ~10 frames (rho 0.9 at 100 fps): the white-noise standard
+  // error of E is ~3.5 times too small. Over N realisations the robust one must be within
+  // [0.65, 1.5] of the fitted E's scatter (the scatter's own relative std is 1/sqrt(2(N-1)): 13 %
+  // for N = 30, 25 % for the sanitized build's N = 8; the estimator's bias a few %).
+  const int N = testing::sanitized() ? 8 : 30;
+  const ancf::BeamExperiment truth = testing::paper_case(4, 3.0);
+  const MeasuredPath clean = testing::synthetic_track(truth, 100.0, 3.0, 0.0, 0.0, 0);
+  const FitOptions o = exact_inputs();
+  double sum = 0, sum2 = 0, robust = 0, white = 0;
+  for (int k = 0; k < N; ++k) {
+    const FitSummary s = fit(truth, with_ar1_noise(clean, 0.9, 1e-4, 100 + k), o);
+    sum += s.youngs_modulus_pa;
+    sum2 += s.youngs_modulus_pa * s.youngs_modulus_pa;
+    robust += s.youngs_modulus_std_pa / N;
+    white += s.uncertainty.white_noise_std[0] / N;
+  }
+  const double scatter = std::sqrt((sum2 - sum * sum / N) / (N - 1));
+  std::printf("  E over %d fits: scatter %.4e Pa, robust std %.4e (%.2f), white-noise std %.4e (%.2f)\n", N, scatter,
+              robust, robust / scatter, white, white / scatter);
+  EXPECT_GT(robust / scatter, 0.65);
+  EXPECT_LT(robust / scatter, 1.5);
+  EXPECT_LT(white / scatter, 0.6);
+}
+
+}  // namespace
+}  // namespace flexid::identify

@@ -34,6 +34,7 @@ add_library(flexid_cli STATIC
   report/html_text.cc
   report/numeric_csv.cc
   report/parameter_table.cc
+  report/uncertainty_table.cc
   report/provenance.cc
   report/report.cc
   report/report_data.cc

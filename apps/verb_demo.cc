@@ -2,6 +2,8 @@
 // clip in videos/ and compares what it found with the parameters the clip was rendered with.
 #include "verb_demo.h"
 
+#include "verb_fit.h"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -64,6 +66,7 @@ void run_demo(const DemoArgs& a) {
   r.experiment = (s / "experiment.yaml").string();
   r.calibration = (s / "calibration.yaml").string();
   r.out = a.out;
+  r.uncertainty = a.uncertainty;
   r.title = "flexid demo: " + sample + " (synthetic footage, true parameters known)";
   r.truth = read_truth((s / "truth.yaml").string());
   r.truth_source = (s / "truth.yaml").string() + " (the parameters the footage was rendered with)";
@@ -126,6 +129,7 @@ Verb add_demo(CLI::App& app) {
   cmd->add_option("--sample", a->sample, "the sample in videos/ (large_release, small_release, impact, plate)")
       ->capture_default_str();
   cmd->add_flag("--plate", a->plate, "the bundled plate sample (videos/plate: the paper's plate, one perspective camera)");
+  add_uncertainty_option(cmd, &a->uncertainty);
   return {cmd, [a] { run_demo(*a); }};
 }
 

@@ -9,6 +9,7 @@ struct DemoArgs {
   std::string out = "flexid-demo";
   std::string sample = "large_release";
   bool plate = false;  ///< the plate sample (videos/plate) instead of `sample`
+  std::string uncertainty;  ///< the fit's --uncertainty (full or quick)
 };
 
 /// The bundled videos/ folder: $FLEXID_VIDEOS, else the source tree flexid was built from, else

@@ -72,6 +72,7 @@ identify::FitOptions fit_options(const ExperimentFile& ex, const FitArgs& a) {
   if (a.loss_scale_m) o.loss_scale_m = *a.loss_scale_m;
   if (a.max_iterations) o.max_iterations = *a.max_iterations;
   if (a.no_estimates) o.estimate_youngs_modulus = o.estimate_alpha = o.estimate_time_shift = false;
+  if (a.uncertainty == "quick") o.uncertainty.refine_mesh = o.uncertainty.structure_inputs = false;
   o.verbose = a.verbose;
   try {
     o.validate();
@@ -146,6 +147,13 @@ TrackTable windowed(const TrackTable& table, const TimeWindow& w) {
 }
 
 }  // namespace
+
+void add_uncertainty_option(CLI::App* cmd, std::string* target) {
+  cmd->add_option("--uncertainty", *target,
+                  "full (default): the whole budget; quick: without simulating the structure's inputs and a finer "
+                  "mesh (docs/uncertainty.md)")
+      ->check(CLI::IsMember({"full", "quick"}));
+}
 
 FitRun fit_track(const ExperimentFile& ex, const TrackTable& full_table,
                  const std::optional<tracker::CameraCalibration>& calibration, const FitArgs& a) {
@@ -292,6 +300,7 @@ Verb add_fit(CLI::App& app) {
   cmd->add_option("--window", a->window,
                   "T0,T1: fit only the frames with T0 <= t_s <= T1 [s]; the experiment's release (t = 0) is at T0");
   cmd->add_flag("--no-estimates", a->no_estimates, "skip the period / lag / decay starting-value estimates");
+  add_uncertainty_option(cmd, &a->uncertainty);
   cmd->add_flag("-v,--verbose", a->verbose, "Ceres's iteration log on stdout");
   return {cmd, [a] { run_fit(*a); }};
 }

@@ -13,6 +13,10 @@
 #include "track_csv.h"
 #include "track_window.h"
 
+namespace CLI {
+class App;
+}
+
 namespace flexid::app {
 
 struct FitArgs {
@@ -31,6 +35,9 @@ struct FitArgs {
   bool verbose = false;
   /// "T0,T1": only the frames with T0 <= t_s <= T1, and the experiment's t = 0 (its release) at T0.
   std::string window;
+  /// "full" (default): every component of the budget; "quick": without the simulations of the
+  /// structure's inputs and of the refined mesh (listed under not_included).
+  std::string uncertainty;
 };
 
 /// A fit's inputs as values, and what it produced (for `flexid run`, which has them in memory).
@@ -53,5 +60,8 @@ void write_trace(std::ostream& out, const FitRun& fit);
 /// with "trusted": false and its reason, then UntrustedResult is thrown (exit code 3); bad input or
 /// a simulation that cannot run throw InputError.
 void run_fit(const FitArgs& args);
+
+/// `--uncertainty full|quick` (FitArgs::uncertainty), for fit and run.
+void add_uncertainty_option(CLI::App* cmd, std::string* target);
 
 }  // namespace flexid::app

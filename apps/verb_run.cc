@@ -121,6 +121,7 @@ RunResult run_pipeline(const RunArgs& a) {
          calibration = read_calibration(a.calibration);
          FitArgs f;
          f.calibration = a.calibration;
+         f.uncertainty = a.uncertainty;
          const FitRun fr = fit_track(read_experiment_once(), *table, calibration, f);
          AtomicFile trace(trace_csv);
          write_trace(trace.stream(), fr);
@@ -190,6 +191,7 @@ Verb add_run(CLI::App& app) {
   cmd->add_option("--fps", a->fps, "frame rate [1/s], overriding the footage's")->check(check::positive());
   cmd->add_option("--out", a->out, "DIR for track.csv, identify.json, fit.json, trace.csv, report.html")->required();
   cmd->add_option("--title", a->title, "the report's title");
+  add_uncertainty_option(cmd, &a->uncertainty);
   return {cmd, [a] { run_run(*a); }};
 }
 

@@ -20,6 +20,7 @@ struct RunArgs {
   std::string title;
   std::map<std::string, double> truth;  ///< true values for the report (the demo's synthetic footage)
   std::string truth_source;
+  std::string uncertainty;  ///< the fit's --uncertainty (full or quick; empty: full)
   /// Called with each stage's name ("track", "identify", "fit", "report") as it starts, when given.
   std::function<void(const std::string& stage)> on_stage;
 };

@@ -163,8 +163,8 @@ def one_case(case, out, flexid):
                e_true=case["e_pa"], alpha_true=case["alpha"], e_fit=fj["youngs_modulus_pa"],
                e_std=fj["youngs_modulus_std_pa"], alpha_fit=fj["alpha_per_s"], alpha_std=fj["alpha_std_per_s"],
                e_white=fj["uncertainty"]["youngs_modulus_pa"]["white_noise_std"],
-               alpha_white=fj["uncertainty"]["alpha_per_s"]["white_noise_std"], fit_exit=fit.returncode,
-               id_exit=ident.returncode)
+               alpha_white=fj["uncertainty"]["alpha_per_s"]["white_noise_std"], exit_fit=fit.returncode,
+               exit_identify=ident.returncode)
     for e in ij.get("youngs_modulus_estimates", []):
         row[f"id_{e['method']}"] = e["youngs_modulus_pa"]
         row[f"id_{e['method']}_std"] = e["std_pa"]

@@ -120,7 +120,7 @@ std::string report_page(const ReportInput& in, const ReportData& d, const Figure
   if (!in.video.empty()) h << "<p>Footage: <code>" << html_escape(in.video) << "</code></p>\n";
   h << "<h2>Stages</h2>\n"
     << stage_table(d.stages) << "<h2>Parameters</h2>\n"
-    << parameter_table(d, in.truth, in.truth_source) << experiment_section(in, d);
+    << parameter_table(d, in.truth, in.truth_source) << uncertainty_table(d) << experiment_section(in, d);
   if (png_fallback)
     h << "<div class=\"note\">Interactive figures unavailable: "
       << html_escape(lib.problem.empty() ? "the charting library is empty" : lib.problem)

@@ -20,6 +20,10 @@ std::string stage_table(const std::vector<StageStatus>& stages);
 std::string parameter_table(const ReportData& d, const std::map<std::string, double>& truth,
                             const std::string& truth_source);
 
+/// FIT.json's uncertainty budget of E and alpha as a table (component, kind, std, share, the
+/// input's tolerance and whether it is the default); "" when the fit has none.
+std::string uncertainty_table(const ReportData& d);
+
 /// The whole page. `figures` in page order (their PNGs in `figures.dir`), `notes` what could not be drawn.
 std::string report_page(const ReportInput& in, const ReportData& d, const FigureSet& figures,
                         const std::vector<std::string>& notes);

@@ -160,12 +160,17 @@ void add_simulated_components(const ancf::Experiment<Model>& ex, const FitOption
   }
   for (const InputTolerance& t : spec_input_tolerances(ex.structure, o.uncertainty.tolerances)) {
     if (!(t.std > 0) || (t.name == "tip_mass_kg" && o.fit_tip_mass)) continue;
+    if (!o.uncertainty.structure_inputs) {
+      b->not_included.push_back(t.name + " (the structure's inputs were not simulated)");
+      continue;
+    }
     for (int sign : {1, -1}) {
       runs.push_back(ex);
       perturb_spec(&runs.back().structure, t.name, sign * t.std);
     }
     inputs.push_back(t);
   }
+  if (!o.uncertainty.refine_mesh) b->not_included.push_back("the discretisation (the mesh was not refined)");
   std::vector<std::string> errors;
   const std::vector<Eigen::VectorXd> r = residuals_of(runs, o, c, &errors);
   size_t k = 0;

@@ -140,7 +140,11 @@ void perturb_spec(ancf::PlateSpec* s, const std::string& name, double d) {
   if (name == "length_m") {
     s->length_m += d;
   } else if (name == "width_m") {
+    // The attachments across the width keep their place relative to it (a corner stays a corner).
+    const double k = (s->width_m + d) / s->width_m;
     s->width_m += d;
+    s->marker_attachment_m *= k;
+    if (s->tip_body) s->tip_body->attachment_m *= k;
   } else if (name == "thickness_m") {
     s->thickness_m += d;
   } else if (name == "density_kg_m3") {

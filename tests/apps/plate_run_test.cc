@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <set>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -64,6 +66,16 @@ TEST_F(PlateRun, SynthThenRunRecoversTheTruthThroughOneCamera) {
   EXPECT_EQ(fit["observation"], "camera");
   EXPECT_NEAR(fit["youngs_modulus_pa"].get<double>(), 2.0e11, 0.005 * 2.0e11);
   EXPECT_NEAR(fit["alpha_per_s"].get<double>(), 0.05, 0.1 * 0.05);
+  // The whole budget of a camera fit: the structure's inputs and the refined mesh are in it, the
+  // camera's own parameters are named as left out, and the truth lies within 2 sigma_total.
+  const nlohmann::json& u = fit["uncertainty"]["youngs_modulus_pa"];
+  std::set<std::string> names;
+  for (const auto& c : u["components"]) names.insert(c["name"].get<std::string>());
+  for (const char* n : {"statistical", "discretisation", "thickness_m", "width_m", "density_kg_m3", "frame_rate"})
+    EXPECT_TRUE(names.count(n)) << n;
+  EXPECT_NE(fit["uncertainty_method"]["not_included"].dump().find("camera"), std::string::npos);
+  EXPECT_LE(std::abs(fit["youngs_modulus_pa"].get<double>() - 2.0e11), 2 * fit["youngs_modulus_std_pa"].get<double>());
+  EXPECT_LE(std::abs(fit["alpha_per_s"].get<double>() - 0.05), 2 * fit["alpha_std_per_s"].get<double>());
   EXPECT_TRUE(fit["converged"].get<bool>());
   // The trace has the plate's z and the camera's pixels; the fitted pixels lie on the tracked ones
   // (rms below 0.3 px: MJPG and the oblique target's centroid, against ~20 px of motion).
@@ -125,7 +137,7 @@ TEST_F(PlateRun, TrackedTargetIsAtTheProjectedTruth) {
 TEST_F(PlateRun, DemoPlateRecoversTheBundledTruth) {
   if (sanitized()) GTEST_SKIP() << "a whole tracked and fitted plate clip: Release only";
   const fs::path out = dir_ / "demo";
-  ASSERT_EQ(flexid("demo --plate --out " + out.string() + " >" + (dir_ / "stdout.txt").string()), 0)
+  ASSERT_EQ(flexid("demo --plate --uncertainty quick --out " + out.string() + " >" + (dir_ / "stdout.txt").string()), 0)
       << slurp(dir_ / "err.txt");
   const nlohmann::json fit = nlohmann::json::parse(slurp(out / "fit.json"));
   EXPECT_NEAR(fit["youngs_modulus_pa"].get<double>(), 2.0e11, 0.005 * 2.0e11);

@@ -285,3 +285,35 @@ TEST_F(ReportHonesty, AStageNotAskedForIsNotRun) {
 }
 
 }  // namespace
+
+namespace {
+// A fit with a hand-made budget: 1.5 GPa of 2.0 from the diameter's default tolerance.
+const char* const kBudgetFit = R"({"youngs_modulus_pa": 2.0e11, "youngs_modulus_std_pa": 2.0e9,
+ "alpha_per_s": 0.02, "alpha_std_per_s": 0.001, "time_shift_s": 0.0, "rms_residual_m": 1e-4, "trusted": true,
+ "uncertainty": {
+   "youngs_modulus_pa": {"total": 2.0e9, "white_noise_std": 3.0e6, "components": [
+     {"name": "statistical", "kind": "A", "std": 4.0e8, "share": 0.04, "description": "the residuals' scatter"},
+     {"name": "diameter_m", "kind": "B", "std": 1.5e9, "share": 0.5625, "input_value": 1e-3, "input_std": 2e-6,
+      "input_unit": "m", "default": true, "default_rule": "0.2 % of the value", "description": "d"}]},
+   "alpha_per_s": {"total": 0.001, "white_noise_std": 1e-5, "components": [
+     {"name": "statistical", "kind": "A", "std": 0.0008, "share": 0.64, "description": "the residuals' scatter"},
+     {"name": "diameter_m", "kind": "B", "std": 0.0006, "share": 0.36, "input_value": 1e-3, "input_std": 2e-6,
+      "input_unit": "m", "default": true, "default_rule": "0.2 % of the value", "description": "d"}]}},
+ "uncertainty_method": {"not_included": ["the camera's intrinsics and pose"]}})";
+}  // namespace
+
+TEST_F(ReportHonesty, TheUncertaintyBudgetIsATableOfItsComponents) {
+  const std::string html = page(files(true, "y_m", kBudgetFit));
+  ASSERT_NE(html.find("<table class=\"budget\">"), std::string::npos);
+  const std::string d = row_of(html, "diameter_m");
+  // E 1.5 GPa, 56.25 % of the variance; alpha 0.0006 1/s, 36 %; the tolerance and that it is the default.
+  EXPECT_NE(d.find("<td>1.5</td><td>56 %</td><td>0.0006</td><td>36 %</td>"), std::string::npos) << d;
+  EXPECT_NE(d.find("2e-06 m (default: 0.2 % of the value)"), std::string::npos) << d;
+  EXPECT_NE(row_of(html, "statistical").find("<td>0.4</td><td>4 %</td>"), std::string::npos);
+  const std::string total = row_of(html, "total (root-sum-square)");
+  EXPECT_NE(total.find("<td>2</td><td>100 %</td><td>0.001</td>"), std::string::npos) << total;
+  EXPECT_NE(total.find("white-noise standard error alone: E 0.003 GPa"), std::string::npos) << total;
+  EXPECT_NE(html.find("Not in the budget: the camera's intrinsics and pose;"), std::string::npos);
+  // Without a budget (an earlier fit.json) there is no table.
+  EXPECT_EQ(page(files(true, "y_m", kUntrustedFit)).find("<table class=\"budget\">"), std::string::npos);
+}

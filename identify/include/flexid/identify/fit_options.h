@@ -61,6 +61,10 @@ struct FitOptions {
     /// The discretisation component: the residuals re-evaluated on a mesh twice as fine (the plate's
     /// twice in each direction) at the solution. Costs one simulation of that mesh.
     bool refine_mesh = true;
+    /// The structure's inputs (length, section, density, tip body) by two simulations each; false
+    /// leaves them out of the budget (and lists them as not included): the measurement's inputs and
+    /// the statistical part need no simulation.
+    bool structure_inputs = true;
     SpecTolerances tolerances;  ///< the type B inputs (not given: the defaults of tolerances.h)
     int bandwidth = -1;         ///< the robust covariance's lag window [samples]; < 0: chosen from the data
   } uncertainty;

@@ -34,6 +34,7 @@ add_library(flexid_cli STATIC
   report/html_text.cc
   report/numeric_csv.cc
   report/parameter_table.cc
+  report/uncertainty_table.cc
   report/provenance.cc
   report/report.cc
   report/report_data.cc
@@ -46,6 +47,7 @@ add_library(flexid_cli STATIC
   verb_run.cc
   verb_batch.cc
   verb_demo.cc
+  uncertainty_json.cc
   warnings_json.cc
   ${CMAKE_CURRENT_BINARY_DIR}/report/chart_assets.cc
   yaml_section.cc)

@@ -15,6 +15,7 @@
 #include "input_error.h"
 #include "option_checks.h"
 #include "verbs.h"
+#include "uncertainty_json.h"
 #include "warnings_json.h"
 
 namespace flexid::app {
@@ -72,6 +73,7 @@ identify::FitOptions fit_options(const ExperimentFile& ex, const FitArgs& a) {
   if (a.loss_scale_m) o.loss_scale_m = *a.loss_scale_m;
   if (a.max_iterations) o.max_iterations = *a.max_iterations;
   if (a.no_estimates) o.estimate_youngs_modulus = o.estimate_alpha = o.estimate_time_shift = false;
+  if (a.uncertainty == "quick") o.uncertainty.refine_mesh = o.uncertainty.structure_inputs = false;
   o.verbose = a.verbose;
   try {
     o.validate();
@@ -123,6 +125,7 @@ nlohmann::json fit_json(const identify::FitSummary& s, size_t samples) {
   j["simulations"] = {{"double", s.double_simulations}, {"jet", s.jet_simulations}, {"failed", s.failed_simulations}};
   j["seconds"] = {{"estimates", s.seconds_estimates}, {"least_squares", s.seconds_least_squares},
                   {"total", s.seconds_total}};
+  add_uncertainty(s.uncertainty, &j);
   j["report"] = s.brief_report();
   return j;
 }
@@ -145,6 +148,13 @@ TrackTable windowed(const TrackTable& table, const TimeWindow& w) {
 }
 
 }  // namespace
+
+void add_uncertainty_option(CLI::App* cmd, std::string* target) {
+  cmd->add_option("--uncertainty", *target,
+                  "full (default): the whole budget; quick: without simulating the structure's inputs and a finer "
+                  "mesh (docs/uncertainty.md)")
+      ->check(CLI::IsMember({"full", "quick"}));
+}
 
 FitRun fit_track(const ExperimentFile& ex, const TrackTable& full_table,
                  const std::optional<tracker::CameraCalibration>& calibration, const FitArgs& a) {
@@ -250,8 +260,10 @@ void run_fit(const FitArgs& a) {
   const identify::FitSummary& s = f.summary;
   for (const identify::Warning& w : s.warnings)
     if (w.severity == identify::Severity::kWarning) std::cerr << "flexid fit: warning: " << w.text << std::endl;
-  std::cerr << "flexid fit: E " << s.youngs_modulus_pa << " +- " << s.youngs_modulus_std_pa << " Pa, alpha "
-            << s.alpha_per_s << " +- " << s.alpha_std_per_s << " 1/s, " << s.iterations << " iterations, "
+  std::cerr << "flexid fit: E " << with_uncertainty(s.youngs_modulus_pa, s.youngs_modulus_std_pa, 1e9, "GPa")
+            << ", alpha " << with_uncertainty(s.alpha_per_s, s.alpha_std_per_s, 1.0, "1/s")
+            << (s.uncertainty.empty() ? " (statistical only)" : " (total uncertainty)") << ", " << s.iterations
+            << " iterations, "
             << s.seconds_total << " s" << (a.output.empty() ? "" : "; wrote " + a.output) << std::endl;
   if (!s.trusted()) throw UntrustedResult(identify::untrusted_reason(s.warnings));
 }
@@ -289,6 +301,7 @@ Verb add_fit(CLI::App& app) {
   cmd->add_option("--window", a->window,
                   "T0,T1: fit only the frames with T0 <= t_s <= T1 [s]; the experiment's release (t = 0) is at T0");
   cmd->add_flag("--no-estimates", a->no_estimates, "skip the period / lag / decay starting-value estimates");
+  add_uncertainty_option(cmd, &a->uncertainty);
   cmd->add_flag("-v,--verbose", a->verbose, "Ceres's iteration log on stdout");
   return {cmd, [a] { run_fit(*a); }};
 }

@@ -169,7 +169,8 @@ void write_cameras(std::ostream& o, const std::vector<tracker::PerspectiveCamera
 
 tracker::CameraCalibration read_calibration(const std::string& file) {
   std::vector<std::string> allowed = kPlanarKeys;
-  allowed.insert(allowed.end(), {"cameras", "reprojection_rms_px", "square_m"});
+  allowed.insert(allowed.end(), {"cameras", "reprojection_rms_px", "square_m", "scale_std_m_per_px", "point_std_px", "distance_m",
+                                 "distance_std_m", "points_px"});
   const YamlSection top(file, load_yaml_file(file), "", allowed);
   tracker::CameraCalibration c;
   if (top.has("cameras")) read_cameras(top, c);
@@ -179,6 +180,20 @@ tracker::CameraCalibration read_calibration(const std::string& file) {
     if (!(*c.reprojection_rms_px >= 0)) top.fail("reprojection_rms_px", "'reprojection_rms_px' must be a number >= 0");
   }
   if (top.has("square_m")) top.positive("square_m");
+  if (top.has("distance_m")) top.positive("distance_m");
+  for (const char* k : {"scale_std_m_per_px", "point_std_px", "distance_std_m"})
+    if (top.has(k) && !(top.number(k) >= 0)) top.fail(k, std::string("'") + k + "' must be a number >= 0");
+  if (top.has("points_px")) {
+    const YAML::Node p = top.node()["points_px"];
+    const std::string bad = "'points_px' must be [[u1, v1], [u2, v2]] (two pairs of pixel positions)";
+    if (!p.IsSequence() || p.size() != 2) top.fail("points_px", bad);
+    for (size_t i = 0; i < 2; ++i)
+      for (size_t j = 0; j < (p[i].IsSequence() && p[i].size() == 2 ? 2u : 0u); ++j) {
+        double x = 0;
+        if (!p[i][j].IsScalar() || !YAML::convert<double>::decode(p[i][j], x) || !std::isfinite(x)) top.fail("points_px", bad);
+      }
+    if (!p[0].IsSequence() || p[0].size() != 2 || !p[1].IsSequence() || p[1].size() != 2) top.fail("points_px", bad);
+  }
   return c;
 }
 

@@ -30,3 +30,10 @@ add_test(NAME report_chart_assets_without_npm
 add_test(NAME FootageModuleLinks
   COMMAND ${CMAKE_COMMAND} -DFLEXID=$<TARGET_FILE:flexid> -DMODULE=$<TARGET_FILE:flexid_footage>
           -P ${CMAKE_CURRENT_SOURCE_DIR}/footage_module_links_test.cmake)
+
+# Hostile input: the calibration from two points, limits before allocation, interrupted runs, and
+# the inputs the fuzzers found.
+flexid_test(test_apps_robust SOURCES
+  calibrate_points_test.cc
+  LIBS flexid_cli)
+add_dependencies(test_apps_robust flexid)

@@ -12,6 +12,7 @@ endif()
 option(FLEXID_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FLEXID_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FLEXID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FLEXID_FUZZ "Build only the libFuzzer harnesses of tests/fuzz (clang; scripts/fuzz.sh)" OFF)
 # FLEXID_PYTHON (the Python module): see python/CMakeLists.txt; ON when pybind11 and NumPy are found.
 
 include(GNUInstallDirs)
@@ -27,6 +28,11 @@ find_package(LAPACK REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
+
+if(FLEXID_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 add_subdirectory(ancf)
 add_subdirectory(identify)

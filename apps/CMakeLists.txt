@@ -9,6 +9,7 @@ add_library(flexid_cli STATIC
   experiment_yaml.cc
   fit_yaml.cc
   option_checks.cc
+  resource_limits.cc
   ruler_calibration.cc
   plate_yaml.cc
   scene_camera.cc

@@ -1,7 +1,10 @@
 #include "experiment_yaml.h"
 
+#include <cstdio>
+
 #include "experiment_sections.h"
 #include "input_error.h"
+#include "resource_limits.h"
 
 namespace flexid::app {
 
@@ -14,6 +17,10 @@ void read_simulation_section(const YamlSection& top, ancf::SimulationSettings* s
       sim->has("spectral_radius") ? sim->number_in("spectral_radius", 0.0, 1.0) : 0.9;
   if (!(settings->integrator.step_s <= settings->duration_s))
     sim->fail("step_s", "'simulation.step_s' must be at most 'simulation.duration_s' (default 10 s)");
+  const double steps = settings->duration_s / settings->integrator.step_s;
+  char what[160];
+  std::snprintf(what, sizeof what, "'simulation.duration_s' / 'simulation.step_s' = %.3g steps: the simulation", steps);
+  require_memory(sim->file(), sim->line_of(sim->has("duration_s") ? "duration_s" : "step_s"), steps * kBytesPerSimulatedStep, what);
 }
 
 void read_damping_section(const YamlSection& top, ancf::RayleighDamping* damping) {

@@ -239,7 +239,7 @@ Verb add_batch(CLI::App& app) {
       ->required();
   cmd->add_option("--out", a->out, "OUT: a run folder per experiment, summary.csv, summary.html")->required();
   CLI::Option* jobs = cmd->add_option("-j,--jobs", a->jobs, "experiments at a time (snakemake --cores; --jobs with --profile)")
-                          ->check(check::whole_at_least(1));
+                          ->check(check::whole_in(1, 1024));
   cmd->add_option("--profile", a->profile, "a Snakemake profile folder, e.g. the shipped workflow/profile/slurm");
   cmd->add_flag("-n,--dry-run", a->dry_run, "say what would run (snakemake --dry-run), run nothing");
   return {cmd, [a, jobs] {

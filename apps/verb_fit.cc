@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <variant>
 #include <iostream>
 #include <memory>
 
@@ -13,6 +14,7 @@
 #include "camera_observation.h"
 #include "fit_yaml.h"
 #include "input_error.h"
+#include "resource_limits.h"
 #include "option_checks.h"
 #include "verbs.h"
 #include "warnings_json.h"
@@ -145,6 +147,23 @@ TrackTable windowed(const TrackTable& table, const TimeWindow& w) {
 
 }  // namespace
 
+namespace {
+
+// The fit simulates up to the track's last t_s (plus the time shift's bound), several times over:
+// its steps' memory before the first simulation.
+void require_fit_memory(const ExperimentFile& ex, const TrackTable& table, const identify::FitOptions& o) {
+  double t_last = 0.0;
+  for (const double t : table.column("t_s"))
+    if (std::isfinite(t) && t > t_last) t_last = t;
+  const double step = std::visit([](const auto& e) { return e.simulation.integrator.step_s; }, ex.experiment);
+  const double steps = (t_last + o.max_time_shift_s) / step;
+  char what[200];
+  std::snprintf(what, sizeof what, "fitting up to t_s = %.6g s with simulation.step_s = %.3g s (%.3g steps, 4 paths kept)", t_last, step, steps);
+  require_memory(table.file, 0, 4.0 * steps * kBytesPerSimulatedStep, what);
+}
+
+}  // namespace
+
 FitRun fit_track(const ExperimentFile& ex, const TrackTable& full_table,
                  const std::optional<tracker::CameraCalibration>& calibration, const FitArgs& a) {
   const identify::FitOptions o = fit_options(ex, a);
@@ -162,6 +181,7 @@ FitRun fit_track(const ExperimentFile& ex, const TrackTable& full_table,
   // A plate is fitted in 3D when the track has z_m; through a camera, in its pixels.
   const bool with_z = ex.is_plate() && !camera && has_values(table, "z_m");
   FitRun run;
+  require_fit_memory(ex, table, o);
   run.measured = measured_path(table, !camera || has_values(table, "x_m"), with_z, camera != nullptr);
   std::unique_ptr<identify::Observation> observation;
   if (camera) {

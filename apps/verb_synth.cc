@@ -21,6 +21,7 @@
 #include "flexid/tracker/render.h"
 #include "flexid/tracker/video_writer.h"
 #include "input_error.h"
+#include "resource_limits.h"
 #include "option_checks.h"
 #include "scene_camera.h"
 #include "verbs.h"
@@ -56,12 +57,21 @@ tracker::CameraCalibration read_synth_calibration(const std::string& file, const
   return c;
 }
 
+// At most this many frames (1000 s at 10 kHz): more is a mistake in --fps or the duration.
+constexpr long kMaxSynthFrames = 10'000'000;
+
 tracker::RenderOptions render_options(const SynthArgs& a, const tracker::CameraCalibration& cal) {
   tracker::RenderOptions ro;
   ro.size = {a.width, a.height};
   if (cal.is_perspective() && cal.cameras.front().image_size.area() > 0 && !a.size_given)
     ro.size = cal.cameras.front().image_size;
   ro.supersample = a.supersample;
+  // The renderer's buffers: six float images at the supersampled size, four double ones at the frame's.
+  const double pixels = static_cast<double>(ro.size.width) * ro.size.height, ss = a.supersample;
+  require_memory(a.size_given ? "--width" : (cal.is_perspective() ? "--calibration" : "--width"), 0,
+                 pixels * (ss * ss * 6 * 4 + 4 * 8),
+                 std::to_string(ro.size.width) + "x" + std::to_string(ro.size.height) + " px frames at --supersample " +
+                     std::to_string(a.supersample) + ": rendering");
   ro.background_level = a.background;
   ro.read_noise = a.read_noise;
   ro.shot_noise = a.shot_noise;
@@ -147,7 +157,21 @@ template <class Model>
 void synth_experiment(ancf::Experiment<Model> ex, const tracker::CameraCalibration& cal, const SynthArgs& a,
                       const std::string& file) {
   const auto start = Clock::now();
-  if (a.duration_s > 0.0) ex.simulation.duration_s = a.duration_s;
+  if (a.duration_s > 0.0) {
+    ex.simulation.duration_s = a.duration_s;
+    const double steps = a.duration_s / ex.simulation.integrator.step_s;
+    char what[160];
+    std::snprintf(what, sizeof what, "the simulation of %g s in steps of simulation.step_s (%.3g steps)", a.duration_s, steps);
+    require_memory("--duration-s", 0, steps * kBytesPerSimulatedStep, what);
+  }
+  // Frames before anything is simulated (the exposure only shortens the count).
+  const double frames_planned = std::floor(ex.simulation.duration_s * a.fps) + 1;
+  if (frames_planned > static_cast<double>(kMaxSynthFrames)) {
+    char what[200];
+    std::snprintf(what, sizeof what, "%.3g frames (the duration %g s x --fps %g) are more than the %ld synth writes; shorten the footage "
+                  "(--duration-s) or lower --fps", frames_planned, ex.simulation.duration_s, a.fps, kMaxSynthFrames);
+    throw InputError("--fps", what);
+  }
   std::unique_ptr<tracker::FrameRenderer> renderer;
   try {
     renderer = std::make_unique<tracker::FrameRenderer>(render_options(a, cal));

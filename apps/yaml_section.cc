@@ -48,6 +48,10 @@ YamlSection::YamlSection(std::string file, YAML::Node node, std::string where, s
                                       " must be a mapping of keys to values");
   }
   for (const auto& kv : node_) {
+    if (!kv.first.IsScalar())  // "? [a, b]" or "? {x: 1}": YAML allows it, a flexid file never has it
+      throw InputError(file_, kv.first.Mark().line + 1,
+                       "a key " + (where_.empty() ? std::string("at the top") : "in '" + where_ + "'") +
+                           " is a list or a mapping; keys are plain names");
     const std::string key = kv.first.as<std::string>();
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     const std::string best = nearest_name(key, allowed, 3);

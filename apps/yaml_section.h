@@ -50,10 +50,11 @@ class YamlSection {
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
   const std::string& file() const { return file_; }
   const YAML::Node& node() const { return node_; }
+  /// `key`'s 1-based line (or the section's).
+  int line_of(const std::string& key) const;
 
  private:
   std::string qualified(const std::string& key) const { return where_.empty() ? key : where_ + "." + key; }
-  int line_of(const std::string& key) const;
   YAML::Node get(const std::string& key) const;
 
   std::string file_;

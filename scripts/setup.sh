@@ -7,6 +7,7 @@ PACKAGES="build-essential cmake pkg-config git
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 universal-ctags snakemake
+  clang-14 libclang-rt-14-dev
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
   ffmpeg
   gnuplot-nox fonts-dejavu-core chromium"

@@ -8,6 +8,7 @@
 
 #include "experiment_yaml.h"
 #include "input_error.h"
+#include "option_checks.h"
 #include "report/footage_facts.h"
 #include "report/provenance.h"
 #include "shape_overlays.h"
@@ -82,7 +83,7 @@ Verb add_report(CLI::App& app) {
   cmd->add_option("--experiment", a->experiment, "experiment.yaml (the beam shapes; stated on the page)");
   cmd->add_option("--calibration", a->calibration, "calibration.yaml (the beam shapes; stated on the page)");
   cmd->add_option("--video", a->video, "the footage (its first frame under the beam shapes; its header stated)");
-  cmd->add_option("--fps", a->fps, "the --fps the track was made with, stated on the page");
+  cmd->add_option("--fps", a->fps, "the --fps the track was made with, stated on the page")->check(check::positive());
   cmd->add_option("--truth", a->truth, "experiment.yaml with the true parameters, to compare with");
   cmd->add_option("--title", a->title, "page title")->capture_default_str();
   return {cmd, [a] {

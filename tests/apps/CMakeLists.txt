@@ -35,5 +35,7 @@ add_test(NAME FootageModuleLinks
 # the inputs the fuzzers found.
 flexid_test(test_apps_robust SOURCES
   calibrate_points_test.cc
+  limits_test.cc
+  fuzz_findings_test.cc
   LIBS flexid_cli)
 add_dependencies(test_apps_robust flexid)

@@ -58,6 +58,10 @@ PhotronHeader parse_cih(const std::string& text) {
   h.color_type = field(h, "Color Type");
   h.file_format = h.fields.count("File Format") ? h.fields["File Format"] : "MRaw";
   if (h.width <= 0 || h.height <= 0) throw std::invalid_argument("the .cih image size is not positive");
+  // 64 Mpx (e.g. 8192 x 8192), far beyond any high-speed camera: a frame buffer is allocated for it.
+  if (static_cast<long long>(h.width) * h.height > (1ll << 26))
+    throw std::invalid_argument("the .cih image size " + std::to_string(h.width) + " x " + std::to_string(h.height) +
+                                " px is more than 64 Mpx (the header is damaged?)");
   if (h.color_bit != 8 && h.color_bit != 12 && h.color_bit != 16)
     throw std::invalid_argument("the .cih 'Color Bit' is " + std::to_string(h.color_bit) + " (8, 12 or 16 supported)");
   if (h.color_bit == 12 && (static_cast<long>(h.width) * h.height) % 2 != 0)

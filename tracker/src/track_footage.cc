@@ -65,7 +65,8 @@ Track track_footage(const std::string& path, const FootageOptions& footage, cons
   if (!(t.info.fps > 0)) throw TrackingError(TrackingError::Reason::no_frame_rate, "the footage carries no frame rate");
   t.fps = t.info.fps;
   if (options.prefetch_depth > 0) reader = prefetch(std::move(reader), options.prefetch_depth);
-  if (t.info.frame_count > 0) t.rows.reserve(static_cast<size_t>(t.info.frame_count));
+  // The count a header announces, up to a million rows: a damaged header must not allocate for it.
+  if (t.info.frame_count > 0) t.rows.reserve(static_cast<size_t>(std::min<long>(t.info.frame_count, 1'000'000)));
   std::vector<AnyTracker> trackers;
   cv::Mat frame;
   try {

@@ -1,0 +1,2 @@
+# flehi
+? imdocalibrate --.md's cam@eras: formc = R X_rrigi

@@ -6,6 +6,7 @@ add_library(flexid_cli STATIC
   camera_observation.cc
   cli_errors.cc
   edit_distance.cc
+  interrupt.cc
   experiment_yaml.cc
   fit_yaml.cc
   option_checks.cc

@@ -1,7 +1,7 @@
 // flexid: one binary, a table of subcommands (COLMAP-style). Bad input ends in a one-line error
 // on stderr and exit code 2 (a command-line mistake: apps/cli_errors.h); no output file is left
-// half-written (apps/atomic_file.h). A result that is written but cannot be trusted ends in a
-// one-line reason and exit code 3.
+// half-written (apps/atomic_file.h), not even on SIGINT/SIGTERM (exit 130/143, apps/interrupt.h).
+// A result that is written but cannot be trusted ends in a one-line reason and exit code 3.
 #include <exception>
 #include <iostream>
 #include <string>
@@ -11,6 +11,7 @@
 
 #include "cli_errors.h"
 #include "input_error.h"
+#include "interrupt.h"
 #include "verbs.h"
 
 namespace {
@@ -23,6 +24,7 @@ std::string one_line(std::string msg) {
 
 int main(int argc, char** argv) {
   using namespace flexid::app;
+  install_interrupt_handlers();
   CLI::App app{"flexid: high-speed footage of a flexible structure to validated material and damping parameters"};
   app.require_subcommand(1);
   app.fallthrough(false);

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
+#include <sstream>
+
+#include "atomic_file.h"
 
 namespace flexid::app::report {
 
@@ -17,7 +19,7 @@ std::string shell_quote(const std::string& p) {
 }  // namespace
 
 void Gnuplot::write_data(const std::string& name, const std::vector<std::vector<double>>& cols) const {
-  std::ofstream o(dir_ / name);
+  std::ostringstream o;
   const size_t n = cols.empty() ? 0 : cols[0].size();
   for (size_t i = 0; i < n; ++i) {
     for (size_t c = 0; c < cols.size(); ++c) {
@@ -30,6 +32,7 @@ void Gnuplot::write_data(const std::string& name, const std::vector<std::vector<
     }
     o << '\n';
   }
+  write_file_atomically((dir_ / name).string(), o.str());
 }
 
 void Gnuplot::plot(const std::string& png, const std::string& commands, int width, int height) {
@@ -41,7 +44,7 @@ void Gnuplot::plot(const std::string& png, const std::string& commands, int widt
 }
 
 void Gnuplot::run(std::vector<std::string>* pngs, std::vector<std::string>* notes) const {
-  std::ofstream(dir_ / "figures.gp") << script_.str();
+  write_file_atomically((dir_ / "figures.gp").string(), script_.str());
   if (pngs_.empty()) return;
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     notes->push_back("PNG figures: gnuplot is not installed (scripts/setup.sh installs gnuplot-nox); the data "

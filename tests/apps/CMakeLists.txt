@@ -37,5 +37,6 @@ flexid_test(test_apps_robust SOURCES
   calibrate_points_test.cc
   limits_test.cc
   fuzz_findings_test.cc
+  interrupt_test.cc
   LIBS flexid_cli)
 add_dependencies(test_apps_robust flexid)

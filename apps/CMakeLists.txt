@@ -42,6 +42,7 @@ add_library(flexid_cli STATIC
   report/report_data.cc
   report/report_page.cc
   report/report_warnings.cc
+  report/segment_marks.cc
   report/time_series.cc
   report/vega_spec.cc
   report/verb_report.cc

@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "report/figures.h"
+#include "report/segment_marks.h"
 #include "report/vega_spec.h"
 
 namespace flexid::app::report {
@@ -10,16 +11,24 @@ using json = nlohmann::json;
 
 namespace {
 
-json top_panel(const json& rows) {
-  json top = {{"width", 860}, {"height", 300}};
-  top["data"] = {{"values", rows}};
-  top["mark"] = {{"type", "line"}, {"strokeWidth", 1.3}};
-  top["params"] = zoom_param();
+// The paths; with identify's free decays, a layer of them underneath (segment_marks.h).
+json top_panel(const json& rows, const std::vector<Segment>& segments) {
+  json line = {{"data", {{"values", rows}}}, {"mark", {{"type", "line"}, {"strokeWidth", 1.3}}}, {"params", zoom_param()}};
   json enc = {{"x", quantitative("t", "t [s]")}, {"y", quantitative("mm", "position [mm]")}};
   encode_series(&enc, {"x measured", "x fitted", "y measured", "y fitted"},
                 {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"}, {false, true, false, true});
   enc["tooltip"] = {{{"field", "t"}, {"format", ".4f"}}, {{"field", "mm"}, {"format", ".3f"}}, {{"field", "series"}}};
-  top["encoding"] = enc;
+  line["encoding"] = enc;
+  json top = {{"width", 860}, {"height", 300}};
+  const json marks = segment_layers(segments);
+  if (marks.empty()) {
+    top.update(line);
+    return top;
+  }
+  json layers = marks;
+  layers.push_back(line);
+  top["layer"] = layers;
+  top["resolve"] = {{"scale", {{"color", "independent"}}}};
   return top;
 }
 
@@ -74,7 +83,7 @@ void add_path_time_figure(const ReportData& d, FigureSet* out) {
   json spec = base_spec(860, 300);
   spec.erase("width");
   spec.erase("height");
-  json vc = json::array({top_panel(rows)});
+  json vc = json::array({top_panel(rows, d.segments)});
   if (!res.empty()) vc.push_back(residual_panel(res));
   spec["vconcat"] = vc;
   spec["resolve"] = {{"scale", {{"color", "independent"}}}};
@@ -91,10 +100,12 @@ void add_path_time_figure(const ReportData& d, FigureSet* out) {
     ry.push_back(ym.back() - yf.back());
   }
   out->gnuplot.write_data("fig8_path_time.dat", {p.t, xm, xf, ym, yf, rx, ry});
+  if (!d.segments.empty()) fg.caption += " Shaded: the free decays identify found, a line where each began and ended (the legend names why).";
+  out->figures.back().caption = fg.caption;
   out->gnuplot.plot("fig8_path_time.png",
-                    p.fitted ? std::string(kFitted)
+                    segment_gnuplot(d.segments) + (p.fitted ? std::string(kFitted)
                              : std::string("set title 'Measured tip path'\nset xlabel 't [s]'\nset ylabel "
-                                           "'position [mm]'\n") + kMeasured);
+                                           "'position [mm]'\n") + kMeasured));
 }
 
 }  // namespace flexid::app::report

@@ -220,6 +220,19 @@ void read_modes(ReportData* d) {
   if (!d->modes.empty()) d->f1 = d->modes[0].f;
 }
 
+// identify.json's free decays; an entry without a finite span (start_s <= end_s) is left out.
+void read_segments(ReportData* d) {
+  const json& id = d->id;
+  if (!(id.is_object() && id.contains("segments") && id["segments"].is_array())) return;
+  const auto text = [](const json& j, const char* key) { return j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : ""; };
+  for (const json& j : id["segments"]) {
+    if (!j.is_object()) continue;
+    Segment s{json_number(j, "start_s"), json_number(j, "end_s"), text(j, "start"), text(j, "end"),
+              j.contains("headline") && j["headline"] == true};
+    if (std::isfinite(s.start_s) && std::isfinite(s.end_s) && s.start_s <= s.end_s) d->segments.push_back(s);
+  }
+}
+
 }  // namespace
 
 ReportData read_report_data(const ReportInput& in) {
@@ -243,6 +256,7 @@ ReportData read_report_data(const ReportInput& in) {
   if (!d.fit_trust.trusted) stage_note(&d.stages, "fit", "untrusted", d.fit_trust.reason);
   read_track_signals(&d);
   read_modes(&d);
+  read_segments(&d);
   if (d.fit.is_object()) {
     if (d.fit.contains("model") && d.fit["model"] == "plate") d.plate = true;
     if (json_number(d.fit, "dimensions") == 3) d.plate = true;

@@ -91,6 +91,15 @@ struct PixelPath {
   size_t size() const { return t.size(); }
 };
 
+/// One free decay identify found (identify.json `segments[]`, identify/free_decays.h), in the
+/// track's time: its span and what began it (`record start`, `release`, `after an event`) and ended it
+/// (`record end`, `noise floor`, `another event`).
+struct Segment {
+  double start_s = kNaN, end_s = kNaN;
+  std::string start, end;
+  bool headline = false;  ///< the one identify's result is of
+};
+
 struct ReportData {
   std::vector<StageStatus> stages;  ///< the input's, with the stage files' problems added
   std::vector<std::string> notes;   ///< what could not be read besides a stage (the trace)
@@ -106,6 +115,7 @@ struct ReportData {
   double f1 = kNaN;  ///< the first mode's frequency [Hz]
   TipPath path;
   PixelPath pixels;
+  std::vector<Segment> segments;  ///< identify.json's `segments[]` (valid entries, in its order)
   bool plate = false;  ///< fit.json says "model": "plate" (or 3 dimensions), or the trace has z_fit_m
 };
 

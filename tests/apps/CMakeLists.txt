@@ -38,5 +38,6 @@ flexid_test(test_apps_robust SOURCES
   limits_test.cc
   fuzz_findings_test.cc
   interrupt_test.cc
-  LIBS flexid_cli)
+  report_segments_test.cc
+  LIBS flexid_cli flexid_footage_builtin)
 add_dependencies(test_apps_robust flexid)

@@ -2,11 +2,12 @@
 # Builds the libFuzzer harnesses (tests/fuzz, FLEXID_FUZZ=ON, clang-14) in build/fuzz and runs each
 # for SECONDS (default 20) from its seed corpus in tests/fuzz/corpus/ (the inputs it finds kept in
 # build/fuzz/corpus/). Fails on the first harness that crashes: the input is in build/fuzz/findings/.
-# FUZZ_JOBS=N runs N harnesses at a time (default 2); FUZZ_RUNS=N stops each after N executions instead.
+# FUZZ_JOBS=N runs N harnesses at a time (default 2); FUZZ_RUNS=N stops each after N executions
+# instead; FUZZ_BUILD=DIR builds elsewhere.
 set -eu
 cd "$(dirname "$0")/.."
 SECONDS_EACH="${1:-20}"
-BUILD=build/fuzz
+BUILD="${FUZZ_BUILD:-build/fuzz}"
 CXX_CLANG="$(command -v clang++-14 || command -v clang++)"
 cmake -S . -B "$BUILD" -DFLEXID_FUZZ=ON -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$CXX_CLANG" >/dev/null
 cmake --build "$BUILD" -j2 >/dev/null

@@ -6,9 +6,12 @@ add_library(flexid_cli STATIC
   camera_observation.cc
   cli_errors.cc
   edit_distance.cc
+  interrupt.cc
   experiment_yaml.cc
   fit_yaml.cc
   option_checks.cc
+  resource_limits.cc
+  ruler_calibration.cc
   plate_yaml.cc
   scene_camera.cc
   structure_geometry.cc
@@ -40,6 +43,7 @@ add_library(flexid_cli STATIC
   report/report_data.cc
   report/report_page.cc
   report/report_warnings.cc
+  report/segment_marks.cc
   report/time_series.cc
   report/vega_spec.cc
   report/verb_report.cc

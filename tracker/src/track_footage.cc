@@ -69,7 +69,8 @@ Track track_footage(const std::string& path, const FootageOptions& footage, cons
   // RepeatedFrames keeps the previous frame: prefetched frames are copies of their own.
   const bool own_buffers = options.prefetch_depth > 0 || reader->fresh_frames();
   if (options.prefetch_depth > 0) reader = prefetch(std::move(reader), options.prefetch_depth);
-  if (t.info.frame_count > 0) t.rows.reserve(static_cast<size_t>(t.info.frame_count));
+  // The count a header announces, up to a million rows: a damaged header must not allocate for it.
+  if (t.info.frame_count > 0) t.rows.reserve(static_cast<size_t>(std::min<long>(t.info.frame_count, 1'000'000)));
   std::vector<AnyTracker> trackers;
   RepeatedFrames repeats(t.info.bit_depth);
   cv::Mat frame;

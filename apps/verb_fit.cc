@@ -282,7 +282,12 @@ void run_fit(const FitArgs& a) {
     if (w.severity == identify::Severity::kWarning) std::cerr << "flexid fit: warning: " << w.text << std::endl;
   std::cerr << "flexid fit: E " << with_uncertainty(s.youngs_modulus_pa, s.youngs_modulus_std_pa, 1e9, "GPa")
             << ", alpha " << with_uncertainty(s.alpha_per_s, s.alpha_std_per_s, 1.0, "1/s")
-            << (s.uncertainty.empty() ? " (statistical only)" : " (total uncertainty)") << ", " << s.iterations
+            << (s.uncertainty.empty()                  ? " (white-noise standard errors only)"
+                : s.uncertainty.not_included.empty() ? " (total uncertainty)"
+                                                       : " (total uncertainty; " +
+                                                             std::to_string(s.uncertainty.not_included.size()) +
+                                                             " source(s) not included, see FIT.json)")
+            << ", " << s.iterations
             << " iterations, "
             << s.seconds_total << " s" << (a.output.empty() ? "" : "; wrote " + a.output) << std::endl;
   if (!s.trusted()) throw UntrustedResult(identify::untrusted_reason(s.warnings));

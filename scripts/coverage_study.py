@@ -154,17 +154,22 @@ def one_case(case, out, flexid):
         f.write(calibration_yaml(MPP, ORIGIN_PX, 0.0))
     (track_rendered if case["kind"] == "rendered" else track_simulated)(case, d, flexid, fps, duration)
     fit = run([flexid, "fit", f"{d}/nominal.yaml", f"{d}/track.csv", "-o", f"{d}/fit.json"])
-    ident = run([flexid, "identify", f"{d}/track.csv", "--experiment", f"{d}/nominal.yaml", "-o", f"{d}/id.json"])
+    try:
+        ident = run([flexid, "identify", f"{d}/track.csv", "--experiment", f"{d}/nominal.yaml", "-o", f"{d}/id.json"])
+        with open(f"{d}/id.json") as f:
+            ij = json.load(f)
+        identify_exit = ident.returncode
+    except RuntimeError as e:  # counted, not hidden: the summary reports identify's failures
+        print(f"case {case['index']}: {e}", file=sys.stderr)
+        ij, identify_exit = {}, 2
     with open(f"{d}/fit.json") as f:
         fj = json.load(f)
-    with open(f"{d}/id.json") as f:
-        ij = json.load(f)
     row = dict(case=case["index"], kind=case["kind"], codec=case["codec"] if case["kind"] == "rendered" else "",
                e_true=case["e_pa"], alpha_true=case["alpha"], e_fit=fj["youngs_modulus_pa"],
                e_std=fj["youngs_modulus_std_pa"], alpha_fit=fj["alpha_per_s"], alpha_std=fj["alpha_std_per_s"],
                e_white=fj["uncertainty"]["youngs_modulus_pa"]["white_noise_std"],
                alpha_white=fj["uncertainty"]["alpha_per_s"]["white_noise_std"], exit_fit=fit.returncode,
-               exit_identify=ident.returncode)
+               exit_identify=identify_exit)
     for e in ij.get("youngs_modulus_estimates", []):
         row[f"id_{e['method']}"] = e["youngs_modulus_pa"]
         row[f"id_{e['method']}_std"] = e["std_pa"]
@@ -206,9 +211,14 @@ def main():
     for m in sorted({k[3:] for r in rows for k in r if k.startswith("id_") and not k.endswith("_std")}):
         have = [r for r in rows if f"id_{m}" in r]
         summary[f"identify_{m}"] = summarise(have, f"id_{m}", "e_true", f"id_{m}_std")
+    summary["identify_failures"] = sum(r["exit_identify"] == 2 for r in rows)
+    summary["fit_untrusted"] = sum(r["exit_fit"] == 3 for r in rows)
     with open(f"{a.out}/summary.json", "w") as f:
         json.dump(summary, f, indent=2)
     for k, v in summary.items():
+        if not isinstance(v, dict):
+            print(f"{k}: {v}")
+            continue
         print(f"{k:45s} n {v['n']:3d}  |err| <= 2 sigma: {100 * v['within_2_sigma']:5.1f} %   "
               f"median sigma/|err| {v['median_sigma_over_error']:8.2f}")
     ok = all(summary[k]["within_2_sigma"] >= 0.9 and summary[k]["median_sigma_over_error"] <= 5

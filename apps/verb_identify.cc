@@ -145,10 +145,15 @@ void add_modulus(const ExperimentFile& ex, const identify::FittedMode& m1, json*
   (*j)["youngs_modulus_estimates"] = ej;
   warn_modulus(*warnings, best.youngs_modulus_pa, best.method, warnings);
   if (!ex.is_plate()) {
-    const identify::SpecTolerances& t = ex.tolerances;
-    (*j)["tolerances"] = {{"length_m", t.length_m}, {"diameter_m", t.diameter_m}, {"width_m", t.width_m},
-                          {"thickness_m", t.thickness_m}, {"density_kg_m3", t.density_kg_m3},
-                          {"tip_mass_kg", t.tip_mass_kg}};
+    // The tolerances E's standard error used, resolved: the given ones and the defaults.
+    json tol = json::object(), defaults = json::array();
+    const auto& beam = std::get<ancf::BeamExperiment>(ex.experiment).structure;
+    for (const identify::InputTolerance& t : identify::spec_input_tolerances(beam, ex.tolerances)) {
+      tol[t.name] = t.std;
+      if (t.defaulted) defaults.push_back(t.name);
+    }
+    (*j)["tolerances"] = tol;
+    (*j)["tolerance_defaults"] = defaults;
   }
 }
 

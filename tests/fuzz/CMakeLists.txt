@@ -18,6 +18,7 @@ add_library(flexid_fuzz_support STATIC
   ${PROJECT_SOURCE_DIR}/ancf/src/plate_element_forces.cc
   ${PROJECT_SOURCE_DIR}/ancf/src/plate_residual.cc
   ${PROJECT_SOURCE_DIR}/identify/src/fit_unknowns.cc
+  ${PROJECT_SOURCE_DIR}/identify/src/tolerances.cc
   ${PROJECT_SOURCE_DIR}/tracker/src/calibration.cc
   ${PROJECT_SOURCE_DIR}/tracker/src/camera_model.cc
   ${PROJECT_SOURCE_DIR}/tracker/src/perspective_camera.cc

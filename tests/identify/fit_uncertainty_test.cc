@@ -87,8 +87,11 @@ TEST(FitUncertainty, InputSensitivitiesMatchWholeRefits) {
     return Refits{p.youngs_modulus_pa, m.youngs_modulus_pa, p.alpha_per_s, m.alpha_per_s};
   };
   expect_matches(s, "length_m", both(refit_spec("length_m", 4e-4), refit_spec("length_m", -4e-4)));
-  expect_matches(s, "tip_mass_kg", both(refit_spec("tip_mass_kg", 2e-5), refit_spec("tip_mass_kg", -2e-5)));
-  expect_matches(s, "frame_rate", both(refit_track(1 + 1e-3, 1.0), refit_track(1 - 1e-3, 1.0)));
+  // The sanitized build checks one simulated and one measurement input (each refit is ~10 s there).
+  if (!testing::sanitized()) {
+    expect_matches(s, "tip_mass_kg", both(refit_spec("tip_mass_kg", 2e-5), refit_spec("tip_mass_kg", -2e-5)));
+    expect_matches(s, "frame_rate", both(refit_track(1 + 1e-3, 1.0), refit_track(1 - 1e-3, 1.0)));
+  }
   expect_matches(s, "scale", both(refit_track(1.0, 1 + 2e-3), refit_track(1.0, 1 - 2e-3)));
   // The total is the root-sum-square of the components, and the inputs dominate the white noise.
   const Eigen::VectorXd total = s.uncertainty.total();
@@ -99,7 +102,6 @@ TEST(FitUncertainty, InputSensitivitiesMatchWholeRefits) {
 TEST(FitUncertainty, DiscretisationMatchesARefitOnTheRefinedMesh) {
   // A track from a 16-element beam fitted with 4 elements: the component (one linearised step on
   // 8 elements) against the 8-element refit, within 10 % (the linearisation of a 0.1 % shift).
-  const bool quick = testing::sanitized();
   const ancf::BeamExperiment truth = testing::paper_case(16, 3.0);
   const MeasuredPath track = testing::synthetic_track(truth, 100.0, 3.0, 0.0, 1e-4, 2);
   FitOptions o = exact_inputs();
@@ -112,7 +114,6 @@ TEST(FitUncertainty, DiscretisationMatchesARefitOnTheRefinedMesh) {
               fine.youngs_modulus_pa, de, ce);
   EXPECT_NEAR(ce, de, 0.1 * std::abs(de));
   EXPECT_GT(std::abs(de), 1e-4 * coarse.youngs_modulus_pa) << "the mesh must matter for the test to mean something";
-  (void)quick;
 }
 
 // Adds AR(1) noise (innovation std s, coefficient rho) to x and y.
@@ -135,8 +136,10 @@ TEST(FitUncertainty, StatisticalPartMatchesTheScatterOfRepeatedFits) {
   // Tracker-like noise correlated over ~10 frames (rho 0.9 at 100 fps): the white-noise standard
   // error of E is ~3.5 times too small. Over N realisations the robust one must be within
   // [0.65, 1.5] of the fitted E's scatter (the scatter's own relative std is 1/sqrt(2(N-1)): 13 %
-  // for N = 30, 25 % for the sanitized build's N = 8; the estimator's bias a few %).
-  const int N = testing::sanitized() ? 8 : 30;
+  // for N = 30; the estimator's bias a few %).
+  // A statistical check needs its 30 fits; the sanitizers see the same code in the tests above.
+  if (testing::sanitized()) GTEST_SKIP() << "30 fits: Release only";
+  const int N = 30;
   const ancf::BeamExperiment truth = testing::paper_case(4, 3.0);
   const MeasuredPath clean = testing::synthetic_track(truth, 100.0, 3.0, 0.0, 0.0, 0);
   const FitOptions o = exact_inputs();

@@ -17,18 +17,15 @@ double read_tolerance(const YamlSection& s, const std::string& key, const std::s
 }
 
 namespace {
-double tolerance(const YamlSection& s, const std::string& key, const std::string& where) {
-  return read_tolerance(s, key, where);
-}
 
 ancf::CrossSection read_section(const YamlSection& beam, identify::SpecTolerances* tol) {
   const YamlSection cs = beam.section("cross_section", {"shape", "diameter_m", "width_m", "thickness_m",
                                                         "diameter_tolerance_m", "width_tolerance_m",
                                                         "thickness_tolerance_m"});
   const std::string shape = cs.text("shape");
-  tol->diameter_m = tolerance(cs, "diameter_tolerance_m", "beam.cross_section.");
-  tol->width_m = tolerance(cs, "width_tolerance_m", "beam.cross_section.");
-  tol->thickness_m = tolerance(cs, "thickness_tolerance_m", "beam.cross_section.");
+  tol->diameter_m = read_tolerance(cs, "diameter_tolerance_m", "beam.cross_section.");
+  tol->width_m = read_tolerance(cs, "width_tolerance_m", "beam.cross_section.");
+  tol->thickness_m = read_tolerance(cs, "thickness_tolerance_m", "beam.cross_section.");
   if (shape == "circle") return ancf::CrossSection::circle(cs.positive("diameter_m"));
   if (shape == "rectangle") return ancf::CrossSection::rectangle(cs.positive("width_m"), cs.positive("thickness_m"));
   cs.fail("shape", "'beam.cross_section.shape' must be circle or rectangle, not '" + shape + "'");
@@ -47,17 +44,17 @@ ancf::CantileverSpec read_beam_spec(const YamlSection& top, identify::SpecTolera
   b.youngs_modulus_pa = beam.positive("youngs_modulus_pa");
   b.elements = beam.integer_in_or("elements", 1, 4096, 8);
   b.clamp_angle_rad = beam.number_or("clamp_angle_deg", 0.0) * M_PI / 180.0;
-  tol->length_m = tolerance(beam, "length_tolerance_m", "beam.");
-  tol->density_kg_m3 = tolerance(beam, "density_tolerance_kg_m3", "beam.");
+  tol->length_m = read_tolerance(beam, "length_tolerance_m", "beam.");
+  tol->density_kg_m3 = read_tolerance(beam, "density_tolerance_kg_m3", "beam.");
   if (auto tip = top.optional_section("tip_body", {"mass_kg", "com_offset_m", "inertia_kg_m2", "mass_tolerance_kg",
                                                    "com_offset_tolerance_m", "inertia_tolerance_kg_m2"})) {
     ancf::TipBodySpec t;
     t.mass_kg = tip->non_negative("mass_kg");
     t.com_offset_m = tip->vector2_or("com_offset_m", Eigen::Vector2d::Zero());
     t.inertia_kg_m2 = tip->non_negative_or("inertia_kg_m2", 0.0);
-    tol->tip_mass_kg = tolerance(*tip, "mass_tolerance_kg", "tip_body.");
-    tol->tip_offset_m = tolerance(*tip, "com_offset_tolerance_m", "tip_body.");
-    tol->tip_inertia_kg_m2 = tolerance(*tip, "inertia_tolerance_kg_m2", "tip_body.");
+    tol->tip_mass_kg = read_tolerance(*tip, "mass_tolerance_kg", "tip_body.");
+    tol->tip_offset_m = read_tolerance(*tip, "com_offset_tolerance_m", "tip_body.");
+    tol->tip_inertia_kg_m2 = read_tolerance(*tip, "inertia_tolerance_kg_m2", "tip_body.");
     b.tip_body = t;
   }
   b.marker_offset_m = top.vector2_or("marker_offset_m", Eigen::Vector2d::Zero());

@@ -19,7 +19,7 @@ void add_uncertainty(const identify::UncertaintyBudget& b, nlohmann::json* j) {
     for (size_t c = 0; c < b.components.size(); ++c) {
       const identify::UncertaintyComponent& k = b.components[c];
       nlohmann::json e = {{"name", k.name}, {"kind", k.kind}, {"std", number(std::abs(k.std[i]))},
-                          {"share", number(b.share(c, i))}, {"description", k.description}};
+                          {"share", number(b.share(c, i, total))}, {"description", k.description}};
       if (k.kind == "B") {
         e["input_value"] = number(k.input_value);
         e["input_std"] = number(k.input_std);

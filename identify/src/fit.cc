@@ -66,10 +66,9 @@ FitSummary fit_whole_track(const ancf::Experiment<Model>& ex, const MeasuredPath
   const std::unique_ptr<FitModel> model = make_fit_model(ex, track, o, L, obs);
   LeastSquares solver(*model, o, &x);
   solver.solve();
-  summarise_solution(*model, solver, o, x, x_start, x_initial,
-                     internal_units(L, ex.structure.reference_youngs_modulus_pa(), tip_mass(ex)), &sum);
-  add_uncertainty_budget(ex, o, *model, x, internal_units(L, ex.structure.reference_youngs_modulus_pa(), tip_mass(ex)),
-                         &sum);
+  const Eigen::VectorXd unit = internal_units(L, ex.structure.reference_youngs_modulus_pa(), tip_mass(ex));
+  summarise_solution(*model, solver, o, x, x_start, x_initial, unit, &sum);
+  add_uncertainty_budget(ex, o, *model, x, unit, &sum);
   if (model->failed_simulations > 0)
     sum.estimate_log.push_back(std::to_string(model->failed_simulations) +
                                " trial steps were rejected because the simulation failed: " + model->first_failure);

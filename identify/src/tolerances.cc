@@ -88,8 +88,7 @@ std::vector<InputTolerance> spec_input_tolerances(const ancf::PlateSpec& s, cons
                              kTipOffsetM, "0.5 mm"));
     // The inertia as a factor: 1 +- the relative tolerance of its largest entry.
     const double j = tip->inertia_kg_m2.cwiseAbs().maxCoeff();
-    InputTolerance in = relative("tip_inertia_kg_m2", "kg m^2", j, t.tip_inertia_kg_m2, kRelInertia);
-    out.push_back(in);
+    out.push_back(relative("tip_inertia_kg_m2", "kg m^2", j, t.tip_inertia_kg_m2, kRelInertia));
   }
   return out;
 }

@@ -24,8 +24,8 @@ Eigen::MatrixXd UncertaintyBudget::covariance() const {
   return C;
 }
 
-double UncertaintyBudget::share(size_t c, int p) const {
-  const double t = total()[p];
+double UncertaintyBudget::share(size_t c, int p, const Eigen::VectorXd& total) const {
+  const double t = total[p];
   return t > 0 ? std::pow(components[c].std[p] / t, 2) : 0.0;
 }
 

@@ -40,8 +40,9 @@ struct UncertaintyBudget {
   Eigen::VectorXd total() const;
   /// The total covariance: the statistical one plus c c^T of every other (independent) component.
   Eigen::MatrixXd covariance() const;
-  /// The share of the total variance of parameter p that component c explains, in [0, 1].
-  double share(size_t c, int p) const;
+  /// The share of the total variance of parameter p that component c explains, in [0, 1], given
+  /// total() (computed once by callers that ask for many shares).
+  double share(size_t c, int p, const Eigen::VectorXd& total) const;
   const UncertaintyComponent* find(const std::string& component) const;
 };
 

@@ -21,6 +21,7 @@ add_library(flexid_cli STATIC
   verb_fit.cc
   verb_simulate.cc
   verb_track.cc
+  identify_budget.cc
   verb_identify.cc
   verb_synth.cc
   report/experiment_section.cc

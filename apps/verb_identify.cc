@@ -12,9 +12,10 @@
 
 #include "atomic_file.h"
 #include "experiment_yaml.h"
+#include "identify_budget.h"
 #include "flexid/identify/free_decays.h"
 #include "flexid/identify/modal_identification.h"
-#include "flexid/identify/modulus_estimates.h"
+#include "flexid/identify/mode_budget.h"
 #include "flexid/identify/plausibility.h"
 #include "flexid/identify/rayleigh_estimate.h"
 #include "input_error.h"
@@ -113,31 +114,15 @@ void warn_modulus(const std::vector<Warning>& mode_warnings, double e_pa, const 
   if (auto w = identify::implausible_modulus(e_pa, "identify (" + method + ")")) warnings->push_back(*w);
 }
 
-// E from f1 by every method that applies to the experiment (identify/modulus_estimates.h).
-void add_modulus(const ExperimentFile& ex, const identify::FittedMode& m1, json* j, std::vector<Warning>* warnings) {
-  std::vector<identify::ModulusEstimate> est;
-  try {
-    est = identify::youngs_modulus_estimates(ex.experiment, m1.f_hz, m1.f_std_hz, ex.tolerances);
-  } catch (const std::exception& e) {
-    if (ex.is_plate()) {
-      warnings->push_back({"modulus_failed", Severity::kWarning,
-                           std::string("the plate's Young's modulus failed (") + e.what() + ")", "youngs_modulus_pa"});
-      return;
-    }
-    warnings->push_back({"modulus_failed", Severity::kWarning,
-                         std::string("gravity-aware Young's modulus failed (") + e.what() +
-                             "); the formula estimates are reported",
-                         "youngs_modulus_pa"});
-    ancf::BeamExperiment no_g = std::get<ancf::BeamExperiment>(ex.experiment);
-    no_g.structure.gravity_m_s2.setZero();
-    est = identify::youngs_modulus_estimates(no_g.structure, m1.f_hz, m1.f_std_hz, ex.tolerances);
-  }
+// E by every method that applies to the experiment, each with its budget (identify_budget.h).
+void add_modulus(const ExperimentFile& ex, const std::vector<identify::ModulusEstimate>& est, json* j,
+                 std::vector<Warning>* warnings) {
   if (est.empty()) return;
   json ej = json::array();
   for (const auto& e : est)
     ej.push_back({{"method", e.method}, {"description", e.description}, {"youngs_modulus_pa", e.youngs_modulus_pa},
                   {"std_pa", e.std_pa}, {"std_from_frequency_pa", e.std_from_frequency_pa},
-                  {"std_from_geometry_pa", e.std_from_geometry_pa}});
+                  {"std_from_geometry_pa", e.std_from_geometry_pa}, {"uncertainty", estimate_uncertainty_json(e)}});
   const identify::ModulusEstimate& best = est.back();  // gravity-aware when there is gravity
   (*j)["youngs_modulus_pa"] = best.youngs_modulus_pa;
   (*j)["youngs_modulus_std_pa"] = best.std_pa;
@@ -165,7 +150,8 @@ identify::Signal slice(const identify::Signal& s, const identify::FreeDecay& d) 
 
 // Each free decay with its own modes (the headline's are the result's; the others identified alone).
 json segments_json(const identify::FreeDecays& decays, size_t headline, const identify::Signal& sig,
-                   const identify::IdentifyOptions& opt, const identify::Identification& head) {
+                   const identify::IdentifyOptions& opt, const identify::Identification& head,
+                   const identify::SpecTolerances& tolerances) {
   json out = json::array();
   for (size_t k = 0; k < decays.decays.size(); ++k) {
     const identify::FreeDecay& d = decays.decays[k];
@@ -178,9 +164,12 @@ json segments_json(const identify::FreeDecays& decays, size_t headline, const id
       sj["error"] = e.what();
     }
     json modes = json::array();
-    for (const auto& m : r.modes)
-      modes.push_back({{"f_hz", m.fit.f_hz}, {"f_std_hz", m.fit.f_std_hz}, {"zeta", m.fit.zeta},
-                       {"zeta_std", m.fit.zeta_std}, {"possible_harmonic", m.possible_harmonic}});
+    for (const auto& m : r.modes) {
+      // The headline's modes carry their totals already (with mode 1's amplitude shift).
+      const identify::FittedMode t = k == headline ? m.fit : with_totals(m.fit, identify::mode_budget(m.fit, tolerances));
+      modes.push_back({{"f_hz", t.f_hz}, {"f_std_hz", t.f_std_hz}, {"zeta", t.zeta}, {"zeta_std", t.zeta_std},
+                       {"possible_harmonic", m.possible_harmonic}});
+    }
     sj["modes"] = modes;
     out.push_back(sj);
   }
@@ -236,6 +225,8 @@ IdentifyResult identify_track(const TrackTable& table, const std::string& signal
   } catch (const std::invalid_argument& e) {
     throw InputError(table.file, "'" + signal + "': " + e.what());
   }
+  IdentifyBudgets budgets = identify_budgets(r, signal, ex, opt);
+  for (size_t k = 0; k < r.modes.size(); ++k) r.modes[k].fit = with_totals(r.modes[k].fit, budgets.modes[k]);
   IdentifyResult out;
   json& j = out.json;
   j["signal"] = signal;
@@ -247,7 +238,7 @@ IdentifyResult identify_track(const TrackTable& table, const std::string& signal
       {"spectrum", "FFTW r2c, least-squares line removed, Hann window, zero padding to a power of 2 >= 2 N, "
                    "log-parabolic sub-bin peak; peaks 20 dB above the median (noise floor): start values"},
       {"modes", "Ceres least squares of offset + trend + sum of damped sinusoids on block means of " +
-                    std::to_string(r.fit.block_length) + " frames; standard errors from s^2 (J^T J)^-1 (white noise)"},
+                    std::to_string(r.fit.block_length) + " frames; standard uncertainties: the budget's totals (uncertainty)"},
       {"zeta_relation", "exact: zeta = delta / sqrt(4 pi^2 + delta^2) = sigma / omega_n"},
       {"f_hz", "undamped natural frequency omega_n / 2 pi (f_damped_hz = omega_d / 2 pi)"}};
   j["fit"] = {{"offset", r.fit.offset}, {"slope_per_s", r.fit.slope_per_s}, {"t_ref_s", r.fit.t_ref_s},
@@ -257,11 +248,14 @@ IdentifyResult identify_track(const TrackTable& table, const std::string& signal
                {"skipped_frames", smp.skipped_frames}, {"repeated_frames", smp.repeated_frames}, {"spectrum_first_frame", r.gaps.spectrum_first_frame},
                {"spectrum_samples", r.gaps.spectrum_samples}, {"method", r.gaps.method}};
   j["spectrum_bin_hz"] = r.spectrum_bin_hz;
-  j["segments"] = segments_json(decays.found, decays.headline, sig, opt, r);
+  j["segments"] = segments_json(decays.found, decays.headline, sig, opt, r,
+                                ex ? ex->tolerances : identify::SpecTolerances{});
   j["noise_std"] = decays.found.noise_std;
   out.warnings = r.warnings;
   warn_decays(decays, &out.warnings);
-  if (ex && !r.modes.empty()) add_modulus(*ex, r.modes.front().fit, &j, &out.warnings);
+  out.warnings.insert(out.warnings.end(), budgets.warnings.begin(), budgets.warnings.end());
+  if (ex) add_modulus(*ex, budgets.estimates, &j, &out.warnings);
+  add_identify_uncertainty(budgets, r.fit.robust_bandwidth, &j);
   const json ray = rayleigh_json(r.modes);
   if (!ray.is_null()) j["rayleigh"] = ray;
   add_warnings(out.warnings, &j);

@@ -1,6 +1,7 @@
 find_package(Threads REQUIRED)
 flexid_library(identify
   SOURCES
+    src/amplitude_shift.cc
     src/ancf_modulus.cc
     src/cantilever_frequency.cc
     src/damped_sinusoids.cc
@@ -24,6 +25,7 @@ flexid_library(identify
     src/log_decrement.cc
     src/material.cc
     src/modal_identification.cc
+    src/mode_budget.cc
     src/plausibility.cc
     src/rayleigh_estimate.cc
     src/robust_covariance.cc

@@ -8,7 +8,10 @@ half the tracks come from rendered footage (blur over the exposure, read noise, 
 or H.264 compression) tracked by `flexid track`, half from the simulated marker with AR(1)
 (correlated) tracker noise. Every experiment is fitted (`flexid fit`) and identified (`flexid
 identify`) from its nominal description; the study counts how often |error| <= 2 sigma_total and the
-median sigma_total / |error|.
+median sigma_total / |error|: for the fit's E and alpha, and identify's f1, zeta1 and E by each
+method. identify's truths: f1 is the truth model's linear first frequency about its gravity
+equilibrium (its eigenproblem, reached through two inversions of clean decays), zeta1 = alpha /
+(2 omega_1) (mass-proportional damping).
 
   scripts/coverage_study.py [--flexid build/release/apps/flexid] [--out DIR] [--cases 20] [--jobs 2]
 """
@@ -141,6 +144,33 @@ def track_simulated(case, d, flexid, fps, duration):
             f.write(f"{k},{k / fps:.9f},,,{xm + ex:.9e},{ym + ey:.9e},1\n")
 
 
+def identified_modulus(flexid, experiment, f_hz, d):
+    """E that `flexid identify --experiment` gives for a clean decay at undamped frequency f_hz:
+    the experiment's linearised first eigenfrequency inverted (a 100 s, 200 fps damped cosine with
+    zeta 0.001, identified to ~1e-9 relative)."""
+    zeta, wn = 0.001, 2 * math.pi * f_hz
+    wd = wn * math.sqrt(1 - zeta * zeta)
+    with open(f"{d}/clean.csv", "w") as f:
+        f.write("frame,t_s,u_px,v_px,x_m,y_m,quality\n")
+        for k in range(20000):
+            t = k / 200.0
+            f.write(f"{k},{t:.9f},,,0,{0.005 * math.exp(-zeta * wn * t) * math.cos(wd * t):.12e},1\n")
+    run([flexid, "identify", f"{d}/clean.csv", "--experiment", experiment, "-o", f"{d}/clean.json"])
+    with open(f"{d}/clean.json") as f:
+        j = json.load(f)
+    return j["youngs_modulus_pa"], j["modes"][0]["f_hz"]
+
+
+def true_first_frequency(flexid, d, e_true, f_start):
+    """The truth model's linear f1 (about its gravity equilibrium) at E = e_true: two inversions
+    E(f) of the truth experiment, then the secant of ln E against ln f through them."""
+    e0, f0 = identified_modulus(flexid, f"{d}/truth.yaml", f_start, d)
+    f1 = f0 * math.sqrt(e_true / e0)
+    e1, f1 = identified_modulus(flexid, f"{d}/truth.yaml", f1, d)
+    slope = (math.log(e1) - math.log(e0)) / (math.log(f1) - math.log(f0))
+    return math.exp(math.log(f1) + (math.log(e_true) - math.log(e1)) / slope)
+
+
 def one_case(case, out, flexid):
     d = f"{out}/case{case['index']:02d}"
     os.makedirs(d, exist_ok=True)
@@ -173,6 +203,14 @@ def one_case(case, out, flexid):
     for e in ij.get("youngs_modulus_estimates", []):
         row[f"id_{e['method']}"] = e["youngs_modulus_pa"]
         row[f"id_{e['method']}_std"] = e["std_pa"]
+    if ij.get("modes"):
+        m = ij["modes"][0]
+        f_true = true_first_frequency(flexid, d, case["e_pa"], m["f_hz"])
+        row.update(f1_true=f_true, f1=m["f_hz"], f1_std=m["f_std_hz"], zeta1=m["zeta"], zeta1_std=m["zeta_std"],
+                   # mass-proportional damping: zeta = alpha / (2 omega_1) exactly for the linear mode
+                   zeta1_true=case["alpha"] / (4 * math.pi * f_true),
+                   f1_white=ij["uncertainty"]["modes[0].f_hz"]["white_noise_std"],
+                   zeta1_white=ij["uncertainty"]["modes[0].zeta"]["white_noise_std"])
     return row
 
 
@@ -208,7 +246,13 @@ def main():
                "fit_alpha": summarise(rows, "alpha_fit", "alpha_true", "alpha_std"),
                "fit_youngs_modulus_white_noise_only": summarise(rows, "e_fit", "e_true", "e_white"),
                "fit_alpha_white_noise_only": summarise(rows, "alpha_fit", "alpha_true", "alpha_white")}
-    for m in sorted({k[3:] for r in rows for k in r if k.startswith("id_") and not k.endswith("_std")}):
+    have = [r for r in rows if "f1" in r]
+    summary["identify_f1"] = summarise(have, "f1", "f1_true", "f1_std")
+    summary["identify_zeta1"] = summarise(have, "zeta1", "zeta1_true", "zeta1_std")
+    summary["identify_f1_white_noise_only"] = summarise(have, "f1", "f1_true", "f1_white")
+    summary["identify_zeta1_white_noise_only"] = summarise(have, "zeta1", "zeta1_true", "zeta1_white")
+    methods = sorted({k[3:] for r in rows for k in r if k.startswith("id_") and not k.endswith("_std")})
+    for m in methods:
         have = [r for r in rows if f"id_{m}" in r]
         summary[f"identify_{m}"] = summarise(have, f"id_{m}", "e_true", f"id_{m}_std")
     summary["identify_failures"] = sum(r["exit_identify"] == 2 for r in rows)
@@ -221,8 +265,8 @@ def main():
             continue
         print(f"{k:45s} n {v['n']:3d}  |err| <= 2 sigma: {100 * v['within_2_sigma']:5.1f} %   "
               f"median sigma/|err| {v['median_sigma_over_error']:8.2f}")
-    ok = all(summary[k]["within_2_sigma"] >= 0.9 and summary[k]["median_sigma_over_error"] <= 5
-             for k in ("fit_youngs_modulus", "fit_alpha"))
+    judged = ["fit_youngs_modulus", "fit_alpha", "identify_f1", "identify_zeta1"] + [f"identify_{m}" for m in methods]
+    ok = all(summary[k]["within_2_sigma"] >= 0.9 and summary[k]["median_sigma_over_error"] <= 5 for k in judged)
     return 0 if ok else 1
 
 

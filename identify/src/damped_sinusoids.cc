@@ -10,6 +10,7 @@
 #include <ceres/tiny_solver.h>
 
 #include "damped_sinusoids_start.h"
+#include "flexid/identify/robust_covariance.h"
 
 namespace flexid::identify {
 
@@ -255,6 +256,23 @@ Solution solve_ceres(const Model& model, int max_iterations, std::vector<double>
 }
 
 /// The covariance s^2 (J^T J)^-1 at the solution p; *s2_out = s^2, the residual variance.
+Eigen::MatrixXd covariance(const Model& model, const std::vector<double>& p, double* s2_out);
+
+/// The Newey-West covariance at p (robust_covariance.h): the block residuals in time order, each
+/// block one sample of the scores, the bandwidth chosen from the data.
+RobustCovariance robust_covariance(const Model& model, const std::vector<double>& p) {
+  const int P = model.num_params();
+  const size_t n = static_cast<size_t>(model.num_residuals());
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(static_cast<Eigen::Index>(n), P);
+  Eigen::VectorXd r(static_cast<Eigen::Index>(n));
+  model.evaluate(p.data(), 0, n, r.data(), J.data());
+  // Columns scaled to unit norm (they differ by orders of magnitude), the covariance scaled back.
+  const Eigen::VectorXd d = J.colwise().norm().transpose().cwiseMax(1e-300).cwiseInverse();
+  RobustCovariance c = newey_west_covariance(J * d.asDiagonal(), r, 1);
+  c.covariance = (d.asDiagonal() * c.covariance * d.asDiagonal()).eval();
+  return c;
+}
+
 Eigen::MatrixXd covariance(const Model& model, const std::vector<double>& p, double* s2_out) {
   const int P = model.num_params();
   const size_t n = static_cast<size_t>(model.num_residuals());
@@ -371,7 +389,23 @@ DampedSinusoidFit fit_damped_sinusoids(const Signal& s, const SignalLayout& L,
   f.iterations = sol.iterations;
   f.converged = sol.converged;
   const double t_first = s.t_s.front() - f.t_ref_s;
-  for (int k = 0; k < K; ++k) f.modes.push_back(fitted_mode(p, cov, k, t_first));
+  RobustCovariance robust;
+  try {
+    robust = robust_covariance(model, p);
+  } catch (const std::invalid_argument&) {
+    robust.covariance = cov;  // a rank-deficient J: the white-noise covariance stands in
+  }
+  f.robust_bandwidth = robust.bandwidth;
+  for (int k = 0; k < K; ++k) {
+    FittedMode m = fitted_mode(p, cov, k, t_first);
+    const FittedMode mr = fitted_mode(p, robust.covariance, k, t_first);
+    m.f_std_robust_hz = mr.f_std_hz;
+    m.zeta_std_robust = mr.zeta_std;
+    m.log_decrement_std_robust = mr.log_decrement_std;
+    m.sigma_std_robust_per_s = mr.sigma_std_per_s;
+    m.start_index = k;
+    f.modes.push_back(m);
+  }
   std::sort(f.modes.begin(), f.modes.end(), [](const FittedMode& x, const FittedMode& y) { return x.f_hz < y.f_hz; });
   return f;
 }

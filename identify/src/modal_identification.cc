@@ -103,12 +103,12 @@ void frame_grid(const Signal& s, const SignalLayout& L, std::vector<double>* y, 
               "times (missing frames contribute nothing); " + fit_words(L);
 }
 
-/// Whether a fitted mode is finite, below Nyquist, above min_snr standard errors and still within
-/// two main lobes of the spectral peak it started from.
-bool significant(const FittedMode& m, const SpectralPeak& peak, double lobe_hz, double sample_rate_hz, double min_snr) {
+/// Whether a fitted mode is finite, below Nyquist and still within two main lobes of the spectral
+/// peak it started from (a start that ran to another mode, as a harmonic's may to the fundamental
+/// of a nonlinear decay whose frequency drifts, is not).
+bool stayed(const FittedMode& m, const SpectralPeak& peak, double lobe_hz, double sample_rate_hz) {
   return std::isfinite(m.f_hz) && std::isfinite(m.f_std_hz) && std::isfinite(m.zeta) && std::isfinite(m.zeta_std) &&
-         m.f_hz > 0 && m.f_hz < 0.5 * sample_rate_hz && m.amplitude > min_snr * m.amplitude_std &&
-         std::abs(m.f_damped_hz - peak.f_hz) < 2 * lobe_hz;
+         m.f_hz > 0 && m.f_hz < 0.5 * sample_rate_hz && std::abs(m.f_damped_hz - peak.f_hz) < 2 * lobe_hz;
 }
 
 /// Each fitted mode's values at the samples (*per_mode) and the signal minus the line and all modes (*rest).
@@ -258,22 +258,31 @@ Identification Identifier::identify(const Signal& s) {
     throw std::invalid_argument("signal: no oscillation of at least two cycles stands " +
                                 fmt(options_.spectrum.peak_to_floor_db) + " dB above the noise floor");
 
-  // Fit all peaks jointly; drop the insignificant modes and refit.
+  // Fit all peaks jointly; drop the starts whose modes ran away and refit, then the modes below
+  // min_amplitude_snr standard errors and refit.
   DampedSinusoidFit fit;
-  for (int pass = 0; pass < 3; ++pass) {
+  for (int pass = 0; pass < 4; ++pass) {
     std::vector<DampedSinusoidStart> start;
     for (const StartPeak& p : peaks) start.push_back({p.peak.f_hz, -1.0});
     if (!fit_workspace_) fit_workspace_ = std::make_unique<DampedSinusoidWorkspace>();
     fit = fit_damped_sinusoids(s, L, start, options_.fit, fit_workspace_.get());
-    std::vector<StartPeak> kept;
-    for (size_t k = 0; k < fit.modes.size(); ++k)
-      if (significant(fit.modes[k], peaks[k].peak, peaks[k].lobe_hz, R.sample_rate_hz, options_.min_amplitude_snr))
-        kept.push_back(peaks[k]);
+    std::vector<StartPeak> kept, strong;
+    for (const FittedMode& m : fit.modes) {
+      const StartPeak& p = peaks[static_cast<size_t>(m.start_index)];
+      if (!stayed(m, p.peak, p.lobe_hz, R.sample_rate_hz)) continue;
+      kept.push_back(p);
+      if (m.amplitude > options_.min_amplitude_snr * m.amplitude_std) strong.push_back(p);
+    }
+    if (kept.size() == peaks.size()) kept = strong;  // none ran away: the weak ones go
     if (kept.size() == peaks.size()) break;
-    if (kept.empty())
+    if (kept.empty() || pass == 3)
       throw std::invalid_argument("signal: the damped-sinusoid fit found no significant mode");
     peaks = kept;
   }
+  // The fitted modes are sorted by frequency; their peaks in the same order.
+  std::vector<StartPeak> sorted;
+  for (const FittedMode& m : fit.modes) sorted.push_back(peaks[static_cast<size_t>(m.start_index)]);
+  peaks = sorted;
   R.fit = fit;
   if (!fit.converged)
     R.warnings.push_back({"not_converged", Severity::kUntrusted,

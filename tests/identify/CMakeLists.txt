@@ -9,6 +9,7 @@ flexid_test(test_identify SOURCES
   spectrum_test.cc
   free_decays_test.cc
   robust_covariance_test.cc
+  identify_budget_test.cc
   LIBS flexid::identify)
 target_link_libraries(test_identify PRIVATE nlohmann_json::nlohmann_json)
 flexid_test(test_fit SOURCES

@@ -107,6 +107,49 @@ TEST_F(IdentifyCli, WritesTheInterfaceKeys) {
   EXPECT_TRUE(j.contains("rayleigh"));
 }
 
+TEST_F(IdentifyCli, TheBudgetIsInIdJsonAndTheStdsAreItsTotals) {
+  // The track of WritesTheInterfaceKeys with an experiment whose frame-rate tolerance is 1e-3: f1's
+  // frame-rate component is then f1 1e-3 (a relative clock error scales every frequency), zeta's 0;
+  // each *_std_* is the root-sum-square of its components; E's budget has every estimate's.
+  const fs::path trk = dir_ / "t.csv", out = dir_ / "id.json", exp = dir_ / "e.yaml";
+  write_track(trk, 4000, 500.0);
+  std::ofstream(exp) << "beam:\n  length_m: 0.4\n  cross_section: {shape: circle, diameter_m: 0.001}\n"
+                        "  density_kg_m3: 7850\n  youngs_modulus_pa: 2.0e11\ntip_body: {mass_kg: 0.005}\n"
+                        "measurement: {frame_rate_tolerance: 1.0e-3}\n";
+  const CliRun r = flexid("identify " + trk.string() + " --experiment " + exp.string() + " -o " + out.string(), dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(out));
+  const auto& u = j["uncertainty"];
+  ASSERT_TRUE(u.contains("modes[0].f_hz") && u.contains("modes[0].zeta") && u.contains("youngs_modulus_pa")) << u.dump();
+  auto component = [&](const std::string& p, const std::string& name) {
+    for (const auto& c : u[p]["components"])
+      if (c["name"] == name) return c["std"].get<double>();
+    return -1.0;
+  };
+  const double f1 = j["modes"][0]["f_hz"].get<double>();
+  EXPECT_NEAR(component("modes[0].f_hz", "frame_rate"), 1e-3 * f1, 1e-12);
+  EXPECT_EQ(component("modes[0].zeta", "frame_rate"), 0.0);
+  EXPECT_GT(component("modes[0].f_hz", "statistical"), 0.0);
+  EXPECT_GE(component("modes[0].f_hz", "amplitude"), 0.0);  // the experiment's release was simulated
+  for (const std::string p : {"modes[0].f_hz", "modes[0].zeta", "youngs_modulus_pa"}) {
+    double v = 0;
+    for (const auto& c : u[p]["components"]) v += std::pow(c["std"].get<double>(), 2);
+    EXPECT_NEAR(u[p]["total"].get<double>(), std::sqrt(v), 1e-12 * std::sqrt(v)) << p;
+  }
+  EXPECT_DOUBLE_EQ(j["modes"][0]["f_std_hz"].get<double>(), u["modes[0].f_hz"]["total"].get<double>());
+  EXPECT_DOUBLE_EQ(j["modes"][0]["zeta_std"].get<double>(), u["modes[0].zeta"]["total"].get<double>());
+  EXPECT_DOUBLE_EQ(j["youngs_modulus_std_pa"].get<double>(), u["youngs_modulus_pa"]["total"].get<double>());
+  // E ~ f^2 (times a gravity factor): the frame rate's share of E is about 2e-3 E.
+  EXPECT_NEAR(component("youngs_modulus_pa", "frame_rate") / j["youngs_modulus_pa"].get<double>(), 2e-3, 4e-4);
+  for (const auto& e : j["youngs_modulus_estimates"]) {
+    EXPECT_DOUBLE_EQ(e["std_pa"].get<double>(), e["uncertainty"]["total"].get<double>()) << e["method"];
+    bool formula = false;
+    for (const auto& c : e["uncertainty"]["components"]) formula |= c["name"] == "formula";
+    EXPECT_EQ(formula, e["method"] != "ancf_gravity_equilibrium") << e["method"];
+  }
+  EXPECT_FALSE(j["uncertainty_method"]["not_included"].empty());
+}
+
 TEST_F(IdentifyCli, BadInput) {
   const fs::path trk = dir_ / "t.csv";
   // No valid samples: every frame lost.

@@ -55,6 +55,11 @@ struct FittedMode {
   double sigma_per_s = 0.0, sigma_std_per_s = 0.0;
   double amplitude = 0.0, amplitude_std = 0.0;      ///< sqrt(a^2 + b^2) at the first sample [signal unit]
   double a = 0.0, b = 0.0;                          ///< cosine and sine amplitudes at t_ref
+  /// The standard errors again from the Newey-West covariance of the block residuals
+  /// (robust_covariance.h: holds when the residuals are correlated from block to block, as tracker
+  /// noise and a model that is not exactly a sum of damped sinusoids make them).
+  double f_std_robust_hz = 0.0, zeta_std_robust = 0.0, log_decrement_std_robust = 0.0, sigma_std_robust_per_s = 0.0;
+  int start_index = 0;  ///< the entry of `start` this mode was fitted from (the modes are sorted by frequency)
 };
 
 struct DampedSinusoidFit {
@@ -64,6 +69,7 @@ struct DampedSinusoidFit {
   double noise_std = 0.0;    ///< per-sample residual standard deviation (the standard errors rest on it)
   int block_length = 1;      ///< m
   int blocks = 0;
+  int robust_bandwidth = 0;  ///< the Newey-West bandwidth of the robust standard errors [blocks]
   int iterations = 0;
   bool converged = false;
   /// The fitted model at time t (the mode set `only` when >= 0, with neither line nor other modes).
@@ -74,7 +80,7 @@ struct DampedSinusoidFit {
 
 /// Fits the model to the signal, starting from `start` (one entry per mode). Standard errors from
 /// the Gauss–Newton covariance s^2 (J^T J)^-1 at the solution (white noise assumed; s^2 from the
-/// residuals). Throws std::invalid_argument for an empty start or too few samples.
+/// residuals), and robust ones from the Newey-West sandwich (FittedMode::*_robust). Throws std::invalid_argument for an empty start or too few samples.
 DampedSinusoidFit fit_damped_sinusoids(const Signal& signal, const SignalLayout& layout,
                                        const std::vector<DampedSinusoidStart>& start,
                                        const DampedSinusoidOptions& options = {},

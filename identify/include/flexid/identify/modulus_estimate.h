@@ -3,15 +3,18 @@
 
 #include <string>
 
+#include "flexid/identify/uncertainty.h"
+
 namespace flexid::identify {
 
 struct ModulusEstimate {
   std::string method;                  ///< "eq2_bare_cantilever", "frequency_equation_tip_body", "ancf_gravity_equilibrium"
   std::string description;
   double youngs_modulus_pa = 0.0;
-  double std_pa = 0.0;                 ///< the two below in quadrature
-  double std_from_frequency_pa = 0.0;  ///< from f1's standard error
+  double std_pa = 0.0;                 ///< the total of `budget` (the two below and the model components)
+  double std_from_frequency_pa = 0.0;  ///< from f1's components (statistical, frame rate, amplitude)
   double std_from_geometry_pa = 0.0;   ///< from the tolerances, by central differences of the method
+  UncertaintyBudget budget;            ///< parameter "youngs_modulus_pa": every component (uncertainty.h)
 };
 
 }  // namespace flexid::identify

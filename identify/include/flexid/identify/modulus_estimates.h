@@ -15,5 +15,10 @@ namespace flexid::identify {
 /// plate: the ANCF plate without and with gravity (ancf_modulus.h); the tolerances are not used.
 std::vector<ModulusEstimate> youngs_modulus_estimates(const ancf::AnyExperiment& experiment, double f1_hz,
                                                       double f1_std_hz, const SpecTolerances& tolerances = {});
+/// The same with f1's budget carried into each estimate's (youngs_modulus.h; the plate: f1's
+/// components through dE/df, its inputs not yet propagated, listed in not_included).
+std::vector<ModulusEstimate> youngs_modulus_estimates(const ancf::AnyExperiment& experiment, double f1_hz,
+                                                      const UncertaintyBudget& f1_budget,
+                                                      const SpecTolerances& tolerances = {});
 
 }  // namespace flexid::identify

@@ -1,0 +1,50 @@
+#include "flexid/identify/mode_budget.h"
+
+namespace flexid::identify {
+
+namespace {
+InputTolerance frame_rate_tolerance(const SpecTolerances& tolerances) {
+  for (const InputTolerance& t : measurement_input_tolerances(tolerances, 0, false))
+    if (t.name == "frame_rate") return t;
+  return {};
+}
+}  // namespace
+
+UncertaintyBudget mode_budget(const FittedMode& m, const SpecTolerances& tolerances, const AmplitudeShift* shift) {
+  UncertaintyBudget b;
+  b.parameters = {"f_hz", "zeta"};
+  b.white_noise_std = Eigen::Vector2d(m.f_std_hz, m.zeta_std);
+  UncertaintyComponent stat;
+  stat.name = "statistical";
+  stat.kind = "A";
+  stat.description = "the damped-sinusoid fit's Newey-West standard errors (correlated residuals)";
+  stat.std = Eigen::Vector2d(m.f_std_robust_hz, m.zeta_std_robust);
+  b.statistical_covariance = stat.std.cwiseAbs2().asDiagonal();
+  b.components.push_back(stat);
+
+  const InputTolerance fr = frame_rate_tolerance(tolerances);
+  UncertaintyComponent c;
+  c.name = fr.name;
+  c.kind = "B";
+  c.description = "the frames per second: every time scales with it, f by the same factor, zeta not at all";
+  c.std = Eigen::Vector2d(m.f_hz * fr.std, 0.0);
+  c.input_value = fr.value;
+  c.input_std = fr.std;
+  c.input_unit = fr.unit;
+  c.defaulted = fr.defaulted;
+  c.rule = fr.rule;
+  b.components.push_back(c);
+
+  if (shift) {
+    UncertaintyComponent a;
+    a.name = "amplitude";
+    a.kind = "model";
+    a.description = "the decay's amplitude: the shift to the linear (small-vibration) values on the model; " +
+                    shift->description;
+    a.std = Eigen::Vector2d(-shift->f_shift_hz, -shift->zeta_shift);
+    b.components.push_back(a);
+  }
+  return b;
+}
+
+}  // namespace flexid::identify

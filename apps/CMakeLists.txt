@@ -18,9 +18,11 @@ add_library(flexid_cli STATIC
   track_csv.cc
   track_window.cc
   verb_calibrate.cc
+  calibrate_stereo.cc
   verb_fit.cc
   verb_simulate.cc
   verb_track.cc
+  track_stereo.cc
   verb_identify.cc
   verb_synth.cc
   report/experiment_section.cc

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "atomic_file.h"
+#include "calibrate_stereo.h"
 #include "calibration_yaml.h"
 #include "flexid/tracker/checkerboard.h"
 #include "flexid/tracker/footage.h"
@@ -32,6 +33,8 @@ struct CalibrateArgs {
   std::string output;
   std::vector<std::string> points;
   double distance_m = 0.0, point_std_px = 0.5, distance_std_m = 0.0, x_axis_deg = 0.0;
+  std::vector<std::string> stereo;  ///< LEFT RIGHT
+  long world_view = -1;
 };
 
 // The shortest text that reads back as the same double.
@@ -83,8 +86,27 @@ void run_points(const CalibrateArgs& a, const CLI::App& cmd) {
             << std::endl;
 }
 
+// --stereo LEFT RIGHT: the checkerboard options that apply to a pair, and --world-view.
+void run_stereo(const CalibrateArgs& a, const CLI::App& cmd) {
+  if (!a.input.empty()) throw InputError(a.input, "--stereo takes the two footages itself (--stereo LEFT RIGHT): give no other footage");
+  for (const char* o : {"--points", "--distance-m", "--point-std-px", "--distance-std-m", "--x-axis-deg", "--plane-view", "--origin-px"})
+    if (cmd.count(o)) throw InputError(o, "does not apply to --stereo (its world frame is the board in --world-view)");
+  if (!cmd.count("--square-m")) throw CLI::RequiredError("--square-m");
+  StereoCalibrateArgs s;
+  s.left = a.stereo.at(0);
+  s.right = a.stereo.at(1);
+  s.square_m = a.square_m;
+  s.board = a.board;
+  s.world_view = a.world_view;
+  s.max_views = a.max_views;
+  s.output = a.output;
+  run_calibrate_stereo(s);
+}
+
 void run_calibrate(const CalibrateArgs& a, const CLI::App& cmd) {
   using namespace tracker;
+  if (cmd.count("--stereo")) return run_stereo(a, cmd);
+  if (cmd.count("--world-view")) throw InputError("--world-view", "belongs to --stereo LEFT RIGHT (one camera: --plane-view)");
   if (cmd.count("--points")) return run_points(a, cmd);
   for (const char* o : {"--distance-m", "--point-std-px", "--distance-std-m", "--x-axis-deg"})
     if (cmd.count(o)) throw InputError(o, "belongs to the calibration from two points (--points)");
@@ -178,6 +200,14 @@ Verb add_calibrate(CLI::App& app) {
       ->check(check::non_negative());
   cmd->add_option("--x-axis-deg", a->x_axis_deg, "with --points: world +x, counter-clockwise from image +u [deg] (default: from the first point towards the second)")
       ->check(check::finite());
+  cmd->add_option("--stereo", a->stereo, "LEFT RIGHT: a stereo pair from synchronous checkerboard footage of camera 1 and camera 2 "
+                  "(writes 'cameras:' with two entries)")
+      ->expected(2)
+      ->allow_extra_args(false);
+  cmd->add_option("--world-view", a->world_view,
+                  "with --stereo: frame index (0-based) whose board pose is the world frame (default: the first pair where both "
+                  "cameras find the board)")
+      ->check(check::whole_at_least(0));
   cmd->add_option("-o,--output", a->output, "calibration.yaml")->required();
   return {cmd, [a, cmd] { run_calibrate(*a, *cmd); }};
 }

@@ -18,6 +18,7 @@
 #include "flexid/tracker/track_footage.h"
 #include "input_error.h"
 #include "option_checks.h"
+#include "track_stereo.h"
 #include "verbs.h"
 
 namespace flexid::app {
@@ -117,6 +118,8 @@ void write_csv(std::ostream& out, const tracker::Track& t, const std::vector<std
   }
 }
 
+}  // namespace
+
 // The command line's options as the library's; InputError naming the option otherwise.
 tracker::TrackingOptions tracking_options(const TrackArgs& a) {
   using namespace tracker;
@@ -180,9 +183,10 @@ tracker::Track track_or_explain(const TrackArgs& a, const tracker::TrackingOptio
   }
 }
 
-}  // namespace
-
 TrackResult track_to_csv(const TrackArgs& a) {
+  if (!a.video2.empty()) return stereo_track_to_csv(a);
+  if (a.target_diameter_m > 0)
+    throw InputError("--target-diameter-m", "corrects the triangulation of two cameras; one footage path was given");
   const tracker::TrackingOptions options = tracking_options(a);
   std::optional<tracker::CameraCalibration> cal;
   if (!a.calibration.empty()) {
@@ -221,10 +225,12 @@ void run_track(const TrackArgs& a) {
 Verb add_track(CLI::App& app) {
   auto a = std::make_shared<TrackArgs>();
   CLI::App* cmd = app.add_subcommand("track", "Track the circular target (or a textured patch) in footage and write TRACK.csv");
-  cmd->add_option("video", a->video,
+  auto footage = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("video", *footage,
                   "a video file (.avi, .mp4, .mkv, ... via FFmpeg), a folder of numbered .png/.tif images (8 or 16 bit), "
-                  "or a Photron .cih (+ .mraw)")
-      ->required();
+                  "or a Photron .cih (+ .mraw); two (LEFT RIGHT) with a stereo calibration")
+      ->required()
+      ->expected(1, 2);
   cmd->add_option("--calibration", a->calibration,
                   "calibration.yaml (planar, optionally with camera_matrix/dist_coeffs; or one perspective camera under "
                   "'cameras:', x_m, y_m then where the pixel's ray meets the world plane z = 0)");
@@ -244,7 +250,17 @@ Verb add_track(CLI::App& app) {
   cmd->add_option("--min-quality", a->min_quality, "quality below which a frame is reported lost (default 0.7)")
       ->check(check::number_in(0.0, 1.0, false, true));
   cmd->add_flag("--no-progress", [a](int64_t) { a->progress = false; }, "no progress bar");
-  return {cmd, [a] { run_track(*a); }};
+  cmd->add_option("--target-diameter-m", a->target_diameter_m,
+                  "two cameras: the target's outer diameter [m]; corrects each view for the oblique image of its disk "
+                  "(the target lies in the world plane z = 0, normal +z)")
+      ->check(check::positive());
+  cmd->add_option("--target-ring", a->target_ring, "two cameras: the target's ring width / outer radius, in [0, 1) (default 0.3; 0: a plain disk)")
+      ->check(check::number_in(0.0, 1.0, false, true));
+  return {cmd, [a, footage] {
+            a->video = footage->at(0);
+            a->video2 = footage->size() > 1 ? footage->at(1) : "";
+            run_track(*a);
+          }};
 }
 
 }  // namespace flexid::app

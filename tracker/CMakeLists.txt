@@ -3,6 +3,10 @@ flexid_library(tracker
     src/calibration.cc
     src/camera_model.cc
     src/checkerboard.cc
+    src/stereo_calibration.cc
+    src/triangulation.cc
+    src/disk_image.cc
+    src/stereo_track.cc
     src/perspective_camera.cc
     src/footage.cc
     src/footage_io.cc

@@ -24,17 +24,18 @@ inline std::vector<std::pair<cv::Vec3d, cv::Vec3d>> board_poses(double square) {
 }
 
 /// Renders a 9 x 6 (inner corners) board of `square` m seen from pose (rvec, tvec) through the true
-/// camera, 3 x 3 supersampled: every sample's footage position is undistorted (once for all views)
-/// and mapped to the board plane by the inverse homography.
+/// camera (or the camera k, dist), ss x ss supersampled: every sample's footage position is
+/// undistorted (once for all views) and mapped to the board plane by the inverse homography.
 class BoardRenderer {
  public:
-  BoardRenderer(cv::Size size, int ss) : size_(size), ss_(ss) {
+  BoardRenderer(cv::Size size, int ss) : BoardRenderer(size, ss, kTrueK, kTrueDist) {}
+  BoardRenderer(cv::Size size, int ss, const cv::Matx33d& k, const std::vector<double>& dist) : size_(size), ss_(ss) {
     std::vector<cv::Point2d> px;
     for (int y = 0; y < size.height; ++y)
       for (int x = 0; x < size.width; ++x)
         for (int sy = 0; sy < ss; ++sy)
           for (int sx = 0; sx < ss; ++sx) px.emplace_back(x - 0.5 + (sx + 0.5) / ss, y - 0.5 + (sy + 0.5) / ss);
-    cv::undistortPoints(px, normalised_, kTrueK, kTrueDist, cv::noArray(), cv::noArray(),
+    cv::undistortPoints(px, normalised_, k, dist, cv::noArray(), cv::noArray(),
                         cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-12));
   }
   /// A disk-and-ring target (radii in metres) centred at board point (bx, by), in the plane of the

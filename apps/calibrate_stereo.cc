@@ -44,7 +44,10 @@ Views find_boards(const StereoCalibrateArgs& a, cv::Size inner, cv::Size* size1,
   auto r1 = open_or_explain(a.left), r2 = open_or_explain(a.right);
   *size1 = {r1->info().width, r1->info().height};
   *size2 = {r2->info().width, r2->info().height};
-  const long n = std::max(r1->info().frame_count, r2->info().frame_count);
+  const long n1 = r1->info().frame_count, n2 = r2->info().frame_count, n = std::max(n1, n2);
+  if (n1 >= 0 && n2 >= 0 && n1 != n2)
+    throw InputError(n1 < n2 ? a.left : a.right, "holds " + std::to_string(std::min(n1, n2)) + " frames and " + (n1 < n2 ? a.right : a.left) +
+                                                     " " + std::to_string(n) + ": the two recordings must be synchronous, frame for frame");
   const long step = n > a.max_views ? (n + a.max_views - 1) / a.max_views : 1;
   Views v;
   cv::Mat f1, f2;

@@ -17,6 +17,7 @@ flexid_test(test_apps SOURCES
   report_honesty_test.cc
   report_experiment_test.cc
   batch_test.cc
+  stereo_cli_test.cc
   LIBS flexid_cli flexid_footage_builtin opencv_imgcodecs)
 add_dependencies(test_apps flexid)
 

@@ -12,5 +12,6 @@ flexid_test(test_tracker SOURCES
   repeated_frames_test.cc
   stereo_test.cc
   stereo_track_cli_test.cc
+  stereo_calibrate_cli_test.cc
   LIBS flexid::tracker flexid_footage_builtin opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json)
 add_dependencies(test_tracker flexid)

@@ -5,12 +5,15 @@
 //    write TRACK.csv) on the same file with the same OpenCV.
 // Decoding and `flexid track` report wall time (items_per_second from it) and the CPU time of the
 // whole process (all threads: `flexid track` decodes on a second thread while it tracks).
+//  - BM_DecodeBoth/MJPG: two such videos read frame by frame in one loop (the stereo baseline);
+//  - BM_FlexidTrackStereo/MJPG: the whole `flexid track LEFT RIGHT --calibration STEREO.yaml` on them.
 // The videos (1500 frames of a disk-and-ring target on a damped path, noise sigma 2) are written once
 // to the temporary folder.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -100,12 +103,62 @@ void flexid_track(benchmark::State& state, const std::string& path) {
   state.SetItemsProcessed(n);
 }
 
+// Two copies of a video (the same frames under two names) and a pair of cameras 0.2 m apart, 1 m
+// from the origin, converging on it: the same pixel in both views is a point near the origin.
+std::pair<std::string, std::string> stereo_videos(const std::string& ext, int fourcc) {
+  const std::string a = video(ext, fourcc);
+  const std::string b = (std::filesystem::temp_directory_path() / ("flexid_bench_tracker_right" + ext)).string();
+  if (!std::filesystem::exists(b)) std::filesystem::copy_file(a, b);
+  return {a, b};
+}
+
+std::string stereo_yaml() {
+  const std::string path = (std::filesystem::temp_directory_path() / "flexid_bench_stereo.yaml").string();
+  const double c = std::cos(0.2), s = std::sin(0.2);  // each camera turned 0.2 rad towards the other
+  std::ofstream(path) << "cameras:\n"
+                      << "  - {image_size_px: [640, 480], camera_matrix: [[800, 0, 320], [0, 800, 240], [0, 0, 1]], dist_coeffs: [], "
+                      << "rotation: [[" << c << ", 0, " << s << "], [0, -1, 0], [" << s << ", 0, " << -c << "]], translation_m: [0, 0, 1.0198]}\n"
+                      << "  - {image_size_px: [640, 480], camera_matrix: [[800, 0, 320], [0, 800, 240], [0, 0, 1]], dist_coeffs: [], "
+                      << "rotation: [[" << c << ", 0, " << -s << "], [0, -1, 0], [" << -s << ", 0, " << -c << "]], translation_m: [0, 0, 1.0198]}\n";
+  return path;
+}
+
+void decode_both(benchmark::State& state, const std::pair<std::string, std::string>& paths) {
+  long n = 0;
+  for (auto _ : state) {
+    cv::VideoCapture a(paths.first, cv::CAP_FFMPEG), b(paths.second, cv::CAP_FFMPEG);
+    cv::Mat ma, mb;
+    while (a.read(ma) && b.read(mb)) ++n;
+  }
+  state.SetItemsProcessed(n);
+}
+
+void flexid_track_stereo(benchmark::State& state, const std::pair<std::string, std::string>& paths) {
+  flexid::app::TrackArgs a;
+  a.video = paths.first;
+  a.video2 = paths.second;
+  a.calibration = stereo_yaml();
+  a.output = (std::filesystem::temp_directory_path() / "flexid_bench_track_stereo.csv").string();
+  a.progress = false;
+  a.quiet = true;
+  long n = 0;
+  for (auto _ : state) {
+    flexid::app::run_track(a);
+    n += kFrames;
+  }
+  state.SetItemsProcessed(n);
+}
+
 void BM_DecodeOnly_MJPG(benchmark::State& s) { decode_only(s, video(".avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'))); }
 void BM_FlexidTrack_MJPG(benchmark::State& s) { flexid_track(s, video(".avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'))); }
 void BM_DecodeOnly_FFV1(benchmark::State& s) { decode_only(s, video(".mkv", cv::VideoWriter::fourcc('F', 'F', 'V', '1'))); }
 void BM_FlexidTrack_FFV1(benchmark::State& s) { flexid_track(s, video(".mkv", cv::VideoWriter::fourcc('F', 'F', 'V', '1'))); }
 void BM_DecodeOnly_H264(benchmark::State& s) { decode_only(s, video(".mp4", cv::VideoWriter::fourcc('a', 'v', 'c', '1'))); }
 void BM_FlexidTrack_H264(benchmark::State& s) { flexid_track(s, video(".mp4", cv::VideoWriter::fourcc('a', 'v', 'c', '1'))); }
+void BM_DecodeBoth_MJPG(benchmark::State& s) { decode_both(s, stereo_videos(".avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'))); }
+void BM_FlexidTrackStereo_MJPG(benchmark::State& s) { flexid_track_stereo(s, stereo_videos(".avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'))); }
+BENCHMARK(BM_DecodeBoth_MJPG)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_FlexidTrackStereo_MJPG)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_DecodeOnly_MJPG)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_FlexidTrack_MJPG)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_DecodeOnly_FFV1)->Unit(benchmark::kMillisecond)->Iterations(1)->MeasureProcessCPUTime()->UseRealTime();

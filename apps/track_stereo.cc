@@ -34,10 +34,10 @@ std::pair<tracker::TrackingOptions, tracker::TrackingOptions> per_camera_options
   if (!a.roi.empty()) throw InputError("--roi", "applies to one camera's image; with two cameras give --seed U1,V1 --seed U2,V2");
   if (!a.seeds.empty() && a.seeds.size() != 2)
     throw InputError("--seed", "with two cameras give two: the first in camera 1's image, the second in camera 2's");
+  if (a.method == "template" && a.seeds.empty()) throw InputError("--method template", "needs --seed U1,V1 --seed U2,V2 (one per camera)");
   TrackArgs one = a;
   one.seeds.clear();
-  tracker::TrackingOptions o1 = tracking_options(one);
-  if (a.method == "template" && a.seeds.empty()) throw InputError("--method template", "needs --seed U1,V1 --seed U2,V2 (one per camera)");
+  tracker::TrackingOptions o1 = a.seeds.empty() ? tracking_options(one) : tracker::TrackingOptions{};
   tracker::TrackingOptions o2 = o1;
   if (!a.seeds.empty()) {
     one.seeds = {a.seeds[0]};

@@ -44,6 +44,10 @@ TEST_F(StereoCli, TrackRefusesAMismatchedPair) {
   std::ofstream(p("one.yaml")) << text.substr(0, text.find("  - name: right"));
   refused("track " + pair() + " --calibration " + p("one.yaml") + " -o " + p("t.csv"), "one.yaml: holds one camera");
   refused("track " + pair() + " --calibration " + p("stereo.yaml") + " --targets 2 -o " + p("t.csv"), "--targets: two cameras follow one target");
+  refused("track " + pair() + " --calibration " + p("stereo.yaml") + " --seed 160,120 -o " + p("t.csv"), "--seed: with two cameras give two");
+  refused("track " + pair() + " --calibration " + p("stereo.yaml") + " --roi 0,0,100,100 -o " + p("t.csv"), "--roi: applies to one camera's image");
+  refused("track " + pair() + " --calibration " + p("stereo.yaml") + " --method template -o " + p("t.csv"),
+          "--method template: needs --seed U1,V1 --seed U2,V2");
   // Camera 2's recording one frame short; with --partial the common frames are written.
   fs::remove(p("right/frame_000003.png"));
   refused("track " + pair() + " --calibration " + p("stereo.yaml") + " -o " + p("t.csv"), p("right") + ": " + p("left") + " has 4 frames and " +

@@ -48,7 +48,8 @@ std::vector<Pose> read_poses(const std::string& file) {
 // Seven pairs (the single-camera tests' board poses; camera 2 0.12 m to the right, turned to the
 // board) as two PNG folders, 2 x 2 supersampled. The file must hold both cameras, the RMS (bound
 // 0.15 px: fewer, coarser views than the library's test), and the renderer's baseline |C2| =
-// 0.12 m within 0.5 %, the world frame (the board in frame 0) within 2 mm of camera 1's true centre.
+// 0.12 m within 0.5 %, the world frame (the board in frame 0, then with --world-view 3 in frame 3)
+// within 2 mm of camera 1's true centre.
 TEST_F(StereoCalibrateCli, WritesThePairAsCameras) {
   const double square = 0.025;
   const cv::Size size(640, 480);
@@ -89,6 +90,16 @@ TEST_F(StereoCalibrateCli, WritesThePairAsCameras) {
   EXPECT_NEAR(baseline, 0.12, 0.005 * 0.12);
   EXPECT_LT(cv::norm(centre(cams[0]) - c1_true), 2e-3);
   EXPECT_NE(text.find("name: \"left\""), std::string::npos);
+  // --world-view 3: the world is the board of frame 3, camera 1 where that pose puts it.
+  const Outcome o3 = run("calibrate --stereo " + p("left") + " " + p("right") + " --square-m 0.025 --world-view 3 -o " + p("w3.yaml"));
+  ASSERT_EQ(o3.code, 0) << o3.err;
+  const auto cams3 = read_poses(p("w3.yaml"));
+  ASSERT_EQ(cams3.size(), 2u);
+  cv::Matx33d rb3;
+  cv::Rodrigues(poses[3].first, rb3);
+  const cv::Vec3d c1_true3 = -((rb3 * cv::Matx33d(1, 0, 0, 0, -1, 0, 0, 0, -1)).t() * poses[3].second);
+  EXPECT_LT(cv::norm(centre(cams3[0]) - c1_true3), 2e-3) << cv::norm(centre(cams3[0]) - c1_true3);
+  EXPECT_NE(o3.err.find("world = the board in frame 3"), std::string::npos) << o3.err;
 }
 
 }  // namespace

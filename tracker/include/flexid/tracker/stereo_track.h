@@ -30,8 +30,9 @@ struct StereoPoint {
 
 /// The point seen at uv1 and uv2: triangulate(); with options.disk_radius_m > 0, the disk's image
 /// offset in each view at the current point is subtracted from the tracked pixels and the point
-/// triangulated again, correction_rounds times (the offset changes by a fraction of a
-/// micrometre's worth between rounds). Throws std::invalid_argument like triangulate().
+/// triangulated again, correction_rounds times (the offset depends only weakly on the point: each
+/// round moves it by a fraction of the offset's change over the last step). Throws
+/// std::invalid_argument like triangulate().
 StereoPoint triangulate_target(const PerspectiveCamera& camera1, const PerspectiveCamera& camera2, cv::Point2d uv1, cv::Point2d uv2,
                                const StereoTrackOptions& options);
 

@@ -18,10 +18,12 @@ add_library(flexid_cli STATIC
   track_csv.cc
   track_window.cc
   verb_calibrate.cc
+  calibrate_stereo.cc
   verb_fit.cc
   verb_simulate.cc
   verb_track.cc
   identify_budget.cc
+  track_stereo.cc
   verb_identify.cc
   verb_synth.cc
   report/experiment_section.cc

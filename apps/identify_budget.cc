@@ -84,26 +84,23 @@ IdentifyBudgets identify_budgets(const identify::Identification& r, const std::s
     return out;
   }
   const double f1 = r.modes.front().fit.f_hz;
-  // E with f1's budget so far, the shift on the model at that E, then E again with the shift.
-  out.estimates = estimates(*ex, f1, f_only(out.modes.front()), &out.warnings);
-  if (out.estimates.empty()) return out;
-  auto shift = shift_of(r, signal, *ex, out.estimates.back().youngs_modulus_pa, options, &out);
-  if (!shift) return out;
-  // Once more at the E of the linear f1 it implies when the shift matters (a large decay's own E is
-  // biased, and the shift depends on E through the sag).
-  std::vector<identify::Warning> ignored;
-  ExperimentFile exact = *ex;  // E alone: no input's sensitivity needed
+  // The best E alone (no input's sensitivity) for the model the shift is simulated on; once more at
+  // the E of the linear f1 the shift implies when it matters (a large decay's own E is biased, and
+  // the sag that makes the nonlinearity depends on E); then every estimate with the whole budget.
+  ExperimentFile exact = *ex;
   exact.tolerances = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-  const bool matters = std::abs(shift->f_shift_hz) > 3 * r.modes.front().fit.f_std_robust_hz;
-  const auto corrected =
-      matters ? estimates(exact, f1 - shift->f_shift_hz, identify::frequency_budget(0.0), &ignored)
-              : std::vector<identify::ModulusEstimate>{};
-  if (!corrected.empty()) {
+  std::vector<identify::Warning> ignored;
+  const auto first = estimates(exact, f1, identify::frequency_budget(0.0), &ignored);
+  std::optional<identify::AmplitudeShift> shift;
+  if (!first.empty()) shift = shift_of(r, signal, *ex, first.back().youngs_modulus_pa, options, &out);
+  if (shift && std::abs(shift->f_shift_hz) > 3 * r.modes.front().fit.f_std_robust_hz) {
+    const auto corrected = estimates(exact, f1 - shift->f_shift_hz, identify::frequency_budget(0.0), &ignored);
     IdentifyBudgets scratch;
-    if (auto again = shift_of(r, signal, *ex, corrected.back().youngs_modulus_pa, options, &scratch)) shift = again;
+    if (!corrected.empty())
+      if (auto again = shift_of(r, signal, *ex, corrected.back().youngs_modulus_pa, options, &scratch)) shift = again;
   }
-  out.modes.front() = identify::mode_budget(r.modes.front().fit, tol, &*shift);
-  out.estimates = estimates(*ex, f1, f_only(out.modes.front()), &ignored);
+  if (shift) out.modes.front() = identify::mode_budget(r.modes.front().fit, tol, &*shift);
+  out.estimates = estimates(*ex, f1, f_only(out.modes.front()), &out.warnings);
   return out;
 }
 

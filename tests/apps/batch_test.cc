@@ -136,7 +136,11 @@ TEST_F(BatchTest, UnusableFoldersFailWithTheirReason) {
 // broken one repaired: only it runs again, and the batch ends with exit 0.
 TEST_F(BatchTest, FourExperimentsOneBrokenResumable) {
   if (!have_snakemake()) GTEST_SKIP() << "snakemake not installed";
-  for (const char* n : {"a", "b", "c"}) experiment(n);
+  // The sanitized build: one good experiment beside the broken one (each run is half a minute there).
+  const std::vector<std::string> good =
+      std::getenv("FLEXID_SANITIZED") ? std::vector<std::string>{"a"} : std::vector<std::string>{"a", "b", "c"};
+  const size_t n = good.size() + 1;
+  for (const std::string& g : good) experiment(g);
   experiment("broken", "length_m", "lenght_m");
   Outcome o = batch("-j 2");
   EXPECT_EQ(o.code, 2) << o.err;
@@ -147,12 +151,12 @@ TEST_F(BatchTest, FourExperimentsOneBrokenResumable) {
       "rms_residual_m,message\n";
   EXPECT_EQ(flexid::testing::slurp(p("out/summary.csv")).substr(0, header.size()), header);
   auto rows = read_rfc_csv(p("out/summary.csv"));
-  ASSERT_EQ(rows.size(), 5u);
+  ASSERT_EQ(rows.size(), n + 1);
   std::map<std::string, std::vector<std::string>> by;
   for (size_t i = 1; i < rows.size(); ++i) by[rows[i][0]] = rows[i];
-  for (const char* n : {"a", "b", "c"}) {
-    const auto& r = by[n];
-    ASSERT_EQ(r.size(), 10u) << n;
+  for (const std::string& g : good) {
+    const auto& r = by[g];
+    ASSERT_EQ(r.size(), 10u) << g;
     EXPECT_EQ(r[1], "ok") << r[0];
     EXPECT_EQ(r[9], "") << r[0];
     // The summary carries the run's own numbers (repr round-trips a double exactly).
@@ -183,8 +187,8 @@ TEST_F(BatchTest, FourExperimentsOneBrokenResumable) {
   EXPECT_NE(page.find("lenght_m"), std::string::npos);
   EXPECT_EQ(page.find("<script"), std::string::npos);  // self-contained: nothing to fetch or run
 
-  const std::vector<std::string> watched = {"summary.csv", "a/batch_status.json", "a/fit.json", "b/fit.json",
-                                            "c/fit.json", "broken/batch_status.json"};
+  std::vector<std::string> watched = {"summary.csv", "a/batch_status.json", "broken/batch_status.json"};
+  for (const std::string& g : good) watched.push_back(g + "/fit.json");
   std::map<std::string, fs::file_time_type> before;
   for (const std::string& w : watched) before[w] = mtime(w);
   o = batch("-j 2");
@@ -195,15 +199,16 @@ TEST_F(BatchTest, FourExperimentsOneBrokenResumable) {
   write_experiment("broken", "", "");
   o = batch("-j 2");
   EXPECT_EQ(o.code, 0) << o.err;
-  EXPECT_NE(o.err.find("4 ok, 0 untrusted, 0 failed"), std::string::npos) << o.err;
-  for (const char* w : {"a/batch_status.json", "a/fit.json", "b/fit.json", "c/fit.json"})
-    EXPECT_EQ(mtime(w), before[w]) << w;
+  EXPECT_NE(o.err.find(std::to_string(n) + " ok, 0 untrusted, 0 failed"), std::string::npos) << o.err;
+  for (const std::string& w : watched)
+    if (w != "summary.csv" && w != "broken/batch_status.json") EXPECT_EQ(mtime(w), before[w]) << w;
   EXPECT_NE(mtime("broken/batch_status.json"), before["broken/batch_status.json"]);
   rows = read_rfc_csv(p("out/summary.csv"));
-  ASSERT_EQ(rows.size(), 5u);
-  EXPECT_EQ(rows[3][0], "broken");
-  EXPECT_EQ(rows[3][1], "ok");
-  EXPECT_EQ(rows[3][2], rows[1][2]);  // the same footage and experiment as a: the same E
+  ASSERT_EQ(rows.size(), n + 1);
+  by.clear();
+  for (size_t i = 1; i < rows.size(); ++i) by[rows[i][0]] = rows[i];
+  EXPECT_EQ(by["broken"][1], "ok");
+  EXPECT_EQ(by["broken"][2], by["a"][2]);  // the same footage and experiment as a: the same E
 }
 
 // The summary of an untrusted run: its numbers and its reason; f1 and zeta1 from the first mode that

@@ -156,9 +156,11 @@ TEST_F(FitCli, WindowCutsTheRecordToTheFreeDecay) {
   const MeasuredPath m = testing::synthetic_track(ex, 250, end, -0.4, 1e-4, 4);
   const std::string exp = write("exp.yaml", kExperiment);
   const std::string trk = track_csv(m);
-  Result r = run("fit " + exp + " " + trk + " -o " + path("whole.json"));
+  // The sanitized build leaves out the budget's simulations (quick): these tests are about windows.
+  const std::string quick = testing::sanitized() ? " --uncertainty quick" : "";
+  Result r = run("fit " + exp + " " + trk + quick + " -o " + path("whole.json"));
   EXPECT_EQ(r.code, 3) << r.err;
-  r = run("fit " + exp + " " + trk + window + " -o " + path("fit.json") + " --trace " + path("trace.csv"));
+  r = run("fit " + exp + " " + trk + window + quick + " -o " + path("fit.json") + " --trace " + path("trace.csv"));
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(path("fit.json"));
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -201,7 +203,8 @@ TEST_F(FitCli, TheReleaseIsFoundWithoutAWindow) {
   const MeasuredPath m = testing::synthetic_track(ex, 250, end, -1.0, 1e-4, 6);
   const std::string exp = write("exp.yaml", kExperiment);
   const std::string trk = track_csv(m);
-  Result r = run("fit " + exp + " " + trk + " -o " + path("fit.json"));
+  const std::string quick = testing::sanitized() ? " --uncertainty quick" : "";  // as above
+  Result r = run("fit " + exp + " " + trk + quick + " -o " + path("fit.json"));
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(path("fit.json"));
   const nlohmann::json j = nlohmann::json::parse(in);

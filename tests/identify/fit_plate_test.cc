@@ -87,7 +87,10 @@ Recovery recover(bool with_z, double duration_s) {
   start.structure.damping.alpha_per_s = 0.0;
   const auto t0 = std::chrono::steady_clock::now();
   Recovery out;
-  out.fit = fit(start, track);
+  // The sanitized build leaves out the uncertainty budget (19 simulations; its own tests cover it).
+  FitOptions o;
+  o.uncertainty.enabled = !sanitized();
+  out.fit = fit(start, track, o);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("%s\n  wall %.2f s\n", out.fit.brief_report().c_str(), out.seconds);
   for (const auto& l : out.fit.estimate_log) std::printf("  %s\n", l.c_str());

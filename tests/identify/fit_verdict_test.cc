@@ -31,6 +31,14 @@ ancf::BeamExperiment strip(int elements, double step_s, double youngs_modulus_pa
   return ex;
 }
 
+// The fit's defaults; the sanitized build leaves out the uncertainty budget (its own tests cover
+// it there): these tests are about the verdict, and each budget is 15 more simulations.
+FitOptions verdict_options() {
+  FitOptions o;
+  o.uncertainty.enabled = !testing::sanitized();
+  return o;
+}
+
 bool has(const FitSummary& s, const std::string& code, Severity severity) {
   for (const Warning& w : s.warnings)
     if (w.code == code && w.severity == severity) return true;
@@ -44,10 +52,10 @@ bool has(const FitSummary& s, const std::string& code, Severity severity) {
 TEST(FitVerdict, FewSamplesPerPeriodAndAStartFarOffAreRescuedByTheScan) {
   const double h_truth = 1.0 / 3000.0;
   const MeasuredPath track = testing::synthetic_track(strip(16, h_truth, 2.05e11), 30.0, 5.0, 0.0, 2e-4, 3);
-  // The sanitized build runs the soft start only (the same scan; each start is a minute there).
+  // The sanitized build runs the soft start only (the same scan; each start is minutes there).
   const std::vector<double> starts = testing::sanitized() ? std::vector<double>{2.05e9} : std::vector<double>{2.05e9, 2.05e13};
   for (double start : starts) {
-    const FitSummary s = fit(strip(8, 1e-3, start), track, FitOptions{});
+    const FitSummary s = fit(strip(8, 1e-3, start), track, verdict_options());
     std::printf("start %.3g Pa: E %.6g Pa, alpha %.5g 1/s\n", start, s.youngs_modulus_pa, s.alpha_per_s);
     EXPECT_NEAR(s.youngs_modulus_pa, 2.05e11, 0.003 * 2.05e11);
     EXPECT_NEAR(s.alpha_per_s, 0.3, 0.05 * 0.3);
@@ -63,7 +71,7 @@ TEST(FitVerdict, ATrackThatStartsBeforeTheReleaseIsNotTrusted) {
   const double h_truth = 1.0 / 3000.0;
   const double seconds = testing::sanitized() ? 3.0 : 5.0;
   const MeasuredPath track = testing::synthetic_track(strip(16, h_truth, 2.05e11), 30.0, seconds, -0.5, 2e-4, 3);
-  const FitSummary s = fit(strip(8, 1e-3, 1.9e11), track, FitOptions{});
+  const FitSummary s = fit(strip(8, 1e-3, 1.9e11), track, verdict_options());
   std::printf("%s\n", s.brief_report().c_str());
   EXPECT_FALSE(s.trusted());
   EXPECT_TRUE(has(s, "poor_fit", Severity::kUntrusted));
@@ -96,13 +104,13 @@ TEST(FitVerdict, AmplitudeDependentDampingPutsACaveatOnAlpha) {
   ancf::BeamExperiment truth = strip(testing::sanitized() ? 4 : 8, 1e-3, 2.05e11);
   truth.structure.damping.alpha_per_s = 0.1;
   MeasuredPath track = testing::synthetic_track(truth, 100.0, testing::sanitized() ? 4.0 : 6.0, 0.0, 2e-5, 5);
-  const FitSummary plain = fit(truth, track, FitOptions{});
+  const FitSummary plain = fit(truth, track, verdict_options());
   for (const Warning& w : plain.warnings) EXPECT_NE(w.code, "amplitude_dependent_damping") << w.text;
   double mean = 0.0;
   for (double y : track.y_m) mean += y / static_cast<double>(track.size());
   for (size_t k = 0; k < track.size(); ++k)
     track.y_m[k] = mean + (track.y_m[k] - mean) * std::exp(-0.25 * std::min(track.t_s[k], 3.0));
-  const FitSummary s = fit(truth, track, FitOptions{});
+  const FitSummary s = fit(truth, track, verdict_options());
   bool caveat = false;
   for (const Warning& w : s.warnings)
     caveat |= w.code == "amplitude_dependent_damping" && w.concerns == "alpha_per_s" &&

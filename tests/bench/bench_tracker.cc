@@ -89,10 +89,8 @@ void decode_only(benchmark::State& state, const std::string& path) {
   state.SetItemsProcessed(n);
 }
 
-void flexid_track(benchmark::State& state, const std::string& path) {
-  flexid::app::TrackArgs a;
-  a.video = path;
-  a.output = (std::filesystem::temp_directory_path() / "flexid_bench_track.csv").string();
+// The whole `flexid track` with arguments a (quiet), kFrames frames per iteration.
+void run_track_verb(benchmark::State& state, flexid::app::TrackArgs a) {
   a.progress = false;
   a.quiet = true;
   long n = 0;
@@ -101,6 +99,13 @@ void flexid_track(benchmark::State& state, const std::string& path) {
     n += kFrames;
   }
   state.SetItemsProcessed(n);
+}
+
+void flexid_track(benchmark::State& state, const std::string& path) {
+  flexid::app::TrackArgs a;
+  a.video = path;
+  a.output = (std::filesystem::temp_directory_path() / "flexid_bench_track.csv").string();
+  run_track_verb(state, a);
 }
 
 // Two copies of a video (the same frames under two names) and a pair of cameras 0.2 m apart, 1 m
@@ -139,14 +144,7 @@ void flexid_track_stereo(benchmark::State& state, const std::pair<std::string, s
   a.video2 = paths.second;
   a.calibration = stereo_yaml();
   a.output = (std::filesystem::temp_directory_path() / "flexid_bench_track_stereo.csv").string();
-  a.progress = false;
-  a.quiet = true;
-  long n = 0;
-  for (auto _ : state) {
-    flexid::app::run_track(a);
-    n += kFrames;
-  }
-  state.SetItemsProcessed(n);
+  run_track_verb(state, a);
 }
 
 void BM_DecodeOnly_MJPG(benchmark::State& s) { decode_only(s, video(".avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'))); }

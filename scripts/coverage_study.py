@@ -10,8 +10,9 @@ or H.264 compression) tracked by `flexid track`, half from the simulated marker 
 identify`) from its nominal description; the study counts how often |error| <= 2 sigma_total and the
 median sigma_total / |error|: for the fit's E and alpha, and identify's f1, zeta1 and E by each
 method. identify's truths: f1 is the truth model's linear first frequency about its gravity
-equilibrium (its eigenproblem, reached through two inversions of clean decays), zeta1 = alpha /
-(2 omega_1) (mass-proportional damping).
+equilibrium (its eigenproblem, reached by a bracketed root find over inversions of clean decays),
+zeta1 = alpha / (2 omega_1) (mass-proportional damping). `--truths-only DIR` recomputes f1's truth
+and the summary of an existing study folder.
 
   scripts/coverage_study.py [--flexid build/release/apps/flexid] [--out DIR] [--cases 20] [--jobs 2]
 """
@@ -146,29 +147,52 @@ def track_simulated(case, d, flexid, fps, duration):
 
 def identified_modulus(flexid, experiment, f_hz, d):
     """E that `flexid identify --experiment` gives for a clean decay at undamped frequency f_hz:
-    the experiment's linearised first eigenfrequency inverted (a 100 s, 200 fps damped cosine with
-    zeta 0.001, identified to ~1e-9 relative)."""
+    the experiment's linearised first eigenfrequency inverted (a 20 s, 200 fps damped cosine with
+    zeta 0.001 in the u_px column, identified to ~1e-9 relative; not x_m/y_m, so that identify does
+    not simulate the experiment's release for its amplitude shift)."""
     zeta, wn = 0.001, 2 * math.pi * f_hz
     wd = wn * math.sqrt(1 - zeta * zeta)
     with open(f"{d}/clean.csv", "w") as f:
         f.write("frame,t_s,u_px,v_px,x_m,y_m,quality\n")
-        for k in range(20000):
+        for k in range(4000):
             t = k / 200.0
-            f.write(f"{k},{t:.9f},,,0,{0.005 * math.exp(-zeta * wn * t) * math.cos(wd * t):.12e},1\n")
-    run([flexid, "identify", f"{d}/clean.csv", "--experiment", experiment, "-o", f"{d}/clean.json"])
+            f.write(f"{k},{t:.9f},{0.005 * math.exp(-zeta * wn * t) * math.cos(wd * t):.12e},,,,1\n")
+    run([flexid, "identify", f"{d}/clean.csv", "--signal", "u_px", "--experiment", experiment, "-o", f"{d}/clean.json"])
     with open(f"{d}/clean.json") as f:
         j = json.load(f)
     return j["youngs_modulus_pa"], j["modes"][0]["f_hz"]
 
 
 def true_first_frequency(flexid, d, e_true, f_start):
-    """The truth model's linear f1 (about its gravity equilibrium) at E = e_true: two inversions
-    E(f) of the truth experiment, then the secant of ln E against ln f through them."""
-    e0, f0 = identified_modulus(flexid, f"{d}/truth.yaml", f_start, d)
-    f1 = f0 * math.sqrt(e_true / e0)
-    e1, f1 = identified_modulus(flexid, f"{d}/truth.yaml", f1, d)
-    slope = (math.log(e1) - math.log(e0)) / (math.log(f1) - math.log(f0))
-    return math.exp(math.log(f1) + (math.log(e_true) - math.log(e1)) / slope)
+    """The truth model's linear f1 (about its gravity equilibrium) at E = e_true: the root of
+    ln E(f) - ln e_true, E(f) from inverting clean decays of the truth experiment, bracketed and
+    found by the Illinois (regula falsi) method to 1e-7 in ln f. At a large sag f1 depends weakly on
+    E (the rod swings like a pendulum), so an unbracketed secant can leave the branch."""
+    def g(f):
+        return math.log(identified_modulus(flexid, f"{d}/truth.yaml", f, d)[0] / e_true)
+    lo, hi = 0.9 * f_start, 1.1 * f_start
+    glo, ghi = g(lo), g(hi)
+    while glo > 0:
+        lo, glo = lo * 0.9, g(lo * 0.9)
+    while ghi < 0:
+        hi, ghi = hi * 1.1, g(hi * 1.1)
+    side = 0
+    for _ in range(60):
+        f = (lo * ghi - hi * glo) / (ghi - glo)
+        gf = g(f)
+        if abs(gf) < 1e-9 or (hi - lo) < 1e-7 * f:
+            return f
+        if gf > 0:
+            hi, ghi = f, gf
+            if side == -1:
+                glo *= 0.5
+            side = -1
+        else:
+            lo, glo = f, gf
+            if side == 1:
+                ghi *= 0.5
+            side = 1
+    return f
 
 
 def one_case(case, out, flexid):
@@ -221,27 +245,43 @@ def summarise(rows, key, truth, std):
                 median_abs_z=statistics.median(z))
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--flexid", default="build/release/apps/flexid")
-    ap.add_argument("--out", default="coverage-study")
-    ap.add_argument("--cases", type=int, default=20)
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--jobs", type=int, default=2)
-    a = ap.parse_args()
-    flexid = os.path.abspath(a.flexid)
-    os.makedirs(a.out, exist_ok=True)
-    cases = [draw_case(i, a.seed) for i in range(a.cases)]
-    with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
-        rows = list(pool.map(lambda c: one_case(c, a.out, flexid), cases))
+def read_rows(out):
+    """coverage.csv of a study folder, numbers as numbers and empty cells left out."""
+    rows = []
+    with open(f"{out}/coverage.csv") as f:
+        for r in csv.DictReader(f):
+            row = {}
+            for k, v in r.items():
+                if v == "":
+                    continue
+                try:
+                    row[k] = int(v) if k in ("case", "exit_fit", "exit_identify") else float(v)
+                except ValueError:
+                    row[k] = v
+            rows.append(row)
+    return rows
+
+
+def retruth(rows, out, flexid, jobs):
+    """f1's and zeta1's truths again, for a study folder made before the bracketed root find."""
+    def one(r):
+        if "f1" in r:
+            d = f"{out}/case{r['case']:02d}"
+            r["f1_true"] = true_first_frequency(flexid, d, r["e_true"], r["f1"])
+            r["zeta1_true"] = r["alpha_true"] / (4 * math.pi * r["f1_true"])
+        return r
+    with concurrent.futures.ThreadPoolExecutor(jobs) as pool:
+        return list(pool.map(one, rows))
+
+
+def report(rows, out):
+    """Writes coverage.csv and summary.json, prints the table; 0 when every judged estimate meets
+    the aim (>= 90 % within 2 sigma, median sigma/|error| <= 5)."""
     keys = sorted({k for r in rows for k in r}, key=lambda k: (k not in rows[0], k))
-    with open(f"{a.out}/coverage.csv", "w", newline="") as f:
+    with open(f"{out}/coverage.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         w.writerows(rows)
-    for r in rows:
-        r["e_white_total"] = r["e_white"]
-        r["alpha_white_total"] = r["alpha_white"]
     summary = {"fit_youngs_modulus": summarise(rows, "e_fit", "e_true", "e_std"),
                "fit_alpha": summarise(rows, "alpha_fit", "alpha_true", "alpha_std"),
                "fit_youngs_modulus_white_noise_only": summarise(rows, "e_fit", "e_true", "e_white"),
@@ -257,7 +297,7 @@ def main():
         summary[f"identify_{m}"] = summarise(have, f"id_{m}", "e_true", f"id_{m}_std")
     summary["identify_failures"] = sum(r["exit_identify"] == 2 for r in rows)
     summary["fit_untrusted"] = sum(r["exit_fit"] == 3 for r in rows)
-    with open(f"{a.out}/summary.json", "w") as f:
+    with open(f"{out}/summary.json", "w") as f:
         json.dump(summary, f, indent=2)
     for k, v in summary.items():
         if not isinstance(v, dict):
@@ -268,6 +308,26 @@ def main():
     judged = ["fit_youngs_modulus", "fit_alpha", "identify_f1", "identify_zeta1"] + [f"identify_{m}" for m in methods]
     ok = all(summary[k]["within_2_sigma"] >= 0.9 and summary[k]["median_sigma_over_error"] <= 5 for k in judged)
     return 0 if ok else 1
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--flexid", default="build/release/apps/flexid")
+    ap.add_argument("--out", default="coverage-study")
+    ap.add_argument("--cases", type=int, default=20)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--truths-only", action="store_true",
+                    help="recompute identify's f1 and zeta1 truths of the study in --out, and its summary")
+    a = ap.parse_args()
+    flexid = os.path.abspath(a.flexid)
+    if a.truths_only:
+        return report(retruth(read_rows(a.out), a.out, flexid, a.jobs), a.out)
+    os.makedirs(a.out, exist_ok=True)
+    cases = [draw_case(i, a.seed) for i in range(a.cases)]
+    with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
+        rows = list(pool.map(lambda c: one_case(c, a.out, flexid), cases))
+    return report(rows, a.out)
 
 
 if __name__ == "__main__":

@@ -72,6 +72,7 @@ TEST(IdentifyBudget, RobustStandardErrorMatchesTheScatterUnderCorrelatedNoise) {
   // test checks it does, so that it can fail), the Newey-West one should match it. Bound [0.6, 1.4]:
   // the scatter of 60 fits is itself uncertain by ~9 % (1/sqrt(2 n)), and the Bartlett kernel is
   // biased low by ~10-20 % under this correlation (robust_covariance.h). Sanitizers: 15 fits, [0.4, 1.8].
+  // Measured: robust 0.99 (Release), 1.03 (sanitizers); white 0.59, 0.63; robust / white ~1.65.
   const TrueMode mode{4.3, 0.01, 1.0, 0.4};
   const bool san = testing::sanitized();
   const int n = san ? 15 : 60;
@@ -97,7 +98,10 @@ TEST(IdentifyBudget, RobustStandardErrorMatchesTheScatterUnderCorrelatedNoise) {
               robust / scatter, white, white / scatter);
   EXPECT_GT(robust / scatter, san ? 0.4 : 0.6);
   EXPECT_LT(robust / scatter, san ? 1.8 : 1.4);
-  EXPECT_LT(white / scatter, 0.6);
+  // The white-noise error misses the scatter (bound 0.6; 0.8 under the sanitizers, whose 15 fits
+  // leave the scatter uncertain by ~18 %), and the robust one is well above it whatever the scatter.
+  EXPECT_LT(white / scatter, san ? 0.8 : 0.6);
+  EXPECT_GT(robust / white, 1.3);
 }
 
 TEST(IdentifyBudget, FrameRateScalesTheFrequencyAndNotTheDampingRatio) {

@@ -175,7 +175,6 @@ TEST(IdentifyBudget, HarmonicStartsThatRunToTheFundamentalAreDropped) {
   // failed. Reference for f1: the mean period from the signal's zero crossings (interpolated) over
   // the record, within 1 % (the frequency drifts by ~1 % over the record, and the fit weights the
   // early, larger cycles more than the crossings do); and no second mode within 5 % of it.
-  if (testing::sanitized()) GTEST_SKIP() << "a 6 s simulation: Release only";
   ancf::BeamExperiment ex = sagging_rod(8, ancf::InitialShape::kStraight, 0.0);
   ex.structure.damping = {0.27, 0.0};
   const Signal y = sampled_y(ancf::simulate_marker(ex), 100.0, 6.0);

@@ -88,7 +88,7 @@ IdentifyBudgets identify_budgets(const identify::Identification& r, const std::s
   // the E of the linear f1 the shift implies when it matters (a large decay's own E is biased, and
   // the sag that makes the nonlinearity depends on E); then every estimate with the whole budget.
   ExperimentFile exact = *ex;
-  exact.tolerances = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  exact.tolerances = identify::SpecTolerances::exact();
   std::vector<identify::Warning> ignored;
   const auto first = estimates(exact, f1, identify::frequency_budget(0.0), &ignored);
   std::optional<identify::AmplitudeShift> shift;

@@ -60,20 +60,6 @@ class Linearised {
   Eigen::LDLT<Eigen::MatrixXd> ldlt_;
 };
 
-UncertaintyComponent input_component(const InputTolerance& t, const Eigen::VectorXd& shift, const std::string& what) {
-  UncertaintyComponent c;
-  c.name = t.name;
-  c.kind = "B";
-  c.description = what;
-  c.std = shift;
-  c.input_value = t.value;
-  c.input_std = t.std;
-  c.input_unit = t.unit;
-  c.defaulted = t.defaulted;
-  c.rule = t.rule;
-  return c;
-}
-
 // The measured coordinates' shift (in the residuals' unit) for a world-frame input.
 Eigen::VectorXd measurement_shift(const std::string& name, double s, const FitModel& model) {
   const MeasuredPath& track = model.track();

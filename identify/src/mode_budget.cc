@@ -23,17 +23,9 @@ UncertaintyBudget mode_budget(const FittedMode& m, const SpecTolerances& toleran
   b.components.push_back(stat);
 
   const InputTolerance fr = frame_rate_tolerance(tolerances);
-  UncertaintyComponent c;
-  c.name = fr.name;
-  c.kind = "B";
-  c.description = "the frames per second: every time scales with it, f by the same factor, zeta not at all";
-  c.std = Eigen::Vector2d(m.f_hz * fr.std, 0.0);
-  c.input_value = fr.value;
-  c.input_std = fr.std;
-  c.input_unit = fr.unit;
-  c.defaulted = fr.defaulted;
-  c.rule = fr.rule;
-  b.components.push_back(c);
+  b.components.push_back(
+      input_component(fr, Eigen::Vector2d(m.f_hz * fr.std, 0.0),
+                      "the frames per second: every time scales with it, f by the same factor, zeta not at all"));
 
   if (shift) {
     UncertaintyComponent a;

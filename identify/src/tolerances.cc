@@ -5,6 +5,13 @@
 
 namespace flexid::identify {
 
+SpecTolerances SpecTolerances::exact() {
+  SpecTolerances t;
+  t.length_m = t.diameter_m = t.width_m = t.thickness_m = t.density_kg_m3 = t.tip_mass_kg = t.tip_offset_m =
+      t.tip_inertia_kg_m2 = t.scale = t.origin_m = t.angle_rad = t.frame_rate = 0.0;
+  return t;
+}
+
 namespace {
 
 constexpr double kRelLength = 1e-3, kRelSection = 2e-3, kRelDensity = 5e-3, kRelTipMass = 1e-3, kRelInertia = 0.05;

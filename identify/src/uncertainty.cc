@@ -4,6 +4,21 @@
 
 namespace flexid::identify {
 
+UncertaintyComponent input_component(const InputTolerance& t, const Eigen::VectorXd& std,
+                                     const std::string& description) {
+  UncertaintyComponent c;
+  c.name = t.name;
+  c.kind = "B";
+  c.description = description;
+  c.std = std;
+  c.input_value = t.value;
+  c.input_std = t.std;
+  c.input_unit = t.unit;
+  c.defaulted = t.defaulted;
+  c.rule = t.rule;
+  return c;
+}
+
 int UncertaintyBudget::index(const std::string& parameter) const {
   for (size_t i = 0; i < parameters.size(); ++i)
     if (parameters[i] == parameter) return static_cast<int>(i);

@@ -98,13 +98,7 @@ void add_input_components(const ancf::CantileverSpec& spec, double f1, const Spe
       perturb_spec(&b, t.name, -t.std);
       d = 0.5 * (method(a, f1) - method(b, f1));  // dE/dp * sigma_p
     }
-    UncertaintyComponent c = one(t.name, "B", "the experiment's " + t.name, d);
-    c.input_value = t.value;
-    c.input_std = t.std;
-    c.input_unit = t.unit;
-    c.defaulted = t.defaulted;
-    c.rule = t.rule;
-    e->budget.components.push_back(c);
+    e->budget.components.push_back(input_component(t, Eigen::VectorXd::Constant(1, d), "the experiment's " + t.name));
   }
 }
 

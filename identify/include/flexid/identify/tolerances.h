@@ -35,6 +35,8 @@ struct SpecTolerances {
 
   /// Throws std::invalid_argument naming the first tolerance that is negative or infinite.
   void validate() const;
+  /// Every input exact (all 0): what a computation that needs no sensitivity passes.
+  static SpecTolerances exact();
 };
 
 /// One input of the budget: its name (the experiment.yaml key it stands for, without "_tolerance"),

@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "flexid/identify/tolerances.h"
+
 namespace flexid::identify {
 
 /// One component: how much of each parameter's uncertainty one source explains.
@@ -22,6 +24,11 @@ struct UncertaintyComponent {
   bool defaulted = false;   ///< the tolerance is the documented default, not the user's
   std::string rule;         ///< how that default was made
 };
+
+/// A type B component: input t's contribution `std` (per parameter) with t's value, tolerance, unit
+/// and default.
+UncertaintyComponent input_component(const InputTolerance& t, const Eigen::VectorXd& std,
+                                     const std::string& description);
 
 struct UncertaintyBudget {
   std::vector<std::string> parameters;          ///< the estimates' names (FIT.json keys)

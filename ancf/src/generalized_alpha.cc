@@ -14,13 +14,19 @@ void IntegratorOptions::validate() const {
   if (!(slow_contraction > 0.0 && slow_contraction < 1.0))
     throw std::invalid_argument("integrator slow_contraction must be in (0, 1)");
   if (tangent_reuse_steps < 0) throw std::invalid_argument("integrator tangent_reuse_steps must be >= 0");
+  if (!(min_step_s > 0.0) || !std::isfinite(min_step_s)) throw std::invalid_argument("integrator min_step_s must be positive");
+  if (!(local_error_tolerance > 0.0)) throw std::invalid_argument("integrator local_error_tolerance must be positive");
 }
 
 std::string IntegratorSummary::brief_report() const {
   std::ostringstream s;
   s << steps << " steps, " << newton_iterations << " Newton iterations ("
     << (steps ? static_cast<double>(newton_iterations) / steps : 0.0) << " per step), " << factorizations
-    << " factorisations, " << residual_evaluations << " residual evaluations";
+    << " factorisations, " << residual_evaluations << " residual evaluations; " << substepped_steps
+    << " steps split";
+  if (substepped_steps > 0)
+    s << " (" << substeps << " substeps, " << rejected_substeps << " rejected by the error estimate)";
+  s << ", smallest step " << smallest_step_s << " s";
   return s.str();
 }
 

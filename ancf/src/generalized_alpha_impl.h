@@ -14,6 +14,14 @@
 
 namespace flexid::ancf {
 
+namespace detail {
+inline void clear_value_part(double&) {}
+template <typename Jet>
+void clear_value_part(Jet& x) {
+  x.a = 0.0;
+}
+}  // namespace detail
+
 template <typename System, typename T>
 GeneralizedAlpha<System, T>::GeneralizedAlpha(const System& system, const Parameters<T>& parameters, const IntegratorOptions& options)
     : sys_(system), p_(parameters), opt_(options), S_(system.make_matrix()) {
@@ -58,6 +66,8 @@ void GeneralizedAlpha<System, T>::initialize(const State<T>& s0) {
   factor_valid_ = false;  // that was the mass matrix, not the iteration matrix
   stale_backoff_ = 1;
   steps_until_stale_try_ = 0;
+  split_level_ = 0;
+  acc_step_ = opt_.step_s;
   valid_ = true;
 }
 
@@ -66,28 +76,66 @@ void GeneralizedAlpha<System, T>::step() {
   if (!valid_) throw std::logic_error("GeneralizedAlpha: step() before initialize()");
   const double t1 = state_.t + opt_.step_s;
   std::string why;
-  if (advance(opt_.step_s, &why)) {
-    ++summary_.steps;
-    return;
+  const double limit = opt_.local_error_tolerance;
+  last_estimate_ = -1.0;
+  if (split_level_ > 0 || !advance(opt_.step_s, limit, &why)) {
+    if (last_estimate_ > limit) ++summary_.rejected_substeps;
+    split_step(t1, std::max(split_level_, 1), std::move(why));
+    state_.t = t1;  // the output times stay those asked for
+    ++summary_.substepped_steps;
   }
-  // Fallback: the step as 2, 4 or 8 substeps (a better predictor, a better conditioned matrix).
-  const State<T> s0 = state_;
-  const VectorX<T> a0 = a_, acc0 = acc_;
-  for (int level = 1; level <= 3; ++level) {
-    const int m = 1 << level;
-    bool ok = true;
-    for (int k = 0; k < m && ok; ++k) ok = advance(opt_.step_s / m, &why);
-    if (ok) {
-      state_.t = t1;
-      ++summary_.steps;
-      ++summary_.substepped_steps;
-      return;
+  ++summary_.steps;
+}
+
+template <typename System, typename T>
+int GeneralizedAlpha<System, T>::finest_split_level() const {
+  int level = 0;
+  while (level < 40 && std::ldexp(opt_.step_s, -(level + 1)) >= opt_.min_step_s) ++level;
+  return level;
+}
+
+template <typename System, typename T>
+void GeneralizedAlpha<System, T>::split_step(double t1, int level, std::string why) {
+  const int finest = finest_split_level();
+  const double tol = opt_.local_error_tolerance;
+  long long done = 0;  // substeps of step_s / 2^level taken
+  while (level <= finest && done < (1LL << level)) {
+    const double h = std::ldexp(opt_.step_s, -level);
+    last_estimate_ = -1.0;
+    if (advance(h, tol, &why)) {
+      ++summary_.substeps;
+      summary_.max_local_error = std::max(summary_.max_local_error, last_estimate_);
+      ++done;
+      if (done % 2 == 0 && 8.0 * last_estimate_ <= tol) {  // the estimate grows as h^3
+        --level;
+        done /= 2;
+      }
+      continue;
     }
-    state_ = s0;
-    a_ = a0;
-    acc_ = acc0;
+    if (last_estimate_ > tol) ++summary_.rejected_substeps;
+    ++level;
+    done *= 2;
   }
-  throw SimulationError(failure_text(t1, why + " (also in 2, 4 and 8 substeps)"), state_.t);
+  split_level_ = level;  // where the next step starts (0: the full step again)
+  if (level <= finest) return;
+  std::ostringstream w;
+  w << why << " (also in substeps down to " << std::ldexp(opt_.step_s, -finest) << " s, the smallest above min_step_s = "
+    << opt_.min_step_s << " s, at t = " << state_.t << " s)";
+  throw SimulationError(failure_text(t1, w.str()), state_.t);
+}
+
+template <typename System, typename T>
+double GeneralizedAlpha<System, T>::local_error(double h) const {
+  const Eigen::VectorXd& scale = sys_.coordinate_scale();
+  const double c = std::abs(beta_ - 1.0 / 6.0) * h * h;
+  double e = 0.0;
+  for (Eigen::Index i = 0; i < a1_.size(); ++i) e = std::max(e, c * std::abs(value_of(a1_[i]) - value_of(a_[i])) / scale[i]);
+  return e;
+}
+
+template <typename System, typename T>
+void GeneralizedAlpha<System, T>::note_step(double h) {
+  summary_.smallest_step_s = summary_.smallest_step_s > 0.0 ? std::min(summary_.smallest_step_s, h) : h;
 }
 
 template <typename System, typename T>
@@ -99,9 +147,16 @@ void GeneralizedAlpha<System, T>::run_until(double t_end, const Observer& observ
 }
 
 template <typename System, typename T>
-bool GeneralizedAlpha<System, T>::advance(double h, std::string* why) {
+bool GeneralizedAlpha<System, T>::advance(double h, double error_limit, std::string* why) {
   const double cq = h * h * beta_ * da_, cv = h * gamma_ * da_;
   if (h != factor_step_) factor_valid_ = false;
+  if (h != acc_step_) {
+    // The algorithmic acceleration leads the true one by a fixed fraction of the step
+    // (acc_n = a(t_n + (alpha_m - alpha_f) h) + O(h^2)): rescale that lead to the new step, or a change of
+    // step costs the method its second order.
+    acc_ = a_ + (h / acc_step_) * (acc_ - a_);
+    acc_step_ = h;
+  }
   // Newmark parts that do not depend on a_{n+1}.
   q_base_ = state_.q + h * state_.v + (h * h * (0.5 - beta_)) * acc_;
   v_base_ = state_.v + (h * (1.0 - gamma_)) * acc_;
@@ -146,12 +201,14 @@ bool GeneralizedAlpha<System, T>::advance(double h, std::string* why) {
       solve_in_place(r_);
       a1_ -= r_;
       ++summary_.newton_iterations;
+      // Every decision reads value parts only, so a ceres::Jet run takes the double run's iterations.
       double err = 0.0;
       for (Eigen::Index i = 0; i < r_.size(); ++i)
-        err = std::max(err, cq * max_abs_part(r_[i]) / (opt_.tolerance * scale[i]));
+        err = std::max(err, cq * std::abs(value_of(r_[i])) / (opt_.tolerance * scale[i]));
       if (!std::isfinite(err)) break;
       const double theta = it > 0 ? err / last_err : 1.0;
       if (err <= 1.0 || (it > 0 && theta < 1.0 && err * theta / (1.0 - theta) <= 1.0)) {
+        if constexpr (!kIsPlainScalar<T>) converge_derivatives(h);
         acc1_ = acc_base_ + da_ * a1_;
         q1_ = q_base_ + (h * h * beta_) * acc1_;
         v1_ = v_base_ + (h * gamma_) * acc1_;
@@ -168,6 +225,16 @@ bool GeneralizedAlpha<System, T>::advance(double h, std::string* why) {
         *why = std::move(bad);
         return false;
       }
+      if (std::isfinite(error_limit)) {
+        last_estimate_ = local_error(h);
+        if (last_estimate_ > error_limit) {
+          std::ostringstream w;
+          w << "local error estimate " << last_estimate_ << " above local_error_tolerance " << error_limit;
+          *why = w.str();
+          return false;
+        }
+      }
+      note_step(h);
       acc_ = acc1_;
       std::swap(state_.q, q1_);
       std::swap(state_.v, v1_);
@@ -194,6 +261,27 @@ bool GeneralizedAlpha<System, T>::advance(double h, std::string* why) {
     }
   }
   return false;
+}
+
+template <typename System, typename T>
+void GeneralizedAlpha<System, T>::converge_derivatives(double h) {
+  const Eigen::VectorXd& scale = sys_.coordinate_scale();
+  const double cq = h * h * beta_ * da_;
+  for (int it = 0; it < opt_.max_newton_iterations; ++it) {
+    acc1_ = acc_base_ + da_ * a1_;
+    q1_ = q_base_ + (h * h * beta_) * acc1_;
+    v1_ = v_base_ + (h * gamma_) * acc1_;
+    sys_.residual(q1_, v1_, a1_, p_, &r_);
+    ++summary_.residual_evaluations;
+    solve_in_place(r_);
+    double err = 0.0;
+    for (Eigen::Index i = 0; i < r_.size(); ++i) {
+      detail::clear_value_part(r_[i]);  // the values have converged: correct the derivative parts only
+      err = std::max(err, cq * max_abs_part(r_[i]) / (opt_.tolerance * scale[i]));
+    }
+    a1_ -= r_;
+    if (!(err > 1.0)) return;
+  }
 }
 
 template <typename System, typename T>

@@ -4,6 +4,7 @@ flexid_test(test_ancf SOURCES
   dynamics_test.cc
   tip_body_test.cc
   runs_test.cc
+  split_steps_test.cc
   structure_test.cc
   LIBS flexid::ancf flexid::identify Ceres::ceres)
 flexid_test(test_ancf_plate SOURCES

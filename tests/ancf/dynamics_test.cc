@@ -1,6 +1,7 @@
 // The ANCF cantilever in motion: energy, damping, convergence orders, Exudyn's release run, the
 // initial shapes, failure detection, and the derivatives of a whole run on ceres::Jet.
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <vector>
 
@@ -101,9 +102,11 @@ TEST(Dynamics, ConvergenceOrderInElements) {
 
 // (5b) Observed order in the time step: the tip's y at 0.5 s of the release with h = 4, 2, 1 ms
 // against 0.125 ms. Generalized-alpha is second order: measured ~2. Bound: between 1.7 and 2.5.
+// The order of the fixed-step method: error control (which would split the 4 and 2 ms steps) off.
 TEST(Dynamics, ConvergenceOrderInTimeStep) {
   auto uy = [](double h) {
-    const BeamExperiment ex = paper_release(0.5, h);
+    BeamExperiment ex = paper_release(0.5, h);
+    ex.simulation.integrator.local_error_tolerance = std::numeric_limits<double>::infinity();
     const MarkerPath<double, 2> p = simulate_marker(ex);
     return p.position_m[index_at(p, 0.5)].y();
   };

@@ -82,8 +82,11 @@ TEST(Runs, ADivergingRunRaisesSimulationError) {
 
 // The paper case with the paper's alpha = 0.02 1/s: at 7.6 s one 1 ms step defeats Newton (full
 // Newton diverges from the predictor; before the substep fallback the run ended there with
-// SimulationError). The integrator takes that step as substeps and the run completes; the rest of
-// the run is rough (measured: 37 substepped steps, 4.2 Newton iterations per step against 2.2).
+// SimulationError). The integrator takes that step as substeps and the run completes. With the
+// fixed 2, 4, 8 substep fallback the rest of the run was rough (37 substepped steps, 4.2 Newton
+// iterations per step); with error control the steps after it stay split into 0.5 ms substeps
+// (measured: 2596 steps split, 5192 substeps, 3.5 Newton iterations per step). Bounds: at least
+// one split, at most the 3000 steps from 7 s on, no substep below 0.25 ms.
 TEST(Runs, PaperCaseWithAlphaRunsTenSeconds) {
   BeamExperiment ex = paper_release(10.0);
   ex.structure.damping.alpha_per_s = 0.02;
@@ -91,7 +94,8 @@ TEST(Runs, PaperCaseWithAlphaRunsTenSeconds) {
   const MarkerPath<double, 2> p = simulate_marker(ex, &summary);
   EXPECT_EQ(summary.steps, 10000);
   EXPECT_GE(summary.substepped_steps, 1);
-  EXPECT_LE(summary.substepped_steps, 100);
+  EXPECT_LE(summary.substepped_steps, 3000);
+  EXPECT_GE(summary.smallest_step_s, 2.5e-4);
   for (const auto& r : p.position_m) ASSERT_TRUE(r.allFinite());
   // Damped by alpha / 2 = 0.01 1/s: the energy lost over 10 s is small, the motion stays large.
   EXPECT_LT(p.position_m[testing::index_at(p, 9.9)].y(), 0.0);

@@ -48,8 +48,14 @@ class CantileverModel {
   const std::optional<TipBody>& tip_body() const { return tip_; }
   /// The model's parameters as doubles (E factor 1, the spec's damping, tip mass factor 1).
   Parameters<double> nominal_parameters() const;
-  /// The beam's solver settings: the integrator's and statics' defaults.
-  static SimulationSettings default_simulation() { return {}; }
+  /// The beam's solver settings: the integrator's and statics' defaults, with error control
+  /// (local_error_tolerance 2e-4: above the paper case's largest estimate at 1 ms, 1.1e-4, so that a
+  /// 1 ms run is never split; its 5 and 10 ms runs are split to about 1 ms where needed).
+  static SimulationSettings default_simulation() {
+    SimulationSettings s;
+    s.integrator.local_error_tolerance = 2e-4;
+    return s;
+  }
 
   /// The straight, unstrained configuration along the clamp direction.
   Eigen::VectorXd reference_configuration() const { return straight_; }

@@ -71,16 +71,34 @@ class GeneralizedAlpha {
   /// (or, after failures, every 2^k steps, k growing up to 5); otherwise it is formed at the predictor.
   /// Within the step it is reused while each iteration contracts the correction by slow_contraction
   /// or better, and formed afresh at the current iterate when not. A step that still fails is
-  /// retried from the predictor with a fresh matrix at every iteration, then as 2, 4 and 8 substeps
-  /// (the paper case with alpha = 0.02 needs that once, at 7.6 s), before SimulationError.
+  /// retried from the predictor with a fresh matrix at every iteration. A step that fails, or whose
+  /// local error estimate exceeds local_error_tolerance, is split (split_step), and the following
+  /// steps are split too until the estimate allows the full step again. The step ends exactly at
+  /// t + step_s either way (the output times stay those asked for).
   void step();
 
   /// Steps until t_end (within half a step), calling observer after every step.
   void run_until(double t_end, const Observer& observer);
 
  private:
-  // One step of size h; false (the state unchanged, *why set) when it cannot be taken.
-  bool advance(double h, std::string* why);
+  // One step of size h; false (the state unchanged, *why set) when it cannot be taken or when its
+  // local error estimate (local_error) exceeds error_limit (infinity: not checked).
+  bool advance(double h, double error_limit, std::string* why);
+  // The step from state_.t to t1 = state_.t + step_s as substeps step_s / 2^k from k = level >= 1:
+  // halved when one fails or its error estimate exceeds local_error_tolerance, doubled after one
+  // below 1/8 of it while it stays on the coarser grid. The level reached is where the next step
+  // starts (split_level_; back to the full step once a half step's estimate allows it). Throws
+  // SimulationError when a substep fails at the finest level (min_step_s).
+  void split_step(double t1, int level, std::string why);
+  // The finest level k of split_step: step_s / 2^k >= min_step_s (0 when not even k = 1 is).
+  int finest_split_level() const;
+  // The local error estimate of the converged step h from (q, v, a_) to a1_: max_i
+  // |(beta - 1/6) h^2 (a1_i - a_i)| / scale_i on the value parts.
+  double local_error(double h) const;
+  void note_step(double h);
+  // ceres::Jet only, after Newton converged on the value parts: further iterations on the derivative
+  // parts alone (the values stay those of the double run) until they meet the same tolerance.
+  void converge_derivatives(double h);
 
   static bool all_finite_vector(const VectorX<T>& x);
   void check_finite(const VectorX<T>& x, const char* what) const;
@@ -115,8 +133,11 @@ class GeneralizedAlpha {
   // Work vectors of step(), kept to avoid allocations.
   VectorX<T> q_base_, v_base_, acc_base_, a1_, acc1_, q1_, v1_, r_;
   int stale_backoff_ = 1, steps_until_stale_try_ = 0;
+  int split_level_ = 0;  // the next step starts as substeps step_s / 2^split_level_ (0: whole)
   double factor_step_ = 0.0;     // the step size of the factorised iteration matrix
+  double acc_step_ = 0.0;        // the step size acc_ belongs to
   double last_residual_ = 0.0;   // the largest |residual| of the last Newton attempt
+  double last_estimate_ = -1.0;  // the local error estimate of the last converged step (-1: none)
   IntegratorSummary summary_;
 };
 

@@ -1,6 +1,7 @@
 // The generalized-alpha integrator's options and what it reports.
 #pragma once
 
+#include <limits>
 #include <string>
 
 namespace flexid::ancf {
@@ -31,6 +32,19 @@ struct IntegratorOptions {
   /// contracted slowly, and every matrix of a retried step, is exact. Only the Newton matrix
   /// changes, not the converged solution. 0 or 1: always exact.
   int tangent_reuse_steps = 0;
+  /// A step that Newton cannot take (or that ends in a state check_state rejects) is split into
+  /// substeps step_s / 2^k; a substep that fails too is halved again, down to this size [s]. Below
+  /// it the run throws SimulationError naming the time and the substep.
+  double min_step_s = 1.0e-6;
+  /// Error control: a converged step of size h is accepted only when its local error estimate
+  /// |(beta - 1/6) h^2 (a_{n+1} - a_n)| (Zienkiewicz & Xie's estimate for Newmark, the one Hulbert &
+  /// Jang use for generalized-alpha; value parts of T) is at most this times every coordinate's
+  /// scale (the unit-aware norm of `tolerance`); otherwise the step is split and the substep halved.
+  /// After a substep below 1/8 of it the next is doubled (the estimate grows as h^3); the next step
+  /// starts at the substep reached, the full step again once a half step's estimate allows it.
+  /// Infinity (the default here): no error control, a step is split only where Newton fails.
+  /// The beam's default is 2e-4 (CantileverModel::default_simulation); the plate's is infinity.
+  double local_error_tolerance = std::numeric_limits<double>::infinity();
 
   /// Throws std::invalid_argument naming the first bad option.
   void validate() const;
@@ -42,7 +56,11 @@ struct IntegratorSummary {
   long newton_iterations = 0;
   long factorizations = 0;
   long residual_evaluations = 0;
-  long substepped_steps = 0;  ///< steps taken as 2, 4 or 8 substeps after Newton failed on the full one
+  long substepped_steps = 0;  ///< steps split into substeps because Newton failed on the full one
+  long substeps = 0;           ///< the accepted substeps of those steps
+  long rejected_substeps = 0;  ///< converged steps and substeps the local error estimate rejected (then halved)
+  double smallest_step_s = 0.0;  ///< the smallest step or substep taken (0 before the first step)
+  double max_local_error = 0.0;  ///< largest local error estimate of an accepted substep (unit-aware, <= local_error_tolerance)
   double max_correction = 0.0;  ///< largest converged correction in the unit-aware norm (<= 1)
   std::string brief_report() const;
 };

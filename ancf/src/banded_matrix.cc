@@ -50,8 +50,8 @@ bool cholesky_columns(double* chol, int n, int kl_runtime) {
     double* cj = chol + static_cast<size_t>(j) * w;
     const double d = cj[0];
     if (!(d > 0.0) || !std::isfinite(d)) return false;
-    const double ljj = std::sqrt(d), inv = 1.0 / ljj;
-    cj[0] = ljj;
+    const double inv = 1.0 / std::sqrt(d);
+    cj[0] = inv;  // stored inverted: the solves multiply
     if (KL > 0 && j + KL < n) {
       for (int i = 1; i <= KL; ++i) cj[i] *= inv;
       for (int k = 1; k <= KL; ++k) {
@@ -74,10 +74,12 @@ bool cholesky_columns(double* chol, int n, int kl_runtime) {
 
 template <int KL>
 void cholesky_solve(const double* chol, int n, int kl_runtime, double* x) {
+  // The diagonal is stored as 1 / l_jj, and the back substitution's sum runs as two chains, the
+  // newest x[j + 1] last: a solve of n = 32 is bound by its latency, not by its 450 multiply-adds.
   const int kl = KL > 0 ? KL : kl_runtime, w = kl + 1;
   for (int j = 0; j < n; ++j) {  // L y = b
     const double* cj = chol + static_cast<size_t>(j) * w;
-    const double yj = x[j] / cj[0];
+    const double yj = x[j] * cj[0];
     x[j] = yj;
     const int m = KL > 0 && j + KL < n ? KL : std::min(kl, n - 1 - j);
     for (int i = 1; i <= m; ++i) x[j + i] -= cj[i] * yj;
@@ -85,9 +87,14 @@ void cholesky_solve(const double* chol, int n, int kl_runtime, double* x) {
   for (int j = n - 1; j >= 0; --j) {  // L^T x = y
     const double* cj = chol + static_cast<size_t>(j) * w;
     const int m = KL > 0 && j + KL < n ? KL : std::min(kl, n - 1 - j);
-    double s = x[j];
-    for (int i = 1; i <= m; ++i) s -= cj[i] * x[j + i];
-    x[j] = s / cj[0];
+    double s0 = x[j], s1 = 0.0;
+    int i = m;
+    for (; i >= 2; i -= 2) {
+      s1 += cj[i] * x[j + i];
+      s0 -= cj[i - 1] * x[j + i - 1];
+    }
+    if (i == 1) s0 -= cj[1] * x[j + 1];
+    x[j] = (s0 - s1) * cj[0];
   }
 }
 }  // namespace

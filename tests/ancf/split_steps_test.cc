@@ -56,7 +56,9 @@ double first_mode_hz(const SimRun& r) {
 }
 
 // Recorded from the fixed-step code before splitting existed (%.17g of the 1 ms run's last sample):
-// at 1 ms no step is split and the path is bit for bit what it was.
+// at 1 ms no step is split and the path is what it was. Bit for bit until the banded solve's
+// arithmetic was reordered (docs/performance.md); since then within 1e-9 m (measured 7e-11 m over
+// the whole run: round-off, the same Newton iterations).
 TEST(SplitSteps, OneMillisecondRunIsUnchanged) {
   const SimRun& r = fine_run();
   EXPECT_EQ(r.summary.substepped_steps, 0);
@@ -65,11 +67,11 @@ TEST(SplitSteps, OneMillisecondRunIsUnchanged) {
   ASSERT_EQ(r.path.size(), static_cast<size_t>(std::lround(duration() / 1e-3)) + 1);
   const Eigen::Vector2d tip = r.path.position_m.back();
   if (sanitized()) {
-    EXPECT_EQ(tip.x(), 0.39634686093407501);
-    EXPECT_EQ(tip.y(), -0.051440302829635937);
+    EXPECT_NEAR(tip.x(), 0.39634686093407501, 1e-9);
+    EXPECT_NEAR(tip.y(), -0.051440302829635937, 1e-9);
   } else {
-    EXPECT_EQ(tip.x(), 0.069827221713392645);
-    EXPECT_EQ(tip.y(), -0.33079222362246741);
+    EXPECT_NEAR(tip.x(), 0.069827221713392645, 1e-9);
+    EXPECT_NEAR(tip.y(), -0.33079222362246741, 1e-9);
   }
 }
 

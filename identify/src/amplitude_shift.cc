@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -61,6 +62,9 @@ AmplitudeShift amplitude_shift(const ancf::BeamExperiment& experiment, double E,
   // amplitude), and a long record would cost its length in simulation twice over.
   duration_s = std::min(duration_s, 60.0 / a.linear_f_hz);
   ex.simulation.duration_s = duration_s;
+  // Fixed steps (split only where Newton fails), as in the fit's model: the release and the nudged
+  // run must take the same steps for the integrator's period error to cancel between them.
+  ex.simulation.integrator.local_error_tolerance = std::numeric_limits<double>::infinity();
   a.linear_zeta = ex.structure.damping.alpha_per_s / (4 * M_PI * a.linear_f_hz);
   const FittedMode m = simulated_mode(ex, axis, duration_s, rate_hz, a.linear_f_hz, options);
   // The same model nudged from its equilibrium (amplitude 1e-5 of the length): what the integrator

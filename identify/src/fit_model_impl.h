@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <utility>
@@ -67,7 +68,12 @@ class SimulatedFitModel : public FitModel {
   SimulatedFitModel(const ancf::Experiment<Model>& ex, const MeasuredPath& track, const FitOptions& options,
                     const Layout& layout, const Observation& observation, const Model* model)
       : FitModel(track, options, layout, observation, model->nominal_parameters(), ex.simulation.integrator.step_s),
-        ex_(ex), model_(model) {}
+        ex_(ex), model_(model) {
+    // The fit's model takes the experiment's fixed steps, split only where Newton fails: error-controlled
+    // splitting (the beam's default in simulate) chooses its substeps by the parameters, which would
+    // make the objective piecewise in E and alpha (docs/ancf.md, "Steps Newton cannot take").
+    ex_.simulation.integrator.local_error_tolerance = std::numeric_limits<double>::infinity();
+  }
 
  protected:
   std::unique_ptr<PathSampler> simulate(const double* x, bool jet, double duration_s) override {

@@ -56,24 +56,58 @@ std::vector<Window> amplitude_windows(const Signal& s, double period, size_t fro
   return w;
 }
 
+// A release from rest starts with zero velocity: the departure from the rest level grows as
+// c (t - t_r)^2. t_r from a line through sqrt|departure| over the samples after `at_rest` (the last
+// one within 2 noise std) in the first period / 20 (where 1 - cos(omega t) is quadratic to 1 %),
+// weighted by |departure| (sqrt's noise is sigma / (2 sqrt|d|)); kept within [t(rest_from),
+// t(at_rest + 1)]. Without 3 samples above 2 noise std or a rising line: t(at_rest).
+double release_time(const Signal& s, size_t rest_from, size_t at_rest, double level, double noise, double period) {
+  double sw = 0, st = 0, sy = 0, stt = 0, sty = 0;
+  int used = 0;
+  for (size_t k = at_rest + 1; k < s.value.size() && s.t_s[k] <= s.t_s[at_rest] + period / 20; ++k) {
+    const double d = std::abs(s.value[k] - level);
+    if (d <= 2.0 * noise) continue;
+    const double y = std::sqrt(d), t = s.t_s[k] - s.t_s[at_rest];
+    sw += d, st += d * t, sy += d * y, stt += d * t * t, sty += d * t * y;
+    ++used;
+  }
+  const double det = sw * stt - st * st;
+  if (used < 3 || !(det > 0)) return s.t_s[at_rest];
+  const double slope = (sw * sty - st * sy) / det, intercept = (sy - slope * st) / sw;
+  if (!(slope > 0)) return s.t_s[at_rest];
+  const double t_r = s.t_s[at_rest] - intercept / slope;
+  return std::clamp(t_r, s.t_s[rest_from], s.t_s[std::min(at_rest + 1, s.t_s.size() - 1)]);
+}
+
+struct MotionStart {
+  size_t first;     // the first sample of the decay
+  double start_s;   // when it starts: a release's estimated instant, else t(first)
+};
+
 // The start of the motion at or after sample `from`: when the first window is at rest (amplitude
-// below the motion threshold), the last sample before the first departure from its rest level.
-size_t motion_start(const Signal& s, const std::vector<Window>& w, double noise, const FreeDecayOptions& o,
-                    std::string* reason) {
+// below the motion threshold), the release (release_time) before the first departure from its
+// rest level; the decay's first sample is the first at or after it.
+MotionStart motion_start(const Signal& s, const std::vector<Window>& w, double noise, double period,
+                         const FreeDecayOptions& o, std::string* reason) {
   *reason = w.front().first == 0 ? "record start" : "after an event";
   const double threshold = o.motion_threshold_noise * noise;
-  if (w.front().amplitude > threshold) return w.front().first;
+  if (w.front().amplitude > threshold) return {w.front().first, s.t_s[w.front().first]};
   std::vector<double> rest(s.value.begin() + static_cast<long>(w.front().first),
                            s.value.begin() + static_cast<long>(w.front().last));
   const double level = median(rest);
   for (size_t i = w.front().first; i < s.value.size(); ++i)
     if (std::abs(s.value[i] - level) > threshold) {
-      // A release from rest starts smoothly: back to the last sample within 2 noise std of rest.
+      // Back to the last sample within 2 noise std of rest.
       while (i > w.front().first && std::abs(s.value[i - 1] - level) > 2.0 * noise) --i;
       *reason = "release";
-      return i > w.front().first ? i - 1 : i;
+      const size_t at_rest = i > w.front().first ? i - 1 : i;
+      const double t_r = release_time(s, w.front().first, at_rest, level, noise, period);
+      size_t first = at_rest;
+      while (first + 1 < s.t_s.size() && s.t_s[first] < t_r) ++first;
+      while (first > w.front().first && s.t_s[first - 1] >= t_r) --first;
+      return {first, t_r};
     }
-  return s.value.size();
+  return {s.value.size(), 0.0};
 }
 
 }  // namespace
@@ -95,7 +129,8 @@ FreeDecays find_free_decays(const Signal& s, const FreeDecayOptions& o) {
     const std::vector<Window> w = amplitude_windows(s, R.period_s, from);
     if (w.empty()) break;
     FreeDecay d;
-    d.first = motion_start(s, w, noise, o, &d.start);
+    const MotionStart start = motion_start(s, w, noise, R.period_s, o, &d.start);
+    d.first = start.first;
     if (d.first >= n) break;
     d.end = "record end";
     size_t end = n, below = 0;
@@ -119,7 +154,7 @@ FreeDecays find_free_decays(const Signal& s, const FreeDecayOptions& o) {
       if (x.first >= d.first) smallest = std::min(smallest, x.amplitude);
     }
     d.count = end - d.first;
-    d.start_s = s.t_s[d.first];
+    d.start_s = d.start == "release" ? start.start_s : s.t_s[d.first];
     d.end_s = s.t_s[end - 1];
     if (d.end_s - d.start_s >= o.min_cycles * R.period_s) {
       R.decays.push_back(d);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -40,6 +41,10 @@ inline MeasuredPath synthetic_track(const ancf::BeamExperiment& truth, double fp
   ancf::BeamExperiment ex = truth;
   const double h = ex.simulation.integrator.step_s;
   ex.simulation.duration_s = duration_s + std::max(t0_s, 0.0) + 2 * h;
+  // Fixed steps, as the fit's model takes them: a same-model truth is the fit's own model. (Error-
+  // controlled, as simulate runs it, the 2-element paper case at 1 ms splits 3 steps in 4 and its
+  // truth moves the fitted E by about 0.6 %: the coarse model's time error, not a fit's.)
+  ex.simulation.integrator.local_error_tolerance = std::numeric_limits<double>::infinity();
   const ancf::MarkerPath<double, 2> path = ancf::simulate_marker(ex);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, noise_m);

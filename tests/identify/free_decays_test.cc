@@ -2,6 +2,7 @@
 // rest, a second pluck, a decay into the noise, and two beating modes that must stay one decay.
 #include "flexid/identify/free_decays.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -47,6 +48,28 @@ TEST(FreeDecays, TheReleaseIsWhereTheRestEnds) {
   EXPECT_EQ(d.decays[0].start, "release");
   EXPECT_NEAR(d.decays[0].start_s, 0.8, 2.0 / 500);
   EXPECT_EQ(d.decays[0].end, "record end");
+}
+
+// Let go between two frames: the departure from rest grows as c (t - t_r)^2, so the last sample
+// within 2 noise std of rest is up to 3.6 ms (1.8 samples) after the release here, and more at a
+// higher frame rate (it does not shrink with the frame). The fitted instant is within half a sample
+// of the truth (measured over these 18 records: -0.38 to +0.29 samples; the line goes through 3 to
+// 5 noisy samples), and the decay's first sample is the first at or after it.
+TEST(FreeDecays, TheReleaseInstantIsFoundBetweenFrames) {
+  const double frame = 1.0 / 500;
+  double worst = 0.0;
+  for (unsigned seed = 10; seed < 16; ++seed)
+    for (const double offset : {0.0, 0.3, 0.7}) {
+      const double release = 0.8 + offset * frame;
+      const FreeDecays d = find_free_decays(record(4.0, release, 1e9, 0.005, 2e-5, seed));
+      ASSERT_EQ(d.decays.size(), 1u);
+      ASSERT_EQ(d.decays[0].start, "release");
+      worst = std::max(worst, std::abs(d.decays[0].start_s - release) / frame);
+      const size_t first = d.decays[0].first;
+      EXPECT_GE(first * frame, d.decays[0].start_s - 1e-12);
+      EXPECT_LT((first - 1) * frame, d.decays[0].start_s);
+    }
+  EXPECT_LT(worst, 0.5);
 }
 
 // A second pluck at 4 s ends the first decay there (within one period) and starts another within

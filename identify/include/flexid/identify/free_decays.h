@@ -24,8 +24,11 @@ struct FreeDecayOptions {
 
 struct FreeDecay {
   size_t first = 0, count = 0;  ///< samples [first, first + count) of the signal
+  /// A release's start_s is its estimated instant (between frames: the departure from rest grows as
+  /// c (t - t_r)^2, fitted over the first period / 20), the decay's first sample the first at or
+  /// after it; otherwise start_s is that sample's time.
   double start_s = 0.0, end_s = 0.0;
-  std::string start;  ///< "record start", "release" (the last sample at rest before the motion) or
+  std::string start;  ///< "record start", "release" (the motion from rest) or
                       ///< "after an event" (where the motion that ended the previous decay is largest)
   std::string end;    ///< "record end", "noise floor" or "another event"
 };

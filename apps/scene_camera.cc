@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 namespace flexid::app {
 
@@ -10,11 +12,16 @@ namespace {
 cv::Point3d cv3(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 }  // namespace
 
-SceneCamera::SceneCamera(const tracker::CameraCalibration& calibration, std::function<cv::Point2d(cv::Point2d)> lens)
-    : calibration_(calibration), lens_(std::move(lens)) {}
+SceneCamera::SceneCamera(const tracker::CameraCalibration& calibration, std::function<cv::Point2d(cv::Point2d)> lens,
+                         size_t camera)
+    : calibration_(calibration), camera_(camera), lens_(std::move(lens)) {
+  if (perspective() && camera_ >= calibration_.cameras.size())
+    throw std::invalid_argument("SceneCamera: camera " + std::to_string(camera_ + 1) + " of a calibration with " +
+                                std::to_string(calibration_.cameras.size()));
+}
 
 cv::Point2d SceneCamera::render_pixel(const Eigen::Vector3d& w) const {
-  if (perspective()) return calibration_.cameras.front().project(cv3(w));
+  if (perspective()) return perspective_camera().project(cv3(w));
   return calibration_.planar.world_to_pixel({w.x(), w.y()});
 }
 
@@ -53,7 +60,7 @@ tracker::RenderScene SceneCamera::scene(const StructureGeometry& g, const Target
   std::iota(order.begin(), order.end(), size_t{0});
   if (perspective()) {
     // Far faces first (the painter's algorithm on the faces' mean depths).
-    const tracker::PerspectiveCamera& cam = calibration_.cameras.front();
+    const tracker::PerspectiveCamera& cam = perspective_camera();
     std::vector<double> depth(g.faces.size(), 0.0);
     for (size_t i = 0; i < g.faces.size(); ++i) {
       for (const Eigen::Vector3d& p : g.faces[i].points) depth[i] += cam.depth_m(cv3(p));
@@ -71,7 +78,7 @@ tracker::RenderScene SceneCamera::scene(const StructureGeometry& g, const Target
     tracker::RenderPolyline line;
     line.intensity = l.intensity;
     const Eigen::Vector3d mid = l.points[l.points.size() / 2];
-    line.width_px = perspective() ? l.width_m * calibration_.pixels_per_metre(cv3(mid))
+    line.width_px = perspective() ? l.width_m * perspective_camera().pixels_per_metre(cv3(mid))
                                   : l.width_m / calibration_.planar.metres_per_px;
     for (const Eigen::Vector3d& w : l.points) line.points_px.push_back(render_pixel(w));
     s.polylines.push_back(line);

@@ -1,6 +1,6 @@
 // A structure's geometry (structure_geometry.h) seen by the footage's camera: the calibration's planar
-// map (an orthographic view of the x-y plane, the lens applied by the renderer) or its perspective
-// camera 1 (projected with its lens).
+// map (an orthographic view of the x-y plane, the lens applied by the renderer) or one of its
+// perspective cameras (projected with that camera's lens and pose: camera 1, or camera 2 of a pair).
 #pragma once
 
 #include <functional>
@@ -20,7 +20,9 @@ struct TargetLook {
 class SceneCamera {
  public:
   /// `lens`: the renderer's own distortion of ideal pixels (the planar form; identity otherwise).
-  SceneCamera(const tracker::CameraCalibration& calibration, std::function<cv::Point2d(cv::Point2d)> lens);
+  /// `camera`: which of a perspective calibration's cameras films (0: camera 1, 1: camera 2).
+  SceneCamera(const tracker::CameraCalibration& calibration, std::function<cv::Point2d(cv::Point2d)> lens,
+              size_t camera = 0);
 
   bool perspective() const { return calibration_.is_perspective(); }
   /// Where the footage shows world point w (lens included) [px].
@@ -32,7 +34,10 @@ class SceneCamera {
   cv::Point2d render_pixel(const Eigen::Vector3d& w) const;
   void add_target(const ancf::Frame& f, const TargetLook& look, tracker::RenderScene* s) const;
 
+  const tracker::PerspectiveCamera& perspective_camera() const { return calibration_.cameras.at(camera_); }
+
   tracker::CameraCalibration calibration_;
+  size_t camera_ = 0;
   std::function<cv::Point2d(cv::Point2d)> lens_;
 };
 

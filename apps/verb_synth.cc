@@ -2,12 +2,13 @@
 // high-speed camera would film of the simulated experiment, beam or plate (structure_geometry.h: the
 // ANCF centreline at its real width or the plate's surface, the clamp, the tip body, the target on
 // the marker), through the calibration's planar map or its perspective camera, motion-blurred over
-// the exposure.
+// the exposure. With a stereo calibration and -o LEFT RIGHT, both cameras film the same instants.
 #include "verb_synth.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -41,12 +42,19 @@ Eigen::VectorXd shape_at(const std::vector<double>& t_s, const std::vector<Eigen
   return (1.0 - a) * q[k - 1] + a * q[k];
 }
 
-// The calibration synth renders through: planar (its lens comes from --k1/--k2) or one perspective camera.
+// The calibration synth renders through: planar (its lens comes from --k1/--k2), one perspective
+// camera for one output, or a stereo pair for two (-o LEFT RIGHT).
 tracker::CameraCalibration read_synth_calibration(const std::string& file, const SynthArgs& a) {
   const tracker::CameraCalibration c = read_calibration(file);
+  const size_t views = a.output2.empty() ? 1 : 2;
+  if (views == 2 && c.cameras.size() != 2)
+    throw InputError(file, std::string("holds ") + (c.cameras.empty() ? "a planar calibration" : "one camera") +
+                               ", and synth was given two outputs (-o LEFT RIGHT): two views need a stereo calibration "
+                               "('cameras:' with two entries)");
+  if (views == 1 && c.cameras.size() == 2)
+    throw InputError(file, "holds two cameras (a stereo pair), and synth was given one output: give one per camera, "
+                           "-o LEFT.avi RIGHT.avi");
   if (c.is_perspective()) {
-    if (c.cameras.size() != 1)
-      throw InputError(file, "synth renders one camera; this calibration has " + std::to_string(c.cameras.size()));
     if (a.k1 != 0.0 || a.k2 != 0.0)
       throw InputError(file, "a perspective camera brings its own lens (dist_coeffs): leave --k1/--k2 at 0");
     return c;
@@ -57,14 +65,19 @@ tracker::CameraCalibration read_synth_calibration(const std::string& file, const
   return c;
 }
 
+// Camera 2's noise seed: another stream than camera 1's (the renderer's noise depends on the seed
+// and the frame index only), the same for the same --seed.
+constexpr uint64_t kSecondViewSeedOffset = 0x9E3779B97F4A7C15ull;
+
 // At most this many frames (1000 s at 10 kHz): more is a mistake in --fps or the duration.
 constexpr long kMaxSynthFrames = 10'000'000;
 
-tracker::RenderOptions render_options(const SynthArgs& a, const tracker::CameraCalibration& cal) {
+// The renderer of camera `view` (0 or 1): its image size, and its own noise seed.
+tracker::RenderOptions render_options(const SynthArgs& a, const tracker::CameraCalibration& cal, size_t view) {
   tracker::RenderOptions ro;
   ro.size = {a.width, a.height};
-  if (cal.is_perspective() && cal.cameras.front().image_size.area() > 0 && !a.size_given)
-    ro.size = cal.cameras.front().image_size;
+  if (cal.is_perspective() && cal.cameras[view].image_size.area() > 0 && !a.size_given)
+    ro.size = cal.cameras[view].image_size;
   ro.supersample = a.supersample;
   // The renderer's buffers: six float images at the supersampled size, four double ones at the frame's.
   const double pixels = static_cast<double>(ro.size.width) * ro.size.height, ss = a.supersample;
@@ -80,7 +93,7 @@ tracker::RenderOptions render_options(const SynthArgs& a, const tracker::CameraC
   ro.k1 = a.k1;
   ro.k2 = a.k2;
   ro.bit_depth = a.bit_depth;
-  ro.seed = a.seed;
+  ro.seed = view == 0 ? a.seed : a.seed + kSecondViewSeedOffset;
   return ro;
 }
 
@@ -92,12 +105,15 @@ void check_args(const SynthArgs& a) {
     bad("--target-diameter-m must be positive and --target-ring in (0, 1)");
   const double exposure = a.exposure_s < 0.0 ? 0.5 / a.fps : a.exposure_s;
   if (!(exposure >= 0.0 && exposure <= 1.0 / a.fps)) bad("--exposure-s must be in [0, 1/fps]");
+  if (!a.output2.empty() && a.output2 == a.output)
+    throw InputError("-o", "the two views need two outputs, not " + a.output + " twice");
 }
 
-// One frame's exposure instants and the exposure-averaged marker (footage pixel, world point).
+// One frame's exposure instants in every view and the exposure-averaged marker (each view's footage
+// pixel, the world point).
 struct Exposure {
-  std::vector<tracker::RenderScene> scenes;
-  cv::Point2d uv{0, 0};
+  std::vector<std::vector<tracker::RenderScene>> scenes;  ///< per view, per instant
+  std::vector<cv::Point2d> uv;                            ///< per view
   Eigen::Vector3d xyz = Eigen::Vector3d::Zero();
 };
 
@@ -118,31 +134,85 @@ Simulated simulate(const ancf::Experiment<Model>& ex, const Model& model, const 
   return s;
 }
 
+// One camera of the footage: what it films, how it renders, where its frames go.
+struct View {
+  std::unique_ptr<tracker::FrameRenderer> renderer;
+  std::unique_ptr<SceneCamera> camera;
+  std::unique_ptr<tracker::FootageWriter> writer;
+  std::string output;
+};
+
 template <class Model>
-Exposure expose(const Model& model, const Simulated& sim, const SceneCamera& camera, const SynthArgs& a, double t,
+Exposure expose(const Model& model, const Simulated& sim, const std::vector<View>& views, const SynthArgs& a, double t,
                 double exposure) {
   Exposure e;
+  e.scenes.resize(views.size());
+  e.uv.assign(views.size(), cv::Point2d(0, 0));
   const GeometryLook look{a.tip_length_m, a.tip_height_m, a.tip_depth_m};
   const TargetLook target{a.target_diameter_m, a.target_ring};
   for (int m = 0; m < a.subframes; ++m) {
     // The exposure is centred on the frame's time stamp; before the release the structure is held.
     const double tm = std::max(0.0, t + exposure * ((m + 0.5) / a.subframes - 0.5));
     const StructureGeometry g = structure_geometry(model, shape_at(sim.t_s, sim.shapes, tm), look);
-    e.scenes.push_back(camera.scene(g, target));
     e.xyz += g.target.origin_m;
-    e.uv += camera.footage_pixel(g.target.origin_m);
+    for (size_t v = 0; v < views.size(); ++v) {
+      e.scenes[v].push_back(views[v].camera->scene(g, target));
+      e.uv[v] += views[v].camera->footage_pixel(g.target.origin_m);
+    }
   }
-  e.uv /= a.subframes;
+  for (cv::Point2d& uv : e.uv) uv /= a.subframes;
   e.xyz /= a.subframes;
   return e;
 }
 
-std::string summary_line(const SynthArgs& a, long frames, const tracker::FootageWriter& writer,
-                         const tracker::FrameRenderer& renderer, const Simulated& sim, double sim_s, double ren_s) {
+// The renderer, the scene camera and the footage writer of each view (1 or 2); InputError naming
+// the option or the output.
+std::vector<View> open_views(const SynthArgs& a, const tracker::CameraCalibration& cal) {
+  std::vector<View> views(a.output2.empty() ? 1 : 2);
+  for (size_t k = 0; k < views.size(); ++k) {
+    View& v = views[k];
+    v.output = k == 0 ? a.output : a.output2;
+    try {
+      v.renderer = std::make_unique<tracker::FrameRenderer>(render_options(a, cal, k));
+    } catch (const std::invalid_argument& e) {
+      throw InputError("flexid synth", e.what());
+    }
+    const tracker::FrameRenderer* r = v.renderer.get();
+    v.camera = std::make_unique<SceneCamera>(cal, [r](cv::Point2d p) { return r->distort(p); }, k);
+  }
+  for (View& v : views) {  // only once every renderer could be made
+    try {
+      v.writer = std::make_unique<tracker::FootageWriter>(v.output, a.fps, v.renderer->options().size, a.bit_depth);
+    } catch (const std::exception& e) {
+      throw InputError(v.output, e.what());
+    }
+  }
+  return views;
+}
+
+// TRUTH.csv's header: camera 1's pixel and the world point; z_m for a plate or two cameras; camera 2's pixel.
+std::string truth_header(bool three_d, bool stereo) {
+  return std::string("frame,t_s,u_px,v_px,x_m,y_m") + (three_d ? ",z_m" : "") + (stereo ? ",u2_px,v2_px" : "") + "\n";
+}
+
+std::string truth_row(long k, double t, const Exposure& e, bool three_d) {
+  char line[320];
+  int n = std::snprintf(line, sizeof line, "%ld,%.9f,%.6f,%.6f,%.9e,%.9e", k, t, e.uv[0].x, e.uv[0].y, e.xyz.x(), e.xyz.y());
+  if (three_d) n += std::snprintf(line + n, sizeof line - n, ",%.9e", e.xyz.z());
+  if (e.uv.size() > 1) n += std::snprintf(line + n, sizeof line - n, ",%.6f,%.6f", e.uv[1].x, e.uv[1].y);
+  return std::string(line) + "\n";
+}
+
+std::string summary_line(const SynthArgs& a, long frames, const std::vector<View>& views, const Simulated& sim, double sim_s,
+                         double ren_s) {
   std::ostringstream msg;
-  const cv::Size size = renderer.options().size;
-  msg << "flexid synth: " << frames << " frames " << size.width << "x" << size.height << " at " << a.fps << " fps, "
-      << writer.format() << " -> " << a.output << "; simulation " << sim.summary.brief_report() << " in "
+  const tracker::FrameRenderer& renderer = *views.front().renderer;
+  msg << "flexid synth: " << frames << " frames";
+  for (const View& v : views) {
+    const cv::Size size = v.renderer->options().size;
+    msg << (&v == &views.front() ? " " : ", ") << size.width << "x" << size.height << " " << v.writer->format() << " -> " << v.output;
+  }
+  msg << " at " << a.fps << " fps; simulation " << sim.summary.brief_report() << " in "
       << std::round(sim_s * 10) / 10 << " s, rendering " << std::round(ren_s * 10) / 10 << " s ("
       << std::round(frames / std::max(ren_s, 1e-9)) << " frames/s)";
   if (a.k1 != 0.0 || a.k2 != 0.0) {
@@ -172,53 +242,36 @@ void synth_experiment(ancf::Experiment<Model> ex, const tracker::CameraCalibrati
                   "(--duration-s) or lower --fps", frames_planned, ex.simulation.duration_s, a.fps, kMaxSynthFrames);
     throw InputError("--fps", what);
   }
-  std::unique_ptr<tracker::FrameRenderer> renderer;
-  try {
-    renderer = std::make_unique<tracker::FrameRenderer>(render_options(a, cal));
-  } catch (const std::invalid_argument& e) {
-    throw InputError("flexid synth", e.what());
-  }
+  std::vector<View> views = open_views(a, cal);
   const Model model(ex.structure);
   const Simulated sim = simulate(ex, model, file);  // once; every exposure instant is interpolated
   const auto simulated = Clock::now();
   const double exposure = a.exposure_s < 0.0 ? 0.5 / a.fps : a.exposure_s;
   const long frames = static_cast<long>(std::floor((sim.t_s.back() - 0.5 * exposure) * a.fps + 1e-9)) + 1;
   if (frames < 1) throw InputError("flexid synth", "the simulation is shorter than one frame");
-  const SceneCamera camera(cal, [&](cv::Point2d p) { return renderer->distort(p); });
-  std::unique_ptr<tracker::FootageWriter> writer;
-  try {
-    writer = std::make_unique<tracker::FootageWriter>(a.output, a.fps, renderer->options().size, a.bit_depth);
-  } catch (const std::exception& e) {
-    throw InputError(a.output, e.what());
-  }
+  const bool three_d = Model::kDim == 3 || views.size() == 2;
   std::unique_ptr<AtomicFile> truth;
   if (!a.truth.empty()) {
     truth = std::make_unique<AtomicFile>(a.truth);
-    truth->stream() << "frame,t_s,u_px,v_px,x_m,y_m" << (Model::kDim == 3 ? ",z_m" : "") << "\n";
+    truth->stream() << truth_header(three_d, views.size() == 2);
   }
-  char line[240];
   for (long k = 0; k < frames; ++k) {
     const double t = static_cast<double>(k) / a.fps;
-    const Exposure e = expose(model, sim, camera, a, t, exposure);
-    writer->write(renderer->render(e.scenes, k, t));
-    if (!truth) continue;
-    std::snprintf(line, sizeof line, "%ld,%.9f,%.6f,%.6f,%.9e,%.9e", k, t, e.uv.x, e.uv.y, e.xyz.x(), e.xyz.y());
-    truth->stream() << line;
-    if (Model::kDim == 3) {
-      std::snprintf(line, sizeof line, ",%.9e", e.xyz.z());
-      truth->stream() << line;
-    }
-    truth->stream() << "\n";
+    const Exposure e = expose(model, sim, views, a, t, exposure);
+    for (size_t v = 0; v < views.size(); ++v) views[v].writer->write(views[v].renderer->render(e.scenes[v], k, t));
+    if (truth) truth->stream() << truth_row(k, t, e, three_d);
   }
-  try {
-    writer->commit();
-  } catch (const std::exception& e) {
-    throw InputError(a.output, e.what());
+  for (View& v : views) {
+    try {
+      v.writer->commit();
+    } catch (const std::exception& e) {
+      throw InputError(v.output, e.what());
+    }
   }
   if (truth) truth->commit();
   const double sim_s = std::chrono::duration<double>(simulated - start).count();
   const double ren_s = std::chrono::duration<double>(Clock::now() - simulated).count();
-  if (!a.quiet) std::cerr << summary_line(a, frames, *writer, *renderer, sim, sim_s, ren_s) << std::endl;
+  if (!a.quiet) std::cerr << summary_line(a, frames, views, sim, sim_s, ren_s) << std::endl;
 }
 
 }  // namespace
@@ -235,12 +288,18 @@ Verb add_synth(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("synth", "Render synthetic high-speed footage of a simulated experiment");
   cmd->add_option("experiment", a->experiment, "experiment.yaml")->required();
   cmd->add_option("--calibration", a->calibration,
-                  "calibration.yaml: planar (origin_px, metres_per_px, x_axis_deg) or one perspective camera (cameras:)")
+                  "calibration.yaml: planar (origin_px, metres_per_px, x_axis_deg), one perspective camera (cameras:), or "
+                  "two (a stereo pair, with two outputs)")
       ->required();
-  cmd->add_option("-o,--output", a->output,
-                  "VIDEO: .avi (Motion JPEG), .mkv (FFV1), .mp4 (H.264) or a folder path ending in '/' (PNG)")
-      ->required();
-  cmd->add_option("--truth", a->truth, "TRUTH.csv: frame,t_s,u_px,v_px,x_m,y_m (+ z_m for a plate): the exposure-averaged target centre");
+  auto outputs = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("-o,--output", *outputs,
+                  "VIDEO: .avi (Motion JPEG), .mkv (FFV1), .mp4 (H.264) or a folder path ending in '/' (PNG); two "
+                  "(LEFT RIGHT, one per camera) with a stereo calibration")
+      ->required()
+      ->expected(1, 2);
+  cmd->add_option("--truth", a->truth,
+                  "TRUTH.csv: frame,t_s,u_px,v_px,x_m,y_m (+ z_m for a plate or two cameras, + u2_px,v2_px for two "
+                  "cameras): the exposure-averaged target centre");
   cmd->add_option("--fps", a->fps, "frame rate [1/s]")
       ->capture_default_str()
       ->check(check::positive());
@@ -283,7 +342,7 @@ Verb add_synth(CLI::App& app) {
   cmd->add_option("--bit-depth", a->bit_depth, "8 or 16 (16: PNG folder only)")
       ->capture_default_str()
       ->check(check::one_of({8, 16}));
-  cmd->add_option("--seed", a->seed, "noise seed")
+  cmd->add_option("--seed", a->seed, "noise seed (camera 2's noise is another stream of the same seed)")
       ->capture_default_str()
       ->check(check::whole_at_least(0));
   cmd->add_option("--target-diameter-m", a->target_diameter_m, "target outer diameter [m]")
@@ -302,7 +361,9 @@ Verb add_synth(CLI::App& app) {
       ->capture_default_str()
       ->check(check::positive());
   cmd->add_flag("-q,--quiet", a->quiet, "no summary line on stderr");
-  return {cmd, [a, width, height] {
+  return {cmd, [a, width, height, outputs] {
+            a->output = outputs->at(0);
+            a->output2 = outputs->size() > 1 ? outputs->at(1) : "";
             a->size_given = width->count() > 0 || height->count() > 0;
             run_synth(*a);
           }};

@@ -8,9 +8,10 @@ namespace flexid::app {
 
 struct SynthArgs {
   std::string experiment;   ///< experiment.yaml
-  std::string calibration;  ///< calibration.yaml: planar keys, or one perspective camera (cameras:)
-  std::string output;       ///< VIDEO: .avi / .mkv / .mp4 / folder ending in '/'
-  std::string truth;        ///< TRUTH.csv (frame,t_s,u_px,v_px,x_m,y_m); empty: none
+  std::string calibration;  ///< calibration.yaml: planar keys, one perspective camera, or two (with output2)
+  std::string output;       ///< VIDEO: .avi / .mkv / .mp4 / folder ending in '/' (camera 1's)
+  std::string output2;      ///< camera 2's VIDEO (a stereo calibration); empty: one camera
+  std::string truth;        ///< TRUTH.csv (frame,t_s,u_px,v_px,x_m,y_m[,z_m][,u2_px,v2_px]); empty: none
   // Camera.
   double fps = 200.0;
   int width = 640, height = 480;

@@ -18,6 +18,7 @@ flexid_test(test_apps SOURCES
   report_experiment_test.cc
   batch_test.cc
   stereo_cli_test.cc
+  stereo_run_test.cc
   LIBS flexid_cli flexid_footage_builtin opencv_imgcodecs)
 add_dependencies(test_apps flexid)
 

@@ -1,5 +1,6 @@
-// Two cameras on the command line: the inputs `flexid track LEFT RIGHT` and `flexid calibrate
-// --stereo` refuse, each with one line naming the file, exit 2 and no output file.
+// Two cameras on the command line: the inputs `flexid track LEFT RIGHT`, `flexid synth -o LEFT
+// RIGHT` and `flexid calibrate --stereo` refuse, each with one line naming the file, exit 2 and no
+// output file.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -69,6 +70,24 @@ TEST_F(StereoCli, TrackRefusesFootageOfAnotherSize) {
   std::ofstream(p("stereo.yaml")) << text;
   refused("track " + pair() + " --calibration " + p("stereo.yaml") + " -o " + p("t.csv"),
           p("left") + ": is 320 x 240 px, but camera 1 of " + p("stereo.yaml") + " was calibrated at 640 x 480 px");
+}
+
+// Two outputs need two cameras, and two cameras two outputs; nothing is written (not the truth either).
+TEST_F(StereoCli, SynthRefusesAMismatchedCalibration) {
+  const std::string plate = (fs::path(FLEXID_SOURCE_DIR) / "videos" / "plate").string();
+  const std::string ex = plate + "/truth.yaml --duration-s 0.05 --truth " + p("truth.csv");
+  refused("synth " + ex + " --calibration " + plate + "/calibration.yaml -o " + p("l.avi") + " " + p("r.avi"),
+          plate + "/calibration.yaml: holds one camera, and synth was given two outputs", "l.avi");
+  EXPECT_FALSE(fs::exists(p("r.avi")));
+  EXPECT_FALSE(fs::exists(p("truth.csv")));
+  refused("synth " + ex + " --calibration " + p("stereo.yaml") + " -o " + p("l.avi"),
+          p("stereo.yaml") + ": holds two cameras (a stereo pair), and synth was given one output", "l.avi");
+  std::ofstream(p("planar.yaml")) << "origin_px: [20.0, 30.0]\nmetres_per_px: 2.5e-3\nx_axis_deg: 0.0\n";
+  refused("synth " + ex + " --calibration " + p("planar.yaml") + " -o " + p("l.avi") + " " + p("r.avi"),
+          p("planar.yaml") + ": holds a planar calibration", "l.avi");
+  refused("synth " + ex + " --calibration " + p("stereo.yaml") + " -o " + p("l.avi") + " " + p("l.avi"),
+          "the two views need two outputs", "l.avi");
+  EXPECT_FALSE(fs::exists(p("truth.csv")));
 }
 
 TEST_F(StereoCli, CalibrateRefusesFootageWithoutBoards) {

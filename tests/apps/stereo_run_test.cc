@@ -1,0 +1,111 @@
+// Two cameras from footage to report: flexid synth renders the paper's plate (videos/plate_stereo/
+// truth.yaml) through both cameras of videos/plate_stereo/calibration.yaml, flexid track
+// triangulates the pair, and the 3D target is compared with the synth's exact truth.
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "../cli_fixture.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using flexid::testing::read_csv;
+using flexid::testing::slurp;
+
+bool sanitized() { return std::getenv("FLEXID_SANITIZED") != nullptr; }
+
+// A CSV's columns by header name (empty cells NaN).
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  size_t col(const std::string& name) const {
+    for (size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return i;
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+  double at(size_t row, const std::string& name) const { return rows.at(row).at(col(name)); }
+};
+
+Table read_table(const fs::path& p) {
+  const auto cells = read_csv(p.string());
+  Table t;
+  if (cells.empty()) return t;
+  t.header = cells[0];
+  for (size_t i = 1; i < cells.size(); ++i) {
+    std::vector<double> r;
+    for (const std::string& c : cells[i]) r.push_back(c.empty() ? NAN : std::stod(c));
+    t.rows.push_back(r);
+  }
+  return t;
+}
+
+class StereoRun : public flexid::testing::CliTest {
+ protected:
+  StereoRun() : CliTest("flexid_stereo_run") {}
+  int flexid(const std::string& args) {
+    const std::string cmd = std::string(FLEXID_BINARY) + " " + args + " 2>" + (dir_ / "err.txt").string();
+    return WEXITSTATUS(std::system(cmd.c_str()));
+  }
+  // The sample's truth with a shorter duration.
+  fs::path truth(double duration_s) {
+    std::string text = slurp(sample_ / "truth.yaml");
+    const std::string from = "duration_s: 5.0";
+    text.replace(text.find(from), from.size(), "duration_s: " + std::to_string(duration_s));
+    std::ofstream(dir_ / "truth.yaml") << text;
+    return dir_ / "truth.yaml";
+  }
+  std::string synth(double duration_s, int subframes) {
+    std::ostringstream s;
+    s << "synth " << truth(duration_s) << " --calibration " << calibration() << " -o " << dir_ / "left.avi" << " "
+      << dir_ / "right.avi" << " --truth " << dir_ / "truth.csv" << " --fps 100 --read-noise 0.006 --seed 5"
+      << " --subframes " << subframes << " --tip-length-m 0.03 --tip-height-m 0.02 --tip-depth-m 0.03 -q";
+    return s.str();
+  }
+  std::string pair() const { return (dir_ / "left.avi").string() + " " + (dir_ / "right.avi").string(); }
+  std::string calibration() const { return (sample_ / "calibration.yaml").string(); }
+  const fs::path sample_ = fs::path(FLEXID_SOURCE_DIR) / "videos" / "plate_stereo";
+};
+
+// The RMS over the frames of the distance between the track's and the truth's columns.
+double rms(const Table& track, const Table& truth, const std::vector<std::pair<std::string, std::string>>& cols) {
+  double ss = 0;
+  for (size_t i = 0; i < track.rows.size(); ++i)
+    for (const auto& [a, b] : cols) ss += std::pow(track.at(i, a) - truth.at(i, b), 2);
+  return std::sqrt(ss / static_cast<double>(track.rows.size()));
+}
+
+// The synth's truth is the exposure-averaged target centre in the world and its projection in each
+// camera. Tracked pixels: within 0.3 px RMS of the truth in each view (the one-camera plate test's
+// bar: MJPG, read noise 0.6 %, the oblique disk's centroid). 3D: within 0.3 mm RMS. At 1 m a pixel is
+// 0.8 mm across the line of sight; along it the pair's baseline (0.67 m) amplifies a pixel error by
+// about 1 m / 0.67 m, so view errors of 0.1-0.15 px make ~0.15 mm (measured on 0.5 s: 0.14 mm RMS,
+// camera 1 0.12 px, camera 2 0.03 px; z, the depth, carries most of it); the bar is twice that.
+TEST_F(StereoRun, SynthPairTracksToTheTruthIn3D) {
+  ASSERT_EQ(flexid(synth(sanitized() ? 0.1 : 0.5, 2)), 0) << slurp(dir_ / "err.txt");
+  ASSERT_EQ(flexid("track " + pair() + " --calibration " + calibration() + " --target-diameter-m 0.020 -o " +
+                   (dir_ / "track.csv").string()),
+            0)
+      << slurp(dir_ / "err.txt");
+  const Table track = read_table(dir_ / "track.csv"), truth = read_table(dir_ / "truth.csv");
+  const std::vector<std::string> header = {"frame", "t_s", "u_px", "v_px", "x_m", "y_m", "z_m", "u2_px", "v2_px"};
+  EXPECT_EQ(truth.header, header);
+  ASSERT_EQ(track.rows.size(), truth.rows.size());
+  ASSERT_GE(track.rows.size(), 10u);
+  for (size_t i = 0; i < track.rows.size(); ++i) ASSERT_GT(track.at(i, "quality"), 0.0) << "frame " << i;
+  EXPECT_LT(rms(track, truth, {{"u_px", "u_px"}, {"v_px", "v_px"}}), 0.3);
+  EXPECT_LT(rms(track, truth, {{"u2_px", "u2_px"}, {"v2_px", "v2_px"}}), 0.3);
+  EXPECT_LT(rms(track, truth, {{"x_m", "x_m"}, {"y_m", "y_m"}, {"z_m", "z_m"}}), 0.3e-3);
+  // The two views' noise is not the same: the cameras' pictures differ beyond their geometry.
+  EXPECT_NE(slurp(dir_ / "left.avi"), slurp(dir_ / "right.avi"));
+}
+
+}  // namespace

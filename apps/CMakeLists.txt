@@ -35,6 +35,7 @@ add_library(flexid_cli STATIC
   report/figure_plate.cc
   report/figure_shapes.cc
   report/figure_spectrum.cc
+  report/figure_stereo.cc
   report/footage_facts.cc
   report/gnuplot.cc
   report/html_text.cc

@@ -134,6 +134,8 @@ std::string stereo_summary(const std::vector<tracker::StereoPoint>& pts, bool co
 }  // namespace
 
 TrackResult stereo_track_to_csv(const TrackArgs& a) {
+  if (a.target_ring_given && !(a.target_diameter_m > 0))
+    throw InputError("--target-ring", "has no effect without --target-diameter-m (the target whose oblique image is corrected)");
   const tracker::CameraCalibration cal = stereo_calibration(a);
   const auto [o1, o2] = per_camera_options(a);
   auto [t1, t2] = track_both(a, o1, o2);

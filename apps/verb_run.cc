@@ -1,6 +1,7 @@
-// flexid run: the paper's workflow in one command, for a beam or a plate. Each stage is the work of
-// the verb of the same name (track_to_csv, identify_track, fit_track), so `run` and the verbs cannot
-// drift apart; the values pass from stage to stage in memory.
+// flexid run: the paper's workflow in one command, for a beam or a plate, from one camera or two.
+// Each stage is the work of the verb of the same name (track_to_csv, identify_track, fit_track), so
+// `run` and the verbs cannot drift apart; the values pass from stage to stage in memory. From two
+// cameras the track is triangulated and the fit compares the 3D path (x_m, y_m, and z_m for a plate).
 #include "verb_run.h"
 
 #include <chrono>
@@ -71,9 +72,53 @@ void run_stage(const Stage& s, int k, int total, const RunArgs& a, RunResult* r)
   r->stages.push_back(st);
 }
 
+// The cameras the calibration holds against the footage given, before anything is written: two
+// videos need two cameras, two cameras two videos; the target's options correct two views only.
+// A calibration that cannot be read is left to the track stage (its failure is in the report).
+void check_cameras(const RunArgs& a) {
+  const bool stereo = !a.video2.empty();
+  if (!stereo && a.target_diameter_m > 0)
+    throw InputError("--target-diameter-m", "corrects the triangulation of two cameras; one video was given");
+  if (!stereo && a.target_ring_given)
+    throw InputError("--target-ring", "describes the target of two cameras' oblique-disk correction; one video was given");
+  if (stereo && a.target_ring_given && !(a.target_diameter_m > 0))
+    throw InputError("--target-ring", "has no effect without --target-diameter-m (the target whose oblique image is corrected)");
+  size_t cameras = 0;
+  try {
+    cameras = read_calibration(a.calibration).cameras.size();
+  } catch (const InputError&) {
+    return;
+  }
+  if (stereo && cameras != 2)
+    throw InputError(a.calibration, std::string("holds ") + (cameras == 0 ? "a planar calibration" : "one camera") +
+                                        ", and `flexid run` was given two videos (" + a.video + ", " + a.video2 +
+                                        "): two cameras need a stereo calibration ('cameras:' with two entries)");
+  if (!stereo && cameras == 2)
+    throw InputError(a.calibration, "holds two cameras (a stereo pair), and `flexid run` was given one video: give both "
+                                    "cameras' footage, flexid run LEFT RIGHT");
+}
+
+// The options of a two-camera run as typed, for the report's reproducing command.
+std::string stereo_options(const RunArgs& a) {
+  if (!(a.target_diameter_m > 0)) return "";
+  std::ostringstream o;
+  o.precision(12);
+  o << " --target-diameter-m " << a.target_diameter_m;
+  if (a.target_ring_given) o << " --target-ring " << a.target_ring;
+  return o.str();
+}
+
+std::string report_title(const RunArgs& a) {
+  if (!a.title.empty()) return a.title;
+  std::string t = "flexid report: " + fs::path(a.video).filename().string();
+  if (!a.video2.empty()) t += " + " + fs::path(a.video2).filename().string();
+  return t;
+}
+
 }  // namespace
 
 RunResult run_pipeline(const RunArgs& a) {
+  check_cameras(a);
   std::error_code ec;
   fs::create_directories(a.out, ec);
   if (ec || !fs::is_directory(a.out)) throw InputError(a.out, "cannot create the output folder: " + ec.message());
@@ -95,10 +140,14 @@ RunResult run_pipeline(const RunArgs& a) {
     return *experiment;
   };
   const std::vector<Stage> stages = {
-      {"track", "tracking " + a.video,
+      {"track", "tracking " + a.video + (a.video2.empty() ? "" : " and " + a.video2),
        [&] {
          TrackArgs t;
          t.video = a.video;
+         t.video2 = a.video2;
+         t.target_diameter_m = a.target_diameter_m;
+         t.target_ring = a.target_ring;
+         t.target_ring_given = a.target_ring_given;
          t.calibration = a.calibration;
          t.fps = a.fps;
          t.progress = false;
@@ -119,10 +168,12 @@ RunResult run_pipeline(const RunArgs& a) {
       {"fit", "fitting E and alpha (ANCF simulation, Ceres)",
        [&] {
          calibration = read_calibration(a.calibration);
+         // Two cameras: the triangulated path in the world is what the fit compares (no camera's pixels).
+         const bool stereo = !a.video2.empty();
          FitArgs f;
-         f.calibration = a.calibration;
+         f.calibration = stereo ? "" : a.calibration;
          f.uncertainty = a.uncertainty;
-         const FitRun fr = fit_track(read_experiment_once(), *table, calibration, f);
+         const FitRun fr = fit_track(read_experiment_once(), *table, stereo ? std::nullopt : calibration, f);
          AtomicFile trace(trace_csv);
          write_trace(trace.stream(), fr);
          trace.commit();
@@ -140,8 +191,9 @@ RunResult run_pipeline(const RunArgs& a) {
   if (a.on_stage) a.on_stage("report");
   report::ReportInput in;
   in.out_dir = a.out;
-  in.title = a.title.empty() ? "flexid report: " + fs::path(a.video).filename().string() : a.title;
+  in.title = report_title(a);
   in.video = a.video;
+  in.video2 = a.video2;
   // Only the files this run made (a failed stage left none).
   in.track_csv = fs::exists(track_csv) ? track_csv : "";
   in.identify_json = fs::exists(id_json) ? id_json : "";
@@ -158,7 +210,7 @@ RunResult run_pipeline(const RunArgs& a) {
   in.calibration_yaml = a.calibration;
   in.footage = report::footage_facts(a.video, a.fps);
   in.provenance = {report::flexid_version(), report::process_command_line(),
-                   report::run_command(a.video, a.experiment, a.calibration, a.fps, a.out)};
+                   report::run_command(a.video, a.experiment, a.calibration, a.fps, a.out, a.video2, stereo_options(a))};
   in.truth = a.truth;
   in.truth_source = a.truth_source;
   r.report = report::write_report(in);
@@ -184,15 +236,31 @@ std::string untrusted_summary(const RunResult& r) {
 
 Verb add_run(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
-  CLI::App* cmd = app.add_subcommand("run", "Track, identify, fit and report: the whole workflow on one video");
-  cmd->add_option("video", a->video, "VIDEO: a video file, an image folder, or a Photron .cih")->required();
+  CLI::App* cmd = app.add_subcommand("run", "Track, identify, fit and report: the whole workflow on one video (or a stereo pair)");
+  auto footage = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("video", *footage,
+                  "VIDEO: a video file, an image folder, or a Photron .cih; two (LEFT RIGHT) with a stereo calibration")
+      ->required()
+      ->expected(1, 2);
   cmd->add_option("--experiment", a->experiment, "experiment.yaml (E is the fit's starting value)")->required();
-  cmd->add_option("--calibration", a->calibration, "calibration.yaml")->required();
+  cmd->add_option("--calibration", a->calibration, "calibration.yaml (two cameras for two videos)")->required();
   cmd->add_option("--fps", a->fps, "frame rate [1/s], overriding the footage's")->check(check::positive());
   cmd->add_option("--out", a->out, "DIR for track.csv, identify.json, fit.json, trace.csv, report.html")->required();
   cmd->add_option("--title", a->title, "the report's title");
+  cmd->add_option("--target-diameter-m", a->target_diameter_m,
+                  "two videos only: the target's outer diameter [m]; corrects each view for the oblique image of its "
+                  "disk (as track's)")
+      ->check(check::positive());
+  CLI::Option* ring = cmd->add_option("--target-ring", a->target_ring,
+                                      "two videos, with --target-diameter-m: ring width / outer radius, in [0, 1) (default 0.3)")
+                          ->check(check::number_in(0.0, 1.0, false, true));
   add_uncertainty_option(cmd, &a->uncertainty);
-  return {cmd, [a] { run_run(*a); }};
+  return {cmd, [a, footage, ring] {
+            a->video = footage->at(0);
+            a->video2 = footage->size() > 1 ? footage->at(1) : "";
+            a->target_ring_given = ring->count() > 0;
+            run_run(*a);
+          }};
 }
 
 }  // namespace flexid::app

@@ -1,5 +1,6 @@
 // flexid run VIDEO --experiment EXP.yaml --calibration CAL.yaml [--fps F] --out DIR: track,
-// identify, fit (with its trace) and report, one after the other.
+// identify, fit (with its trace) and report, one after the other. Two cameras: flexid run LEFT
+// RIGHT --calibration STEREO.yaml: the stereo track, and the fit of its 3D path.
 #pragma once
 
 #include <functional>
@@ -12,7 +13,13 @@
 namespace flexid::app {
 
 struct RunArgs {
-  std::string video;
+  std::string video;   ///< camera 1's footage
+  std::string video2;  ///< camera 2's (a stereo pair); empty: one camera
+  /// Two cameras: > 0 corrects each view for the oblique image of the target's disk (its outer
+  /// diameter [m], track's --target-diameter-m); target_ring its ring width / outer radius.
+  double target_diameter_m = 0.0;
+  double target_ring = 0.3;
+  bool target_ring_given = false;  ///< --target-ring was typed (refused where it has no effect)
   std::string experiment;
   std::string calibration;
   double fps = 0.0;  ///< > 0 overrides the footage's frame rate
@@ -35,7 +42,9 @@ struct RunResult {
 };
 
 /// Runs every stage, keeps the files of those that succeeded, writes the report in any case.
-/// Throws InputError only when DIR cannot be created.
+/// Throws InputError when DIR cannot be created, and, before anything is written, when the footage
+/// and the calibration do not match (two videos need two cameras, one video one camera or the
+/// planar form) or a two-camera option is given with one video.
 RunResult run_pipeline(const RunArgs& args);
 
 /// run_pipeline, then an InputError (exit code 2) naming the failed stage when one failed, or an

@@ -187,6 +187,8 @@ TrackResult track_to_csv(const TrackArgs& a) {
   if (!a.video2.empty()) return stereo_track_to_csv(a);
   if (a.target_diameter_m > 0)
     throw InputError("--target-diameter-m", "corrects the triangulation of two cameras; one footage path was given");
+  if (a.target_ring_given)
+    throw InputError("--target-ring", "describes the target of two cameras' oblique-disk correction; one footage path was given");
   const tracker::TrackingOptions options = tracking_options(a);
   std::optional<tracker::CameraCalibration> cal;
   if (!a.calibration.empty()) {
@@ -254,9 +256,12 @@ Verb add_track(CLI::App& app) {
                   "two cameras: the target's outer diameter [m]; corrects each view for the oblique image of its disk "
                   "(the target lies in the world plane z = 0, normal +z)")
       ->check(check::positive());
-  cmd->add_option("--target-ring", a->target_ring, "two cameras: the target's ring width / outer radius, in [0, 1) (default 0.3; 0: a plain disk)")
-      ->check(check::number_in(0.0, 1.0, false, true));
-  return {cmd, [a, footage] {
+  CLI::Option* ring =
+      cmd->add_option("--target-ring", a->target_ring,
+                      "two cameras, with --target-diameter-m: the target's ring width / outer radius, in [0, 1) (default 0.3; 0: a plain disk)")
+          ->check(check::number_in(0.0, 1.0, false, true));
+  return {cmd, [a, footage, ring] {
+            a->target_ring_given = ring->count() > 0;
             a->video = footage->at(0);
             a->video2 = footage->size() > 1 ? footage->at(1) : "";
             run_track(*a);

@@ -13,6 +13,7 @@ struct TrackArgs {
   std::string video2;               ///< camera 2's footage (a stereo pair); empty: one camera
   double target_diameter_m = 0.0;   ///< stereo: > 0 corrects for the oblique image of the target (its outer diameter)
   double target_ring = 0.3;         ///< stereo: ring width / outer radius of that target
+  bool target_ring_given = false;   ///< --target-ring was typed (refused where it has no effect)
   std::string calibration;          ///< calibration.yaml; empty: x_m, y_m stay empty
   double fps = 0.0;                 ///< > 0 overrides the footage's frame rate
   std::string output;               ///< TRACK.csv; empty: stdout

@@ -1,5 +1,6 @@
 #include "report/experiment_section.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -116,7 +117,8 @@ std::string footage_part(const ReportInput& in, const ReportData& d) {
   const FootageFacts& f = in.footage;
   Rows r;
   if (f.file.empty()) return table("Footage", {{"footage", "not given"}}, "footage");
-  r.push_back({"file", "<code>" + html_escape(f.file) + "</code>"});
+  r.push_back({in.video2.empty() ? "file" : "file (camera 1)", "<code>" + html_escape(f.file) + "</code>"});
+  if (!in.video2.empty()) r.push_back({"file (camera 2)", "<code>" + html_escape(in.video2) + "</code>"});
   if (!f.problem.empty()) {
     r.push_back({"problem", "cannot be opened: " + html_escape(f.problem)});
   } else {
@@ -140,6 +142,16 @@ void camera_rows(const tracker::PerspectiveCamera& c, size_t k, Rows* r) {
   r->push_back({name + ": distortion coefficients", std::to_string(c.dist_coeffs.size())});
 }
 
+// A stereo pair's geometry: the distance between the camera centres and the angle between the
+// optical axes (depth is measured to about distance / baseline times the lateral error).
+void pair_rows(const tracker::PerspectiveCamera& c1, const tracker::PerspectiveCamera& c2, Rows* r) {
+  const double baseline = cv::norm(c1.centre_m() - c2.centre_m());
+  const cv::Vec3d a1(c1.rotation(2, 0), c1.rotation(2, 1), c1.rotation(2, 2)), a2(c2.rotation(2, 0), c2.rotation(2, 1), c2.rotation(2, 2));
+  const double angle = std::acos(std::clamp(a1.dot(a2), -1.0, 1.0)) * 180.0 / M_PI;
+  r->push_back({"stereo baseline (camera centres' distance)", num(baseline, "m")});
+  r->push_back({"angle between the optical axes", num(angle, "deg")});
+}
+
 std::string calibration_part(const ReportInput& in) {
   Rows r;
   if (in.calibration_yaml.empty()) return table("Calibration", {{"calibration", "not given"}}, "calibration");
@@ -149,6 +161,7 @@ std::string calibration_part(const ReportInput& in) {
     if (c.is_perspective()) {
       r.push_back({"form", "perspective, " + std::to_string(c.cameras.size()) + " camera(s)"});
       for (size_t k = 0; k < c.cameras.size(); ++k) camera_rows(c.cameras[k], k, &r);
+      if (c.cameras.size() == 2) pair_rows(c.cameras[0], c.cameras[1], &r);
     } else {
       const tracker::PlanarCalibration& p = c.planar;
       r.push_back({"form", std::string("planar") + (c.lens ? ", with a lens model" : "")});
@@ -156,7 +169,10 @@ std::string calibration_part(const ReportInput& in) {
       r.push_back({"scale", num(p.metres_per_px, "m/px") + " (" + fmt(1e3 * p.metres_per_px, 6) + " mm/px)"});
       r.push_back({"x axis angle", num(p.x_axis_deg, "deg")});
     }
-    if (c.reprojection_rms_px) r.push_back({"reprojection RMS", num(*c.reprojection_rms_px, "px")});
+    if (c.reprojection_rms_px)
+      r.push_back({"reprojection RMS", num(*c.reprojection_rms_px, "px")});
+    else if (c.cameras.size() == 2)
+      r.push_back({"reprojection RMS", "not in the file (reprojection_rms_px: written by flexid calibrate --stereo)"});
   } catch (const std::exception& e) {
     r.push_back({"problem", "cannot be read: " + html_escape(e.what())});
   }

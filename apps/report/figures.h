@@ -51,6 +51,8 @@ void add_plate_time_figure(const ReportData& d, FigureSet* out);
 void add_plate_space_figure(const ReportData& d, FigureSet* out);
 /// Measured and fitted marker in pixels (u, v over time), when the trace has pixel columns.
 void add_pixel_figure(const ReportData& d, FigureSet* out);
+/// Two cameras: the triangulation's reprojection error over time (the track's reprojection_px).
+void add_reprojection_figure(const ReportData& d, FigureSet* out);
 /// Paper Fig. 6: the shapes over the footage's first frame, with the tracked marker at those instants.
 void add_shapes_figure(const ReportData& d, const ShapeOverlays& shapes, const std::string& video, FigureSet* out);
 

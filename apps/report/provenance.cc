@@ -43,12 +43,13 @@ std::string process_command_line() {
 }
 
 std::string run_command(const std::string& video, const std::string& experiment, const std::string& calibration,
-                        double fps, const std::string& out) {
+                        double fps, const std::string& out, const std::string& video2, const std::string& options) {
   if (video.empty() || experiment.empty() || calibration.empty()) return "";
   std::ostringstream c;
-  c << "flexid run " << shell_quote(video) << " --experiment " << shell_quote(experiment) << " --calibration "
-    << shell_quote(calibration);
+  c << "flexid run " << shell_quote(video) << (video2.empty() ? "" : " " + shell_quote(video2)) << " --experiment "
+    << shell_quote(experiment) << " --calibration " << shell_quote(calibration);
   if (fps > 0) c << " --fps " << fps;
+  c << options;
   c << " --out " << shell_quote(out.empty() ? "DIR" : out);
   return c.str();
 }

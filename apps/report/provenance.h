@@ -16,9 +16,10 @@ std::string shell_quote(const std::string& word);
 /// program named by its file name; empty when it cannot be read.
 std::string process_command_line();
 
-/// `flexid run VIDEO --experiment EXP --calibration CAL [--fps F] --out DIR`; empty when the video,
+/// `flexid run VIDEO [VIDEO2] --experiment EXP --calibration CAL [--fps F] [OPTIONS] --out DIR`
+/// (`options`: further options as typed, e.g. " --target-diameter-m 0.02"); empty when the video,
 /// experiment or calibration is not known.
 std::string run_command(const std::string& video, const std::string& experiment, const std::string& calibration,
-                        double fps, const std::string& out);
+                        double fps, const std::string& out, const std::string& video2 = "", const std::string& options = "");
 
 }  // namespace flexid::app::report

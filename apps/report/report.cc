@@ -38,6 +38,7 @@ ReportOutput write_report(const ReportInput& in) {
     add_path_plane_figure(d, &figs);
   }
   add_pixel_figure(d, &figs);
+  add_reprojection_figure(d, &figs);
   add_shapes_figure(d, in.shapes, in.video, &figs);
   out.figures = static_cast<int>(figs.figures.size());
 

@@ -65,6 +65,7 @@ struct ReportInput {
   std::string out_dir;  ///< report.html and figures/ are written here
   std::string title = "flexid report";
   std::string video;  ///< the footage: named on the page, its first frame under the shapes; may be empty
+  std::string video2;  ///< camera 2's footage (a stereo run): named on the page; empty: one camera
   std::string track_csv, identify_json, fit_json, trace_csv;  ///< empty: not given
   /// From `flexid run`, or `flexid report`'s "not run" for the files it was not given; a stage
   /// not listed is inferred from its file.

@@ -1,6 +1,6 @@
 // Two cameras on the command line: the inputs `flexid track LEFT RIGHT`, `flexid synth -o LEFT
-// RIGHT` and `flexid calibrate --stereo` refuse, each with one line naming the file, exit 2 and no
-// output file.
+// RIGHT`, `flexid run LEFT RIGHT` and `flexid calibrate --stereo` refuse, each with one line naming
+// the file, exit 2 and no output file.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -88,6 +88,30 @@ TEST_F(StereoCli, SynthRefusesAMismatchedCalibration) {
   refused("synth " + ex + " --calibration " + p("stereo.yaml") + " -o " + p("l.avi") + " " + p("l.avi"),
           "the two views need two outputs", "l.avi");
   EXPECT_FALSE(fs::exists(p("truth.csv")));
+}
+
+// run: the footage against the calibration, and the target's options where they have no effect, are
+// refused before the output folder is made.
+TEST_F(StereoCli, RunRefusesAMismatchedPair) {
+  const std::string ex = " --experiment " + (fs::path(FLEXID_SOURCE_DIR) / "videos" / "plate_stereo" / "experiment.yaml").string();
+  const std::string out = " --out " + p("out");
+  std::string text = flexid::testing::slurp(p("stereo.yaml"));
+  std::ofstream(p("one.yaml")) << text.substr(0, text.find("  - name: right"));
+  refused("run " + pair() + ex + " --calibration " + p("one.yaml") + out,
+          p("one.yaml") + ": holds one camera, and `flexid run` was given two videos", "out");
+  refused("run " + p("left") + ex + " --calibration " + p("stereo.yaml") + out,
+          p("stereo.yaml") + ": holds two cameras (a stereo pair), and `flexid run` was given one video", "out");
+  refused("run " + p("left") + ex + " --calibration " + p("one.yaml") + " --target-diameter-m 0.02" + out,
+          "--target-diameter-m: corrects the triangulation of two cameras; one video was given", "out");
+  refused("run " + p("left") + ex + " --calibration " + p("one.yaml") + " --target-ring 0.2" + out,
+          "--target-ring: describes the target of two cameras' oblique-disk correction; one video was given", "out");
+  refused("run " + pair() + ex + " --calibration " + p("stereo.yaml") + " --target-ring 0.2" + out,
+          "--target-ring: has no effect without --target-diameter-m", "out");
+  // track alike.
+  refused("track " + p("left") + " --calibration " + p("one.yaml") + " --target-ring 0.2 -o " + p("t.csv"),
+          "--target-ring: describes the target of two cameras' oblique-disk correction; one footage path was given");
+  refused("track " + pair() + " --calibration " + p("stereo.yaml") + " --target-ring 0.2 -o " + p("t.csv"),
+          "--target-ring: has no effect without --target-diameter-m");
 }
 
 TEST_F(StereoCli, CalibrateRefusesFootageWithoutBoards) {

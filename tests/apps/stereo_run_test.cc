@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "../cli_fixture.h"
 
@@ -106,6 +107,43 @@ TEST_F(StereoRun, SynthPairTracksToTheTruthIn3D) {
   EXPECT_LT(rms(track, truth, {{"x_m", "x_m"}, {"y_m", "y_m"}, {"z_m", "z_m"}}), 0.3e-3);
   // The two views' noise is not the same: the cameras' pictures differ beyond their geometry.
   EXPECT_NE(slurp(dir_ / "left.avi"), slurp(dir_ / "right.avi"));
+}
+
+// The paper's plate from stereo footage: run LEFT RIGHT tracks both views, triangulates, identifies
+// and fits the 3D path. Truth E = 200 GPa, alpha = 0.05 1/s (truth.yaml, what synth rendered); the run
+// starts from experiment.yaml's 190 GPa and alpha 0. The bars are the task's: E within 0.5 %, alpha
+// within 10 % (measured on 2.5 s: E -0.0006 %, alpha +0.46 %; the fit's total std 0.46 % and 2.2 %).
+TEST_F(StereoRun, RunPairRecoversThePlateIn3D) {
+  if (sanitized()) GTEST_SKIP() << "a whole rendered, tracked and fitted stereo plate clip: Release only";
+  ASSERT_EQ(flexid(synth(2.5, 2)), 0) << slurp(dir_ / "err.txt");
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(flexid("run " + pair() + " --experiment " + (sample_ / "experiment.yaml").string() + " --calibration " +
+                   calibration() + " --target-diameter-m 0.020 --uncertainty quick --out " + out.string()),
+            0)
+      << slurp(dir_ / "err.txt");
+  const nlohmann::json fit = nlohmann::json::parse(slurp(out / "fit.json"));
+  EXPECT_EQ(fit["model"], "plate");
+  EXPECT_EQ(fit["observation"], "world");  // the triangulated path, not one camera's pixels
+  EXPECT_NEAR(fit["youngs_modulus_pa"].get<double>(), 2.0e11, 0.005 * 2.0e11);
+  EXPECT_NEAR(fit["alpha_per_s"].get<double>(), 0.05, 0.1 * 0.05);
+  EXPECT_TRUE(fit["converged"].get<bool>());
+  // The trace compares x, y and z measured with fitted: the fit within 0.3 mm RMS of the track in
+  // 3D (the track's own error against the truth, above).
+  const Table trace = read_table(out / "trace.csv");
+  const std::vector<std::string> header = {"t_s", "x_m", "y_m", "x_fit_m", "y_fit_m", "z_m", "z_fit_m"};
+  EXPECT_EQ(trace.header, header);
+  ASSERT_GT(trace.rows.size(), 200u);
+  EXPECT_LT(rms(trace, trace, {{"x_m", "x_fit_m"}, {"y_m", "y_fit_m"}, {"z_m", "z_fit_m"}}), 0.3e-3);
+  // The report: x, y, z over time and the path in space (paper Figs. 10, 11, 15), the reprojection
+  // error over time, the pair's baseline (0.669 m: scripts/plate_stereo_cameras.py) and both videos.
+  const std::string html = slurp(out / "report.html");
+  for (const char* id : {"fig-plate-time", "fig-plate-space", "fig-reprojection"}) EXPECT_NE(html.find(id), std::string::npos) << id;
+  for (const char* png : {"fig10_plate_space.png", "fig11_plate_time.png", "fig_reprojection.png"})
+    EXPECT_TRUE(fs::exists(out / "figures" / png)) << png;
+  EXPECT_NE(html.find("stereo baseline (camera centres' distance)</td><td>0.669"), std::string::npos);
+  EXPECT_NE(html.find("right.avi"), std::string::npos);
+  const Table track = read_table(out / "track.csv");
+  EXPECT_LT(track.at(0, "reprojection_px"), 0.1);
 }
 
 }  // namespace

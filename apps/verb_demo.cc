@@ -47,21 +47,35 @@ std::string find_videos_dir() {
   return "";
 }
 
+namespace {
+
+// The stereo plate sample's target, as videos/make_videos.sh renders it (synth's --target-diameter-m).
+constexpr double kStereoSampleTargetDiameterM = 0.020;
+
+// The sample's clip `stem`.avi (.mkv, .mp4); an InputError naming the folder when it is not there.
+fs::path sample_clip(const fs::path& s, const std::string& stem) {
+  for (const char* ext : {".avi", ".mkv", ".mp4"})
+    if (fs::exists(s / (stem + ext))) return s / (stem + ext);
+  throw InputError(s.string(), "holds no " + stem + ".avi");
+}
+
+}  // namespace
+
 void run_demo(const DemoArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
+  if (a.stereo && !a.plate)
+    throw InputError("--stereo", "the bundled stereo sample is the plate's: flexid demo --plate --stereo");
   const std::string videos = find_videos_dir();
   if (videos.empty())
     throw InputError("flexid demo", "cannot find the bundled videos/ folder (set FLEXID_VIDEOS to it)");
-  const std::string sample = a.plate ? "plate" : a.sample;
+  const std::string sample = a.stereo ? "plate_stereo" : a.plate ? "plate" : a.sample;
   const fs::path s = fs::path(videos) / sample;
-  fs::path video;
-  for (const char* ext : {".avi", ".mkv", ".mp4"})
-    if (fs::exists(s / (sample + ext))) {
-      video = s / (sample + ext);
-      break;
-    }
-  if (video.empty()) throw InputError(s.string(), "holds no " + sample + ".avi");
+  const fs::path video = sample_clip(s, a.stereo ? "left" : sample);
   RunArgs r;
+  if (a.stereo) {
+    r.video2 = sample_clip(s, "right").string();
+    r.target_diameter_m = kStereoSampleTargetDiameterM;
+  }
   r.video = video.string();
   r.experiment = (s / "experiment.yaml").string();
   r.calibration = (s / "calibration.yaml").string();
@@ -87,7 +101,8 @@ void run_demo(const DemoArgs& a) {
     return j.is_object() && j.contains(k) && j[k].is_number() ? j[k].get<double>() : NAN;
   };
   char line[256];
-  std::cout << "flexid demo: " << video.filename().string() << "\n  sample:   "
+  std::cout << "flexid demo: " << video.filename().string() << (a.stereo ? " + " + fs::path(r.video2).filename().string() : "")
+            << "\n  sample:   "
             << read_experiment_file((s / "truth.yaml").string()).description << "\n";
   if (fs::exists(fs::path(a.out) / "track.csv")) {
     try {
@@ -124,11 +139,14 @@ void run_demo(const DemoArgs& a) {
 
 Verb add_demo(CLI::App& app) {
   auto a = std::make_shared<DemoArgs>();
-  CLI::App* cmd = app.add_subcommand("demo", "Run the whole workflow on a bundled sample (the large release; --plate: the plate)");
+  CLI::App* cmd = app.add_subcommand("demo", "Run the whole workflow on a bundled sample (the large release; --plate: the plate; --plate --stereo: the plate from two cameras)");
   cmd->add_option("--out", a->out, "DIR for the run's files and report")->capture_default_str();
   cmd->add_option("--sample", a->sample, "the sample in videos/ (large_release, small_release, impact, plate)")
       ->capture_default_str();
   cmd->add_flag("--plate", a->plate, "the bundled plate sample (videos/plate: the paper's plate, one perspective camera)");
+  cmd->add_flag("--stereo", a->stereo,
+                "with --plate: the stereo plate sample (videos/plate_stereo: the same plate filmed by two cameras, "
+                "tracked in 3D)");
   add_uncertainty_option(cmd, &a->uncertainty);
   return {cmd, [a] { run_demo(*a); }};
 }

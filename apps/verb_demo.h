@@ -1,4 +1,5 @@
-// flexid demo [--out DIR] [--plate]: `flexid run` on a bundled sample, and a summary against its truth.
+// flexid demo [--out DIR] [--plate [--stereo]]: `flexid run` on a bundled sample, and a summary
+// against its truth.
 #pragma once
 
 #include <string>
@@ -9,6 +10,7 @@ struct DemoArgs {
   std::string out = "flexid-demo";
   std::string sample = "large_release";
   bool plate = false;  ///< the plate sample (videos/plate) instead of `sample`
+  bool stereo = false;  ///< with plate: the stereo plate sample (videos/plate_stereo, two cameras)
   std::string uncertainty;  ///< the fit's --uncertainty (full or quick)
 };
 

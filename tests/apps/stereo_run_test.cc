@@ -1,6 +1,7 @@
 // Two cameras from footage to report: flexid synth renders the paper's plate (videos/plate_stereo/
 // truth.yaml) through both cameras of videos/plate_stereo/calibration.yaml, flexid track
-// triangulates the pair, and the 3D target is compared with the synth's exact truth.
+// triangulates the pair and the 3D target is compared with the synth's exact truth; flexid run fits
+// the pair's 3D path; flexid demo --plate --stereo runs the bundled pair.
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -144,6 +145,41 @@ TEST_F(StereoRun, RunPairRecoversThePlateIn3D) {
   EXPECT_NE(html.find("right.avi"), std::string::npos);
   const Table track = read_table(out / "track.csv");
   EXPECT_LT(track.at(0, "reprojection_px"), 0.1);
+}
+
+// `flexid demo --plate --stereo`: the whole workflow on the bundled pair (5 s, 2 x 500 MJPG frames of
+// 640 x 480), E and alpha against its truth.yaml with the bars above.
+TEST_F(StereoRun, DemoPlateStereoRecoversTheBundledTruth) {
+  if (sanitized()) GTEST_SKIP() << "a whole tracked and fitted stereo plate clip: Release only";
+  const fs::path out = dir_ / "demo";
+  ASSERT_EQ(flexid("demo --plate --stereo --uncertainty quick --out " + out.string() + " >" + (dir_ / "stdout.txt").string()), 0)
+      << slurp(dir_ / "err.txt");
+  const nlohmann::json fit = nlohmann::json::parse(slurp(out / "fit.json"));
+  EXPECT_EQ(fit["observation"], "world");
+  EXPECT_NEAR(fit["youngs_modulus_pa"].get<double>(), 2.0e11, 0.005 * 2.0e11);
+  EXPECT_NEAR(fit["alpha_per_s"].get<double>(), 0.05, 0.1 * 0.05);
+  const Table track = read_table(out / "track.csv");
+  EXPECT_EQ(track.rows.size(), 500u);
+  EXPECT_TRUE(std::isfinite(track.at(0, "z_m")));
+  for (const char* f : {"report.html", "identify.json", "trace.csv", "figures/fig_reprojection.png", "figures/fig11_plate_time.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const std::string summary = slurp(dir_ / "stdout.txt");
+  EXPECT_NE(summary.find("left.avi + right.avi"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("report:"), std::string::npos) << summary;
+}
+
+TEST_F(StereoRun, DemoStereoIsThePlates) {
+  EXPECT_EQ(flexid("demo --stereo --out " + (dir_ / "demo").string()), 2);
+  EXPECT_NE(slurp(dir_ / "err.txt").find("--stereo: the bundled stereo sample is the plate's"), std::string::npos)
+      << slurp(dir_ / "err.txt");
+  EXPECT_FALSE(fs::exists(dir_ / "demo"));
+}
+
+TEST(StereoDemo, TheBundledStereoSampleIsThere) {
+  const fs::path s = fs::path(FLEXID_SOURCE_DIR) / "videos" / "plate_stereo";
+  for (const char* f : {"left.avi", "right.avi", "truth.yaml", "experiment.yaml", "calibration.yaml", "truth.csv"})
+    EXPECT_TRUE(fs::exists(s / f)) << f;
+  for (const char* f : {"left.avi", "right.avi"}) EXPECT_LT(fs::file_size(s / f), 5u * 1024 * 1024) << f;  // each clip stays small
 }
 
 }  // namespace

@@ -18,6 +18,7 @@ LOG_FILE = "run.log"
 VIDEO_EXTENSIONS = (".avi", ".mp4", ".mkv", ".mov", ".m4v", ".webm", ".mpg", ".mpeg", ".wmv", ".cih", ".cihx")
 IMAGE_FOLDER = "frames"
 EXPERIMENT, CALIBRATION, FPS = "experiment.yaml", "calibration.yaml", "fps"
+TARGET_DIAMETER = "target_diameter_m"  # stereo: one number, passed to run as --target-diameter-m
 
 
 def experiment_names(root, out=None):
@@ -34,20 +35,27 @@ def experiment_names(root, out=None):
     return names
 
 
-def _stereo(folder, files):
+def _stereo(files):
+    """(left, right) lists of the entries named left.* and right.* (videos or image folders)."""
     left = [f for f in files if os.path.splitext(f)[0] == "left"]
     right = [f for f in files if os.path.splitext(f)[0] == "right"]
-    if left and right:
-        return left + right
-    return None
+    return left, right
+
+
+def _stereo_footage(folder, left, right):
+    """([camera 1's, camera 2's] paths, problem) of a stereo folder."""
+    if len(left) != 1 or len(right) != 1:
+        return None, "stereo footage needs one left.* and one right.*, not %s" % ", ".join(left + right)
+    return [os.path.join(folder, left[0]), os.path.join(folder, right[0])], None
 
 
 def find_footage(folder):
-    """(footage path, problem): the footage of one experiment folder, or why there is none usable."""
+    """(footage paths, problem): the footage of one experiment folder (one path, or camera 1's and
+    camera 2's for a stereo pair left.*, right.*), or why there is none usable."""
     entries = sorted(os.listdir(folder))
-    stereo = _stereo(folder, entries)
-    if stereo:
-        return None, ("stereo footage (%s): two cameras are not supported by this build" % ", ".join(stereo))
+    left, right = _stereo(entries)
+    if left and right:
+        return _stereo_footage(folder, left, right)
     candidates = []
     if os.path.isdir(os.path.join(folder, IMAGE_FOLDER)):
         candidates.append(IMAGE_FOLDER + "/")
@@ -63,7 +71,7 @@ def find_footage(folder):
                       % ("/".join(VIDEO_EXTENSIONS), IMAGE_FOLDER))
     if len(candidates) > 1:
         return None, "more than one footage: %s (keep one)" % ", ".join(candidates)
-    return os.path.join(folder, candidates[0].rstrip("/")), None
+    return [os.path.join(folder, candidates[0].rstrip("/"))], None
 
 
 def inputs(folder):
@@ -72,7 +80,7 @@ def inputs(folder):
     files = []
     for name in sorted(os.listdir(folder)) if os.path.isdir(folder) else []:
         path = os.path.join(folder, name)
-        if name in (EXPERIMENT, CALIBRATION, FPS):
+        if name in (EXPERIMENT, CALIBRATION, FPS, TARGET_DIAMETER):
             files.append(path)
         elif name == IMAGE_FOLDER and os.path.isdir(path):
             files.append(path)
@@ -84,7 +92,8 @@ def inputs(folder):
 
 
 def read_fps(path):
-    """The number in an experiment's `fps` file, as text; raises ValueError when it is not one."""
+    """The number in an experiment's `fps` (or `target_diameter_m`) file, as text; raises ValueError
+    when it is not a positive one."""
     with open(path, encoding="utf-8") as f:
         text = f.read().strip()
     try:
@@ -106,14 +115,16 @@ def prepare(folder):
     for needed in (EXPERIMENT, CALIBRATION):
         if not os.path.isfile(os.path.join(folder, needed)):
             return None, "no %s in the folder" % needed
-    args = [footage, "--experiment", os.path.join(folder, EXPERIMENT),
-            "--calibration", os.path.join(folder, CALIBRATION)]
-    fps_path = os.path.join(folder, FPS)
-    if os.path.isfile(fps_path):
-        try:
-            args += ["--fps", read_fps(fps_path)]
-        except ValueError as e:
-            return None, "%s: %s" % (fps_path, e)
+    args = footage + ["--experiment", os.path.join(folder, EXPERIMENT),
+                      "--calibration", os.path.join(folder, CALIBRATION)]
+    options = [(FPS, "--fps")] + ([(TARGET_DIAMETER, "--target-diameter-m")] if len(footage) == 2 else [])
+    for name, option in options:
+        path = os.path.join(folder, name)
+        if os.path.isfile(path):
+            try:
+                args += [option, read_fps(path)]
+            except ValueError as e:
+                return None, "%s: %s" % (path, e)
     return args, None
 
 

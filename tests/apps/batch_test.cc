@@ -2,6 +2,7 @@
 // footage, about 4 s per run), one of them broken, through the Snakemake workflow with -j 2; the
 // summary's numbers against each run's fit.json and identify.json; a re-run that runs nothing; an
 // edited experiment.yaml that reruns that experiment only. Skipped when snakemake is not installed.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -103,13 +104,14 @@ TEST_F(BatchTest, BadInputIsOneLineAndExitTwo) {
   EXPECT_NE(o.err.find("/nonexistent/snakemake"), std::string::npos) << o.err;
 }
 
-// Folders that cannot be run fail with their reason, without flexid run: no footage, two cameras,
-// no calibration, a bad fps file.
+// Folders that cannot be run fail with their reason, without flexid run: no footage, two cameras
+// without one left.* and one right.*, no calibration, a bad fps file.
 TEST_F(BatchTest, UnusableFoldersFailWithTheirReason) {
   if (!have_snakemake()) GTEST_SKIP() << "snakemake not installed";
   fs::create_directories(dir_ / "in" / "empty");
   fs::create_directories(dir_ / "in" / "stereo");
   std::ofstream(dir_ / "in" / "stereo" / "left.avi") << "x";
+  std::ofstream(dir_ / "in" / "stereo" / "left.mkv") << "x";
   std::ofstream(dir_ / "in" / "stereo" / "right.avi") << "x";
   experiment("nocal");
   fs::remove(dir_ / "in" / "nocal" / "calibration.yaml");
@@ -127,9 +129,34 @@ TEST_F(BatchTest, UnusableFoldersFailWithTheirReason) {
     for (int k = 2; k < 9; ++k) EXPECT_EQ(r[k], "") << name;
   }
   EXPECT_NE(by["empty"][9].find("no footage"), std::string::npos) << by["empty"][9];
-  EXPECT_NE(by["stereo"][9].find("not supported by this build"), std::string::npos) << by["stereo"][9];
+  EXPECT_NE(by["stereo"][9].find("stereo footage needs one left.* and one right.*, not left.avi, left.mkv, right.avi"),
+            std::string::npos)
+      << by["stereo"][9];
   EXPECT_NE(by["nocal"][9].find("no calibration.yaml"), std::string::npos) << by["nocal"][9];
   EXPECT_NE(by["badfps"][9].find("not a positive number"), std::string::npos) << by["badfps"][9];
+}
+
+// A stereo folder (left.*, right.*, a two-camera calibration, target_diameter_m) goes to `flexid run
+// LEFT RIGHT --target-diameter-m D`: here footage that cannot be read, so the track stage fails on
+// camera 1's file, and the status keeps the command.
+TEST_F(BatchTest, StereoFolderRunsBothCameras) {
+  if (!have_snakemake()) GTEST_SKIP() << "snakemake not installed";
+  const fs::path in = dir_ / "in" / "pair", sample = fs::path(FLEXID_SOURCE_DIR) / "videos" / "plate_stereo";
+  fs::create_directories(in);
+  std::ofstream(in / "left.avi") << "x";
+  std::ofstream(in / "right.avi") << "x";
+  for (const char* f : {"experiment.yaml", "calibration.yaml"}) fs::copy_file(sample / f, in / f);
+  std::ofstream(in / "target_diameter_m") << "0.02\n";
+  const Outcome o = batch();
+  EXPECT_EQ(o.code, 2) << o.err;
+  const nlohmann::json status = read_json(dir_ / "out" / "pair" / "batch_status.json");
+  const std::vector<std::string> command = status["command"].get<std::vector<std::string>>();
+  ASSERT_GE(command.size(), 10u) << status.dump();
+  EXPECT_EQ(command[1], "run");
+  EXPECT_EQ(fs::path(command[2]).filename(), "left.avi");
+  EXPECT_EQ(fs::path(command[3]).filename(), "right.avi");
+  EXPECT_NE(std::find(command.begin(), command.end(), "--target-diameter-m"), command.end()) << status.dump();
+  EXPECT_NE(status["message"].get<std::string>().find("the track stage failed"), std::string::npos) << status.dump();
 }
 
 // Three good experiments and one with a misspelt key, two at a time; then nothing to do; then the
@@ -200,8 +227,11 @@ TEST_F(BatchTest, FourExperimentsOneBrokenResumable) {
   o = batch("-j 2");
   EXPECT_EQ(o.code, 0) << o.err;
   EXPECT_NE(o.err.find(std::to_string(n) + " ok, 0 untrusted, 0 failed"), std::string::npos) << o.err;
-  for (const std::string& w : watched)
-    if (w != "summary.csv" && w != "broken/batch_status.json") EXPECT_EQ(mtime(w), before[w]) << w;
+  for (const std::string& w : watched) {
+    if (w != "summary.csv" && w != "broken/batch_status.json") {
+      EXPECT_EQ(mtime(w), before[w]) << w;
+    }
+  }
   EXPECT_NE(mtime("broken/batch_status.json"), before["broken/batch_status.json"]);
   rows = read_rfc_csv(p("out/summary.csv"));
   ASSERT_EQ(rows.size(), n + 1);

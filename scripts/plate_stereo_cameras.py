@@ -8,7 +8,10 @@ Each camera has its own focal length and a little radial distortion, so that the
 the tracker undoes, two different lenses. Prints the calibration.yaml (interface.md's cameras: form,
 X_c = R X_w + t) to stdout:
     scripts/plate_stereo_cameras.py > videos/plate_stereo/calibration.yaml
+The same pair looking at another point from another distance (the stereo beam test's cameras):
+    scripts/plate_stereo_cameras.py --look-at 0.25,-0.03,0 --distance 0.8 > tests/data/stereo_beam/calibration.yaml
 """
+import argparse
 import math
 
 LOOK_AT = (0.24, -0.22, 0.06)  # [m], between the clamp and the marker corner (0.29, -0.25, 0.10)
@@ -43,8 +46,14 @@ def camera(azimuth_deg, focal_px):
 
 
 def main():
-    print("# The stereo plate sample's pair (scripts/plate_stereo_cameras.py): 1.0 m from (0.24, -0.22, 0.06) m,")
-    print("# camera 1 25 degrees to -x of the plate's z axis, camera 2 15 degrees to +x, both 12 degrees above;")
+    global LOOK_AT, DISTANCE_M
+    p = argparse.ArgumentParser(description="the stereo pair's calibration.yaml on stdout")
+    p.add_argument("--look-at", default=",".join(repr(v) for v in LOOK_AT), help="X,Y,Z [m] both cameras look at")
+    p.add_argument("--distance", type=float, default=DISTANCE_M, help="each camera's distance from it [m]")
+    a = p.parse_args()
+    LOOK_AT, DISTANCE_M = tuple(float(v) for v in a.look_at.split(",")), a.distance
+    print("# A stereo pair (scripts/plate_stereo_cameras.py): %g m from (%g, %g, %g) m," % ((DISTANCE_M,) + LOOK_AT))
+    print("# camera 1 25 degrees to -x of the world z axis, camera 2 15 degrees to +x, both 12 degrees above;")
     print("# each with its own focal length and radial distortion. interface.md's cameras: form, X_c = R X_w + t.")
     print("cameras:")
     centres = []

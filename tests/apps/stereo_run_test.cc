@@ -147,6 +147,41 @@ TEST_F(StereoRun, RunPairRecoversThePlateIn3D) {
   EXPECT_LT(track.at(0, "reprojection_px"), 0.1);
 }
 
+// The beam through two cameras falls out of the same path: videos/small_release's wire (truth E 200
+// GPa, alpha 0.2 1/s) rendered through tests/data/stereo_beam/calibration.yaml (the plate's pair
+// 0.8 m from the beam's tip region), run LEFT RIGHT fits x, y of the triangulated path. Bars as for
+// the plate: E within 0.5 %, alpha within 10 % (measured on 1 s: E -0.001 %, alpha +0.6 %). The
+// truth's z is the beam's plane, exactly 0.
+TEST_F(StereoRun, RunPairFitsTheBeamToo) {
+  if (sanitized()) GTEST_SKIP() << "a whole rendered, tracked and fitted stereo beam clip: Release only";
+  const fs::path beam = fs::path(FLEXID_SOURCE_DIR) / "videos" / "small_release";
+  const std::string cal = (fs::path(FLEXID_SOURCE_DIR) / "tests" / "data" / "stereo_beam" / "calibration.yaml").string();
+  std::string text = slurp(beam / "truth.yaml");
+  text.replace(text.find("duration_s: 5.0"), 15, "duration_s: 1.0");
+  std::ofstream(dir_ / "beam.yaml") << text;
+  ASSERT_EQ(flexid("synth " + (dir_ / "beam.yaml").string() + " --calibration " + cal + " -o " + pair() + " --truth " +
+                   (dir_ / "truth.csv").string() + " --fps 200 --read-noise 0.006 --subframes 2 --target-diameter-m 0.025 "
+                   "--tip-length-m 0.006 --tip-height-m 0.006 -q"),
+            0)
+      << slurp(dir_ / "err.txt");
+  const Table truth = read_table(dir_ / "truth.csv");
+  ASSERT_EQ(truth.rows.size(), 200u);
+  for (size_t i = 0; i < truth.rows.size(); ++i) ASSERT_EQ(truth.at(i, "z_m"), 0.0) << "frame " << i;
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(flexid("run " + pair() + " --experiment " + (beam / "experiment.yaml").string() + " --calibration " + cal +
+                   " --target-diameter-m 0.025 --uncertainty quick --out " + out.string()),
+            0)
+      << slurp(dir_ / "err.txt");
+  const nlohmann::json fit = nlohmann::json::parse(slurp(out / "fit.json"));
+  EXPECT_EQ(fit["model"], "beam");
+  EXPECT_EQ(fit["observation"], "world");
+  EXPECT_NEAR(fit["youngs_modulus_pa"].get<double>(), 2.0e11, 0.005 * 2.0e11);
+  EXPECT_NEAR(fit["alpha_per_s"].get<double>(), 0.2, 0.1 * 0.2);
+  const std::vector<std::string> header = {"t_s", "x_m", "y_m", "x_fit_m", "y_fit_m"};
+  EXPECT_EQ(read_table(out / "trace.csv").header, header);
+  EXPECT_NE(slurp(out / "report.html").find("fig-reprojection"), std::string::npos);
+}
+
 // `flexid demo --plate --stereo`: the whole workflow on the bundled pair (5 s, 2 x 500 MJPG frames of
 // 640 x 480), E and alpha against its truth.yaml with the bars above.
 TEST_F(StereoRun, DemoPlateStereoRecoversTheBundledTruth) {

@@ -1,5 +1,5 @@
-# The stereo plate sample's pair (scripts/plate_stereo_cameras.py): 1.0 m from (0.24, -0.22, 0.06) m,
-# camera 1 25 degrees to -x of the plate's z axis, camera 2 15 degrees to +x, both 12 degrees above;
+# A stereo pair (scripts/plate_stereo_cameras.py): 1 m from (0.24, -0.22, 0.06) m,
+# camera 1 25 degrees to -x of the world z axis, camera 2 15 degrees to +x, both 12 degrees above;
 # each with its own focal length and radial distortion. interface.md's cameras: form, X_c = R X_w + t.
 cameras:
   - name: left

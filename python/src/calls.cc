@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "atomic_file.h"
 #include "calibration_yaml.h"
@@ -169,10 +170,38 @@ py::dict fit(py::object experiment, py::object track, const FitOptions& o, py::o
   });
 }
 
+namespace {
+
+// One footage path, or camera 1's and camera 2's from a list or tuple of two (second empty for one).
+std::pair<std::string, std::string> footage_paths(const py::object& footage) {
+  if (!py::isinstance<py::list>(footage) && !py::isinstance<py::tuple>(footage)) return {path_of(footage, "footage"), ""};
+  const py::sequence s = py::reinterpret_borrow<py::sequence>(footage);
+  if (s.size() != 2)
+    throw py::value_error("footage: a list of footage paths holds two (camera 1's, camera 2's), not " + std::to_string(s.size()));
+  return {path_of(s[0], "footage"), path_of(s[1], "footage")};
+}
+
+// The oblique-disk correction's target options (none given: none set).
+template <class Args>
+void set_target(std::optional<double> diameter_m, std::optional<double> ring, Args* a) {
+  if (diameter_m) {
+    check_option("target_diameter_m", *diameter_m, app::check::positive());
+    a->target_diameter_m = *diameter_m;
+  }
+  if (ring) {
+    check_option("target_ring", *ring, app::check::number_in(0.0, 1.0, false, true));
+    a->target_ring = *ring;
+    a->target_ring_given = true;
+  }
+}
+
+}  // namespace
+
 py::dict track(py::object footage, const TrackOptions& o, py::object progress) {
   return guarded([&] {
     app::TrackArgs a;
-    a.video = path_of(footage, "footage");
+    std::tie(a.video, a.video2) = footage_paths(footage);
+    set_target(o.target_diameter_m, o.target_ring, &a);
     if (!o.calibration.is_none()) a.calibration = path_of(o.calibration, "calibration");
     if (o.fps) check_option("fps", *o.fps, app::check::positive());
     check_option("targets", static_cast<double>(o.targets), app::check::whole_at_least(1));
@@ -211,10 +240,11 @@ py::dict track(py::object footage, const TrackOptions& o, py::object progress) {
 }
 
 py::dict run(py::object footage, py::object experiment, py::object calibration, py::object out,
-             std::optional<double> fps, const std::string& title, py::object progress) {
+             std::optional<double> fps, const std::string& title, const StereoOptions& stereo, py::object progress) {
   return guarded([&] {
     app::RunArgs a;
-    a.video = path_of(footage, "footage");
+    std::tie(a.video, a.video2) = footage_paths(footage);
+    set_target(stereo.target_diameter_m, stereo.target_ring, &a);
     a.calibration = path_of(calibration, "calibration");
     a.out = path_of(out, "out");
     if (fps) check_option("fps", *fps, app::check::positive());

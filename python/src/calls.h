@@ -22,7 +22,8 @@ struct FitOptions {
   bool estimates = true;
 };
 
-/// The options of flexid.track (`flexid track`).
+/// The options of flexid.track (`flexid track`). `footage` in track and run: one path, or a list or
+/// tuple of two (camera 1's, camera 2's) with a stereo calibration.
 struct TrackOptions {
   py::object calibration = py::none();
   std::optional<double> fps;
@@ -32,6 +33,13 @@ struct TrackOptions {
   long long targets = 1, patch = 21;
   double min_quality = 0.7;
   bool partial = false;
+  std::optional<double> target_diameter_m;  ///< two footages: the oblique-disk correction's target
+  std::optional<double> target_ring;
+};
+
+/// The two-camera options of flexid.run (`flexid run LEFT RIGHT`).
+struct StereoOptions {
+  std::optional<double> target_diameter_m, target_ring;
 };
 
 py::dict simulate(py::object experiment, py::object progress);
@@ -39,7 +47,7 @@ py::dict identify(py::object track, const std::string& signal, py::object experi
 py::dict fit(py::object experiment, py::object track, const FitOptions& options, py::object progress);
 py::dict track(py::object footage, const TrackOptions& options, py::object progress);
 py::dict run(py::object footage, py::object experiment, py::object calibration, py::object out,
-             std::optional<double> fps, const std::string& title, py::object progress);
+             std::optional<double> fps, const std::string& title, const StereoOptions& stereo, py::object progress);
 
 /// The warning category of an untrusted result (flexid.UntrustedResultWarning), set by the module.
 void set_untrusted_warning(py::object category);

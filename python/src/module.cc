@@ -30,8 +30,11 @@ py::dict fit_entry(py::object experiment, py::object track, py::object calibrati
 py::dict track_entry(py::object footage, py::object calibration, std::optional<double> fps, std::string method,
                      std::string polarity, std::vector<std::pair<double, double>> seeds,
                      std::optional<std::vector<double>> roi, long long targets, long long patch, double min_quality,
-                     bool partial, py::object progress) {
+                     bool partial, std::optional<double> target_diameter_m, std::optional<double> target_ring,
+                     py::object progress) {
   TrackOptions o;
+  o.target_diameter_m = target_diameter_m;
+  o.target_ring = target_ring;
   o.calibration = std::move(calibration);
   o.fps = fps;
   o.method = std::move(method);
@@ -43,6 +46,13 @@ py::dict track_entry(py::object footage, py::object calibration, std::optional<d
   o.min_quality = min_quality;
   o.partial = partial;
   return flexid::python::track(std::move(footage), o, std::move(progress));
+}
+
+py::dict run_entry(py::object footage, py::object experiment, py::object calibration, py::object out,
+                   std::optional<double> fps, const std::string& title, std::optional<double> target_diameter_m,
+                   std::optional<double> target_ring, py::object progress) {
+  return flexid::python::run(std::move(footage), std::move(experiment), std::move(calibration), std::move(out), fps, title,
+                             {target_diameter_m, target_ring}, std::move(progress));
 }
 
 }  // namespace
@@ -74,11 +84,13 @@ PYBIND11_MODULE(flexid, m) {
   m.def("track", &track_entry, "footage"_a, py::kw_only(), "calibration"_a = py::none(), "fps"_a = py::none(),
         "method"_a = "target", "polarity"_a = "auto", "seeds"_a = std::vector<std::pair<double, double>>{},
         "roi"_a = py::none(), "targets"_a = 1, "patch"_a = 21, "min_quality"_a = 0.7, "partial"_a = false,
+        "target_diameter_m"_a = py::none(), "target_ring"_a = py::none(), "progress"_a = py::none(),
+        "The target's path in footage (a video, an image folder or a Photron .cih; or [LEFT, RIGHT] with a stereo "
+        "calibration), as `flexid track`. Returns TRACK.csv's columns as float64 arrays (empty cells as NaN).");
+  m.def("run", &run_entry, "footage"_a, py::kw_only(), "experiment"_a, "calibration"_a, "out"_a,
+        "fps"_a = py::none(), "title"_a = "", "target_diameter_m"_a = py::none(), "target_ring"_a = py::none(),
         "progress"_a = py::none(),
-        "The target's path in footage (a video, an image folder or a Photron .cih), as `flexid track`. Returns "
-        "TRACK.csv's columns as float64 arrays (empty cells as NaN).");
-  m.def("run", &flexid::python::run, "footage"_a, py::kw_only(), "experiment"_a, "calibration"_a, "out"_a,
-        "fps"_a = py::none(), "title"_a = "", "progress"_a = py::none(),
-        "Track, identify, fit and report, as `flexid run`, into the folder `out`. Returns 'stages', 'report', "
-        "'track', 'identify' and 'fit' (with its 'trace').");
+        "Track, identify, fit and report, as `flexid run` (footage: one path, or [LEFT, RIGHT] with a stereo "
+        "calibration), into the folder `out`. Returns 'stages', 'report', 'track', 'identify' and 'fit' (with its "
+        "'trace').");
 }

@@ -223,6 +223,33 @@ std::string summary_line(const SynthArgs& a, long frames, const std::vector<View
   return msg.str();
 }
 
+// Every frame of every view and, with --truth, its row; then the footage and the truth committed
+// (each appears whole or not at all).
+template <class Model>
+void render_footage(const Model& model, const Simulated& sim, const SynthArgs& a, double exposure, long frames,
+                    std::vector<View>* views) {
+  const bool three_d = Model::kDim == 3 || views->size() == 2;
+  std::unique_ptr<AtomicFile> truth;
+  if (!a.truth.empty()) {
+    truth = std::make_unique<AtomicFile>(a.truth);
+    truth->stream() << truth_header(three_d, views->size() == 2);
+  }
+  for (long k = 0; k < frames; ++k) {
+    const double t = static_cast<double>(k) / a.fps;
+    const Exposure e = expose(model, sim, *views, a, t, exposure);
+    for (size_t v = 0; v < views->size(); ++v) (*views)[v].writer->write((*views)[v].renderer->render(e.scenes[v], k, t));
+    if (truth) truth->stream() << truth_row(k, t, e, three_d);
+  }
+  for (View& v : *views) {
+    try {
+      v.writer->commit();
+    } catch (const std::exception& e) {
+      throw InputError(v.output, e.what());
+    }
+  }
+  if (truth) truth->commit();
+}
+
 template <class Model>
 void synth_experiment(ancf::Experiment<Model> ex, const tracker::CameraCalibration& cal, const SynthArgs& a,
                       const std::string& file) {
@@ -249,26 +276,7 @@ void synth_experiment(ancf::Experiment<Model> ex, const tracker::CameraCalibrati
   const double exposure = a.exposure_s < 0.0 ? 0.5 / a.fps : a.exposure_s;
   const long frames = static_cast<long>(std::floor((sim.t_s.back() - 0.5 * exposure) * a.fps + 1e-9)) + 1;
   if (frames < 1) throw InputError("flexid synth", "the simulation is shorter than one frame");
-  const bool three_d = Model::kDim == 3 || views.size() == 2;
-  std::unique_ptr<AtomicFile> truth;
-  if (!a.truth.empty()) {
-    truth = std::make_unique<AtomicFile>(a.truth);
-    truth->stream() << truth_header(three_d, views.size() == 2);
-  }
-  for (long k = 0; k < frames; ++k) {
-    const double t = static_cast<double>(k) / a.fps;
-    const Exposure e = expose(model, sim, views, a, t, exposure);
-    for (size_t v = 0; v < views.size(); ++v) views[v].writer->write(views[v].renderer->render(e.scenes[v], k, t));
-    if (truth) truth->stream() << truth_row(k, t, e, three_d);
-  }
-  for (View& v : views) {
-    try {
-      v.writer->commit();
-    } catch (const std::exception& e) {
-      throw InputError(v.output, e.what());
-    }
-  }
-  if (truth) truth->commit();
+  render_footage(model, sim, a, exposure, frames, &views);
   const double sim_s = std::chrono::duration<double>(simulated - start).count();
   const double ren_s = std::chrono::duration<double>(Clock::now() - simulated).count();
   if (!a.quiet) std::cerr << summary_line(a, frames, views, sim, sim_s, ren_s) << std::endl;

@@ -110,6 +110,29 @@ TEST_F(StereoRun, SynthPairTracksToTheTruthIn3D) {
   EXPECT_NE(slurp(dir_ / "left.avi"), slurp(dir_ / "right.avi"));
 }
 
+// Camera 2's noise is its own stream: through two identical cameras the noise-free frames are the
+// same bytes, the noisy ones are not; and the same seed gives the same pair again.
+TEST_F(StereoRun, SecondViewHasItsOwnNoise) {
+  std::string text = slurp(calibration());
+  const size_t right = text.find("  - name: right");
+  ASSERT_NE(right, std::string::npos);
+  const std::string left = text.substr(text.find("  - name: left"), right - text.find("  - name: left"));
+  std::ofstream(dir_ / "twins.yaml") << "cameras:\n" << left << left;
+  auto render = [&](const std::string& a, const std::string& b, const std::string& noise) {
+    return flexid("synth " + truth(0.02).string() + " --calibration " + (dir_ / "twins.yaml").string() + " -o " +
+                  (dir_ / a).string() + "/ " + (dir_ / b).string() + "/ --fps 100 --duration-s 0.01 --supersample 1 " +
+                  "--subframes 1 --read-noise " + noise + " -q");
+  };
+  const std::string frame = "frame_000000.png";
+  ASSERT_EQ(render("a", "b", "0"), 0) << slurp(dir_ / "err.txt");
+  EXPECT_EQ(slurp(dir_ / "a" / frame), slurp(dir_ / "b" / frame));
+  ASSERT_EQ(render("c", "d", "0.01"), 0) << slurp(dir_ / "err.txt");
+  EXPECT_NE(slurp(dir_ / "c" / frame), slurp(dir_ / "d" / frame));
+  ASSERT_EQ(render("e", "f", "0.01"), 0) << slurp(dir_ / "err.txt");
+  EXPECT_EQ(slurp(dir_ / "c" / frame), slurp(dir_ / "e" / frame));
+  EXPECT_EQ(slurp(dir_ / "d" / frame), slurp(dir_ / "f" / frame));
+}
+
 // The paper's plate from stereo footage: run LEFT RIGHT tracks both views, triangulates, identifies
 // and fits the 3D path. Truth E = 200 GPa, alpha = 0.05 1/s (truth.yaml, what synth rendered); the run
 // starts from experiment.yaml's 190 GPa and alpha 0. The bars are the task's: E within 0.5 %, alpha

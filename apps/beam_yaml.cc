@@ -63,13 +63,21 @@ ancf::CantileverSpec read_beam_spec(const YamlSection& top, identify::SpecTolera
 }
 
 void read_measurement_section(const YamlSection& top, identify::SpecTolerances* tol) {
-  const auto m = top.optional_section("measurement", {"scale_tolerance", "origin_tolerance_m", "angle_tolerance_deg",
-                                                      "frame_rate_tolerance"});
+  const auto m = top.optional_section(
+      "measurement", {"scale_tolerance", "origin_tolerance_m", "angle_tolerance_deg", "frame_rate_tolerance",
+                      "focal_length_tolerance", "principal_point_tolerance_px", "distortion_tolerance",
+                      "camera_position_tolerance_m", "camera_angle_tolerance_deg"});
   if (!m) return;
   tol->scale = read_tolerance(*m, "scale_tolerance", "measurement.");
   tol->origin_m = read_tolerance(*m, "origin_tolerance_m", "measurement.");
   tol->angle_rad = read_tolerance(*m, "angle_tolerance_deg", "measurement.") * M_PI / 180.0;
   tol->frame_rate = read_tolerance(*m, "frame_rate_tolerance", "measurement.");
+  // A perspective camera's (a fit in its pixels).
+  tol->focal_length = read_tolerance(*m, "focal_length_tolerance", "measurement.");
+  tol->principal_point_px = read_tolerance(*m, "principal_point_tolerance_px", "measurement.");
+  tol->distortion = read_tolerance(*m, "distortion_tolerance", "measurement.");
+  tol->camera_position_m = read_tolerance(*m, "camera_position_tolerance_m", "measurement.");
+  tol->camera_angle_rad = read_tolerance(*m, "camera_angle_tolerance_deg", "measurement.") * M_PI / 180.0;
 }
 
 }  // namespace flexid::app

@@ -187,6 +187,28 @@ void add_simulated_components(const ancf::Experiment<Model>& ex, const FitOption
   }
 }
 
+// The observation's own inputs (a camera's intrinsics and pose): the fitted path seen through the
+// observation with the input at +-1 standard uncertainty, no simulation beyond the one at the solution.
+void add_observation_components(const FitOptions& o, const BudgetContext& c, UncertaintyBudget* b) {
+  const Observation& obs = c.model.observation();
+  const std::vector<InputTolerance> inputs = obs.inputs(o.uncertainty.tolerances);
+  if (std::none_of(inputs.begin(), inputs.end(), [](const InputTolerance& t) { return t.std > 0; })) return;
+  std::vector<Eigen::Vector3d> world, predicted;
+  c.model.fitted(c.x.data(), &world, &predicted);
+  const int d = c.model.dimensions();
+  const double unit = obs.metres_per_unit();
+  for (const InputTolerance& t : inputs) {
+    if (!(t.std > 0)) continue;
+    Eigen::VectorXd dr(c.r.size());
+    for (size_t f = 0; f < world.size(); ++f) {
+      const Eigen::Vector3d moved =
+          0.5 * (obs.predict_moved(world[f], t.name, t.std) - obs.predict_moved(world[f], t.name, -t.std));
+      for (int i = 0; i < d; ++i) dr[d * static_cast<Eigen::Index>(f) + i] = unit * moved[i];
+    }
+    b->components.push_back(input_component(t, c.lin.shift(dr), "the camera's " + t.name));
+  }
+}
+
 // The measurement's inputs: their residual shifts are known without a simulation.
 void add_measurement_components(const FitOptions& o, const BudgetContext& c, UncertaintyBudget* b) {
   const bool world = c.model.observation().name() == "world";
@@ -204,7 +226,7 @@ void add_measurement_components(const FitOptions& o, const BudgetContext& c, Unc
     }
     b->components.push_back(input_component(t, c.lin.shift(dr), "the measurement's " + t.name));
   }
-  if (!world) b->not_included.push_back("the camera's intrinsics and pose (the calibration's own uncertainty)");
+  add_observation_components(o, c, b);
 }
 
 // The statistical component and the white-noise standard errors.

@@ -5,6 +5,12 @@
 
 namespace flexid::identify {
 
+std::vector<InputTolerance> Observation::inputs(const SpecTolerances&) const { return {}; }
+
+Eigen::Vector3d Observation::predict_moved(const Eigen::Vector3d&, const std::string& name, double) const {
+  throw std::invalid_argument("observation '" + this->name() + "' has no input '" + name + "'");
+}
+
 namespace {
 
 class WorldObservation : public Observation {

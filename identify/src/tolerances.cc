@@ -9,6 +9,7 @@ SpecTolerances SpecTolerances::exact() {
   SpecTolerances t;
   t.length_m = t.diameter_m = t.width_m = t.thickness_m = t.density_kg_m3 = t.tip_mass_kg = t.tip_offset_m =
       t.tip_inertia_kg_m2 = t.scale = t.origin_m = t.angle_rad = t.frame_rate = 0.0;
+  t.focal_length = t.principal_point_px = t.distortion = t.camera_position_m = t.camera_angle_rad = 0.0;
   return t;
 }
 
@@ -17,6 +18,8 @@ namespace {
 constexpr double kRelLength = 1e-3, kRelSection = 2e-3, kRelDensity = 5e-3, kRelTipMass = 1e-3, kRelInertia = 0.05;
 constexpr double kTipOffsetM = 5e-4, kScale = 1e-3, kOriginM = 1e-4, kAngleRad = 0.1 * M_PI / 180.0,
                  kFrameRate = 5e-5;
+constexpr double kFocalLength = 2e-3, kPrincipalPointPx = 1.0, kDistortion = 0.05, kCameraPositionM = 1e-3,
+                 kCameraAngleRad = 0.1 * M_PI / 180.0;
 
 std::string percent(double share) {
   const double p = share * 100.0;
@@ -56,7 +59,9 @@ void SpecTolerances::validate() const {
       {"length", length_m},         {"diameter", diameter_m}, {"width", width_m},
       {"thickness", thickness_m},   {"density", density_kg_m3}, {"tip mass", tip_mass_kg},
       {"tip offset", tip_offset_m}, {"tip inertia", tip_inertia_kg_m2}, {"scale", scale},
-      {"origin", origin_m},         {"angle", angle_rad},     {"frame rate", frame_rate}};
+      {"origin", origin_m},         {"angle", angle_rad},     {"frame rate", frame_rate},
+      {"focal length", focal_length}, {"principal point", principal_point_px}, {"distortion", distortion},
+      {"camera position", camera_position_m}, {"camera angle", camera_angle_rad}};
   for (const auto& [name, v] : all)
     if (!std::isnan(v) && !(v >= 0.0 && std::isfinite(v)))
       throw std::invalid_argument(std::string("the ") + name + " tolerance must be a non-negative number");
@@ -109,6 +114,19 @@ std::vector<InputTolerance> measurement_input_tolerances(const SpecTolerances& t
     out.push_back(absolute("angle_rad", "rad", 0.0, t.angle_rad, kAngleRad, "0.1 degree"));
   }
   out.push_back(relative("frame_rate", "1", 1.0, t.frame_rate, kFrameRate));
+  return out;
+}
+
+std::vector<InputTolerance> camera_input_tolerances(const SpecTolerances& t, bool with_distortion) {
+  std::vector<InputTolerance> out;
+  out.push_back(relative("focal_length", "1", 1.0, t.focal_length, kFocalLength));
+  for (const char* name : {"principal_point_u_px", "principal_point_v_px"})
+    out.push_back(absolute(name, "px", 0.0, t.principal_point_px, kPrincipalPointPx, "1 px"));
+  if (with_distortion) out.push_back(relative("distortion", "1", 1.0, t.distortion, kDistortion));
+  for (const char* name : {"camera_position_x_m", "camera_position_y_m", "camera_position_z_m"})
+    out.push_back(absolute(name, "m", 0.0, t.camera_position_m, kCameraPositionM, "1 mm"));
+  for (const char* name : {"camera_angle_x_rad", "camera_angle_y_rad", "camera_angle_z_rad"})
+    out.push_back(absolute(name, "rad", 0.0, t.camera_angle_rad, kCameraAngleRad, "0.1 degree"));
   return out;
 }
 

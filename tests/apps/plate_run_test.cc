@@ -67,13 +67,14 @@ TEST_F(PlateRun, SynthThenRunRecoversTheTruthThroughOneCamera) {
   EXPECT_NEAR(fit["youngs_modulus_pa"].get<double>(), 2.0e11, 0.005 * 2.0e11);
   EXPECT_NEAR(fit["alpha_per_s"].get<double>(), 0.05, 0.1 * 0.05);
   // The whole budget of a camera fit: the structure's inputs and the refined mesh are in it, the
-  // camera's own parameters are named as left out, and the truth lies within 2 sigma_total.
+  // camera's intrinsics and pose (at their defaults), and the truth lies within 2 sigma_total.
   const nlohmann::json& u = fit["uncertainty"]["youngs_modulus_pa"];
   std::set<std::string> names;
   for (const auto& c : u["components"]) names.insert(c["name"].get<std::string>());
-  for (const char* n : {"statistical", "discretisation", "thickness_m", "width_m", "density_kg_m3", "frame_rate"})
+  for (const char* n : {"statistical", "discretisation", "thickness_m", "width_m", "density_kg_m3", "frame_rate",
+                        "focal_length", "principal_point_u_px", "camera_position_z_m", "camera_angle_x_rad"})
     EXPECT_TRUE(names.count(n)) << n;
-  EXPECT_NE(fit["uncertainty_method"]["not_included"].dump().find("camera"), std::string::npos);
+  EXPECT_EQ(fit["uncertainty_method"]["not_included"].dump().find("camera"), std::string::npos);
   EXPECT_LE(std::abs(fit["youngs_modulus_pa"].get<double>() - 2.0e11), 2 * fit["youngs_modulus_std_pa"].get<double>());
   EXPECT_LE(std::abs(fit["alpha_per_s"].get<double>() - 0.05), 2 * fit["alpha_std_per_s"].get<double>());
   EXPECT_TRUE(fit["converged"].get<bool>());

@@ -3,10 +3,12 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
 #include "flexid/identify/measured_path.h"
+#include "flexid/identify/tolerances.h"
 
 namespace flexid::identify {
 
@@ -32,6 +34,14 @@ class Observation {
   /// Metres per unit of the measured coordinates: 1 for world coordinates, the metres per pixel at the
   /// target's distance for a camera. Only the residuals' unit changes with it, not the estimates.
   virtual double metres_per_unit() const { return 1.0; }
+  /// The observation's own inputs, their standard uncertainties resolved from `tolerances` (type B
+  /// inputs of the fit's budget: a camera's intrinsics and pose, camera_input_tolerances()). None
+  /// for world coordinates: their calibration is an input of the measured coordinates instead
+  /// (measurement_input_tolerances()).
+  virtual std::vector<InputTolerance> inputs(const SpecTolerances& tolerances) const;
+  /// predict() (without the Jacobian) with input `name` of inputs() moved by delta, in its unit.
+  /// Throws std::invalid_argument for a name inputs() does not list.
+  virtual Eigen::Vector3d predict_moved(const Eigen::Vector3d& p_m, const std::string& name, double delta) const;
 };
 
 /// The world coordinates x, y (dimensions 2) or x, y, z (dimensions 3) as measured.

@@ -18,7 +18,10 @@ inline constexpr double kToleranceNotGiven = std::numeric_limits<double>::quiet_
 /// 1 sigma of each input, in its unit; NaN (kToleranceNotGiven) = the default, 0 = exact. Defaults
 /// (docs/uncertainty.md): length 0.1 %, diameter / width / thickness 0.2 %, density 0.5 %, tip mass
 /// 0.1 %, tip centre-of-mass offset 0.5 mm per component, tip inertia 5 %; the calibration's scale
-/// 0.1 %, its origin 0.1 mm per axis, its angle 0.1 degree; the frame rate 50 ppm.
+/// 0.1 %, its origin 0.1 mm per axis, its angle 0.1 degree; the frame rate 50 ppm. A perspective
+/// camera's (a fit in its pixels): focal length 0.2 %, principal point 1 px per axis, distortion 5 %
+/// of its coefficients, the camera's position 1 mm per world axis, its orientation 0.1 degree about
+/// each of its axes.
 struct SpecTolerances {
   double length_m = kToleranceNotGiven;
   double diameter_m = kToleranceNotGiven;
@@ -32,6 +35,11 @@ struct SpecTolerances {
   double origin_m = kToleranceNotGiven;           ///< each axis of the calibration's origin
   double angle_rad = kToleranceNotGiven;          ///< the calibration's rotation about the world z axis
   double frame_rate = kToleranceNotGiven;         ///< relative, of the frames per second
+  double focal_length = kToleranceNotGiven;       ///< relative, of fx and fy together
+  double principal_point_px = kToleranceNotGiven; ///< each axis of the principal point
+  double distortion = kToleranceNotGiven;         ///< relative, of every distortion coefficient together
+  double camera_position_m = kToleranceNotGiven;  ///< each world axis of the camera's centre
+  double camera_angle_rad = kToleranceNotGiven;   ///< the camera's rotation about each of its own axes
 
   /// Throws std::invalid_argument naming the first tolerance that is negative or infinite.
   void validate() const;
@@ -59,6 +67,11 @@ std::vector<InputTolerance> spec_input_tolerances(const ancf::PlateSpec& spec, c
 /// The measurement's inputs for world coordinates of `dimensions` axes: scale, origin per axis
 /// ("origin_x_m", ...), angle, and the frame rate; with camera pixels (world false) only the frame rate.
 std::vector<InputTolerance> measurement_input_tolerances(const SpecTolerances& tolerances, int dimensions, bool world);
+
+/// A perspective camera's inputs (a fit in its pixels): "focal_length" (relative), "principal_point_u_px",
+/// "principal_point_v_px", "distortion" (relative; only with_distortion), "camera_position_{x,y,z}_m",
+/// "camera_angle_{x,y,z}_rad" (about the camera's axes, its centre fixed).
+std::vector<InputTolerance> camera_input_tolerances(const SpecTolerances& tolerances, bool with_distortion);
 
 /// The spec with input `name` moved by delta (in the input's unit). Throws std::invalid_argument for
 /// a name spec_input_tolerances() does not list.

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <optional>
 
 #include "flexid/identify/amplitude_shift.h"
@@ -63,6 +65,33 @@ std::optional<identify::AmplitudeShift> shift_of(const identify::Identification&
   }
 }
 
+// The mesh whose discretisation error would be `ratio` times smaller (an error falling as h^2).
+std::string finer_mesh(const ExperimentFile& ex, double ratio) {
+  const double k = std::sqrt(ratio);
+  if (const auto* beam = std::get_if<ancf::BeamExperiment>(&ex.experiment))
+    return std::to_string(static_cast<int>(std::ceil(beam->structure.elements * k))) + " elements";
+  const ancf::PlateSpec& p = std::get<ancf::PlateExperiment>(ex.experiment).structure;
+  return std::to_string(static_cast<int>(std::ceil(p.elements_x * k))) + " x " +
+         std::to_string(static_cast<int>(std::ceil(p.elements_y * k))) + " elements";
+}
+
+/// A warning when the best estimate's discretisation component exceeds its statistical one, with
+/// the mesh that would bring it below (the coarse mesh's error is ~4/3 of the shift to twice as fine).
+void warn_discretisation(const ExperimentFile& ex, const identify::ModulusEstimate& best,
+                         std::vector<identify::Warning>* warnings) {
+  const identify::UncertaintyComponent* d = best.budget.find("discretisation");
+  const identify::UncertaintyComponent* st = best.budget.find("statistical");
+  if (!d || !st || !(std::abs(d->std[0]) > std::abs(st->std[0]))) return;
+  const double ratio = std::abs(d->std[0]) * 4.0 / 3.0 / std::abs(st->std[0]);
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "the mesh's discretisation moves Young's modulus (%s) more than its statistical uncertainty "
+                "(%.3g vs %.3g Pa); a mesh of about %s would make it smaller",
+                best.method.c_str(), std::abs(d->std[0]), std::abs(st->std[0]),
+                finer_mesh(ex, std::max(ratio, 4.0)).c_str());
+  warnings->push_back({"discretisation", Severity::kWarning, text, "youngs_modulus_pa"});
+}
+
 UncertaintyBudget f_only(const UncertaintyBudget& mode) {
   UncertaintyBudget b = mode;
   b.parameters = {"f_hz"};
@@ -90,7 +119,11 @@ IdentifyBudgets identify_budgets(const identify::Identification& r, const std::s
   ExperimentFile exact = *ex;
   exact.tolerances = identify::SpecTolerances::exact();
   std::vector<identify::Warning> ignored;
-  const auto first = estimates(exact, f1, identify::frequency_budget(0.0), &ignored);
+  std::vector<identify::ModulusEstimate> first;
+  if (ex->is_plate())
+    out.not_included.push_back("mode 1's amplitude shift (estimated on the beam's model only)");
+  else
+    first = estimates(exact, f1, identify::frequency_budget(0.0), &ignored);
   std::optional<identify::AmplitudeShift> shift;
   if (!first.empty()) shift = shift_of(r, signal, *ex, first.back().youngs_modulus_pa, options, &out);
   if (shift && std::abs(shift->f_shift_hz) > 3 * r.modes.front().fit.f_std_robust_hz) {
@@ -101,6 +134,7 @@ IdentifyBudgets identify_budgets(const identify::Identification& r, const std::s
   }
   if (shift) out.modes.front() = identify::mode_budget(r.modes.front().fit, tol, &*shift);
   out.estimates = estimates(*ex, f1, f_only(out.modes.front()), &out.warnings);
+  if (!out.estimates.empty()) warn_discretisation(*ex, out.estimates.back(), &out.warnings);
   return out;
 }
 

@@ -150,6 +150,27 @@ TEST_F(IdentifyCli, TheBudgetIsInIdJsonAndTheStdsAreItsTotals) {
   EXPECT_FALSE(j["uncertainty_method"]["not_included"].empty());
 }
 
+// A 2-element beam: its gravity-aware E moves more from 2 to 4 elements than its statistical
+// uncertainty (the track's f1 is known to ~1e-5), so ID.json warns and names a finer mesh; the
+// discretisation component is in the best estimate's budget either way.
+TEST_F(IdentifyCli, ACoarseMeshIsWarnedAboutWithAFinerOne) {
+  const fs::path trk = dir_ / "t.csv", out = dir_ / "id.json", exp = dir_ / "e.yaml";
+  write_track(trk, 4000, 500.0);
+  std::ofstream(exp) << "beam:\n  length_m: 0.4\n  cross_section: {shape: circle, diameter_m: 0.001}\n"
+                        "  density_kg_m3: 7850\n  youngs_modulus_pa: 2.0e11\n  elements: 2\ntip_body: {mass_kg: 0.005}\n";
+  const CliRun r = flexid("identify " + trk.string() + " --experiment " + exp.string() + " -o " + out.string(), dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(out));
+  std::string text;
+  for (const auto& w : j["warnings"])
+    if (w["code"] == "discretisation") text = w["text"].get<std::string>();
+  ASSERT_FALSE(text.empty()) << j["warnings"].dump();
+  const size_t at = text.find("a mesh of about ");
+  ASSERT_NE(at, std::string::npos) << text;
+  EXPECT_GE(std::stoi(text.substr(at + 16)), 4) << text;
+  EXPECT_NE(r.err.find("discretisation"), std::string::npos) << r.err;
+}
+
 TEST_F(IdentifyCli, BadInput) {
   const fs::path trk = dir_ / "t.csv";
   // No valid samples: every frame lost.

@@ -48,6 +48,18 @@ inline std::vector<std::vector<std::string>> read_csv(const std::string& path) {
   return rows;
 }
 
+/// A copy of a bundled sample's truth.yaml (`duration_s: 5.0`) at `out` with another duration.
+inline std::filesystem::path with_duration(const std::filesystem::path& yaml, double duration_s,
+                                           const std::filesystem::path& out) {
+  std::string text = slurp(yaml);
+  const std::string from = "duration_s: 5.0";
+  const size_t at = text.find(from);
+  if (at == std::string::npos) ADD_FAILURE() << yaml << " has no '" << from << "'";
+  else text.replace(at, from.size(), "duration_s: " + std::to_string(duration_s));
+  std::ofstream(out) << text;
+  return out;
+}
+
 /// A test with its own folder under the system's temporary one, named after the suite's prefix, the
 /// process and the test.
 class CliTest : public ::testing::Test {
@@ -70,6 +82,11 @@ class CliTest : public ::testing::Test {
     const std::string cmd = std::string(FLEXID_BINARY) + " " + args + " 2>" + err + " >/dev/null";
     const int status = std::system(cmd.c_str());
     return {WEXITSTATUS(status), slurp(err)};
+  }
+  /// `flexid ARGS`, stdout kept, stderr into err.txt of the test's folder; the exit code.
+  int run_to_err(const std::string& args) const {
+    const std::string cmd = std::string(FLEXID_BINARY) + " " + args + " 2>" + p("err.txt");
+    return WEXITSTATUS(std::system(cmd.c_str()));
   }
   std::filesystem::path dir_;
 

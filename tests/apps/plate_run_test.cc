@@ -27,17 +27,10 @@ bool sanitized() { return std::getenv("FLEXID_SANITIZED") != nullptr; }
 class PlateRun : public flexid::testing::CliTest {
  protected:
   PlateRun() : CliTest("flexid_plate_run") {}
-  int flexid(const std::string& args) {
-    const std::string cmd = std::string(FLEXID_BINARY) + " " + args + " 2>" + (dir_ / "err.txt").string();
-    return WEXITSTATUS(std::system(cmd.c_str()));
-  }
+  int flexid(const std::string& args) { return run_to_err(args); }
   // The sample's truth with a shorter duration.
   fs::path truth(double duration_s) {
-    std::string text = slurp(sample_ / "truth.yaml");
-    const std::string from = "duration_s: 5.0";
-    text.replace(text.find(from), from.size(), "duration_s: " + std::to_string(duration_s));
-    std::ofstream(dir_ / "truth.yaml") << text;
-    return dir_ / "truth.yaml";
+    return flexid::testing::with_duration(sample_ / "truth.yaml", duration_s, dir_ / "truth.yaml");
   }
   std::string synth(double duration_s, int subframes) {
     std::ostringstream s;

@@ -12,6 +12,7 @@
 //     estimates: true          # period / decay / lag estimates before the least squares
 //     uncertainty_budget: true # the budget of every estimate (docs/uncertainty.md)
 //     refine_mesh: true        # its discretisation component (one simulation of a mesh twice as fine)
+//     refine_step: true        # its time-step component (one simulation at half the step)
 //     structure_inputs: true   # its structure inputs' components (two simulations each)
 #include "fit_yaml.h"
 
@@ -53,7 +54,7 @@ FitFlag fit_option_flag(const std::string& option) {
 void read_fit_section(const YamlSection& top, identify::FitOptions* o) {
   std::vector<std::string> keys = fit_unknown_options();
   for (const char* k : {"initial_time_shift_s", "max_time_shift_s", "loss", "loss_scale_m", "max_iterations",
-                        "estimates", "uncertainty_budget", "refine_mesh", "structure_inputs"})
+                        "estimates", "uncertainty_budget", "refine_mesh", "refine_step", "structure_inputs"})
     keys.push_back(k);
   const auto fit = top.optional_section("fit", keys);
   if (!fit) return;
@@ -71,6 +72,7 @@ void read_fit_section(const YamlSection& top, identify::FitOptions* o) {
   o->estimate_youngs_modulus = o->estimate_alpha = o->estimate_time_shift = estimates;
   o->uncertainty.enabled = fit->boolean_or("uncertainty_budget", o->uncertainty.enabled);
   o->uncertainty.refine_mesh = fit->boolean_or("refine_mesh", o->uncertainty.refine_mesh);
+  o->uncertainty.refine_step = fit->boolean_or("refine_step", o->uncertainty.refine_step);
   o->uncertainty.structure_inputs = fit->boolean_or("structure_inputs", o->uncertainty.structure_inputs);
   try {
     o->validate();

@@ -75,7 +75,8 @@ identify::FitOptions fit_options(const ExperimentFile& ex, const FitArgs& a) {
   if (a.loss_scale_m) o.loss_scale_m = *a.loss_scale_m;
   if (a.max_iterations) o.max_iterations = *a.max_iterations;
   if (a.no_estimates) o.estimate_youngs_modulus = o.estimate_alpha = o.estimate_time_shift = false;
-  if (a.uncertainty == "quick") o.uncertainty.refine_mesh = o.uncertainty.structure_inputs = false;
+  if (a.uncertainty == "quick")
+    o.uncertainty.refine_mesh = o.uncertainty.refine_step = o.uncertainty.structure_inputs = false;
   o.verbose = a.verbose;
   try {
     o.validate();
@@ -153,8 +154,8 @@ TrackTable windowed(const TrackTable& table, const TimeWindow& w) {
 
 void add_uncertainty_option(CLI::App* cmd, std::string* target) {
   cmd->add_option("--uncertainty", *target,
-                  "full (default): the whole budget; quick: without simulating the structure's inputs and a finer "
-                  "mesh (docs/uncertainty.md)")
+                  "full (default): the whole budget; quick: without simulating the structure's inputs, a finer "
+                  "mesh and a finer step (docs/uncertainty.md)")
       ->check(CLI::IsMember({"full", "quick"}));
 }
 

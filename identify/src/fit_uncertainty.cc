@@ -131,6 +131,35 @@ void warn_discretisation(const ancf::Experiment<Model>& ex, const UncertaintyBud
   }
 }
 
+// The shift of the optimum to half the step (the fit's fixed steps), and a warning when it exceeds
+// the statistical part, with the step that would bring it below (the method's error ~ h^2).
+template <class Model>
+void add_time_step_component(const ancf::Experiment<Model>& ex, const BudgetContext& c, const Eigen::VectorXd& r,
+                             const std::string& error, UncertaintyBudget* b, std::vector<Warning>* warnings) {
+  const double h = ex.simulation.integrator.step_s;
+  if (!error.empty()) {
+    b->not_included.push_back("the time step: the run at half the step failed (" + error + ")");
+    return;
+  }
+  UncertaintyComponent d;
+  d.name = "time_step";
+  d.kind = "model";
+  d.description = "the shift of the optimum from simulation.step_s = " + format_number(h) + " s to half of it";
+  d.std = c.lin.shift(r - c.r);
+  b->components.push_back(d);
+  const UncertaintyComponent& stat = b->components.front();
+  for (const char* key : {"youngs_modulus_pa", "alpha_per_s"}) {
+    const int p = b->index(key);
+    if (p < 0 || !(std::abs(d.std[p]) > stat.std[p])) continue;
+    const double ratio = std::max(std::abs(d.std[p]) * 4.0 / 3.0 / stat.std[p], 4.0);
+    warnings->push_back({"time_step", Severity::kWarning,
+                         std::string("the simulation's time step moves ") + key + " more than its statistical "
+                             "uncertainty (" + format_number(std::abs(d.std[p])) + " vs " + format_number(stat.std[p]) +
+                             "); simulation.step_s = " + format_number(h / std::sqrt(ratio)) + " s would make it smaller",
+                         key});
+  }
+}
+
 // The refined mesh (one simulation) and every structure input with a tolerance (two: the central
 // difference over +-1 standard uncertainty), in parallel. A one-sided increment (Kragten's) was
 // tried: at a 0.5 % length tolerance its second-order term, projected on alpha, made alpha's
@@ -143,6 +172,10 @@ void add_simulated_components(const ancf::Experiment<Model>& ex, const FitOption
   if (o.uncertainty.refine_mesh) {
     runs.push_back(ex);
     refine(&runs.back().structure);
+  }
+  if (o.uncertainty.refine_step) {
+    runs.push_back(ex);
+    runs.back().simulation.integrator.step_s *= 0.5;
   }
   for (const InputTolerance& t : spec_input_tolerances(ex.structure, o.uncertainty.tolerances)) {
     if (!(t.std > 0) || (t.name == "tip_mass_kg" && o.fit_tip_mass)) continue;
@@ -157,6 +190,7 @@ void add_simulated_components(const ancf::Experiment<Model>& ex, const FitOption
     inputs.push_back(t);
   }
   if (!o.uncertainty.refine_mesh) b->not_included.push_back("the discretisation (the mesh was not refined)");
+  if (!o.uncertainty.refine_step) b->not_included.push_back("the time step (the step was not refined)");
   std::vector<std::string> errors;
   const std::vector<Eigen::VectorXd> r = residuals_of(runs, o, c, &errors);
   size_t k = 0;
@@ -175,6 +209,10 @@ void add_simulated_components(const ancf::Experiment<Model>& ex, const FitOption
                                 errors[0] + ")");
     }
     k = 1;
+  }
+  if (o.uncertainty.refine_step) {
+    add_time_step_component(ex, c, r[k], errors[k], b, warnings);
+    ++k;
   }
   for (size_t i = 0; i < inputs.size(); ++i, k += 2) {
     const std::string& failed = errors[k].empty() ? errors[k + 1] : errors[k];

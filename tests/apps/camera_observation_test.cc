@@ -137,7 +137,7 @@ TEST(CameraObservation, CameraInputsInTheBudgetMatchWholeRefits) {
   const identify::MeasuredPath track = pixel_track(truth, cam);
   identify::FitOptions o;
   o.uncertainty.tolerances = identify::SpecTolerances::exact();
-  o.uncertainty.refine_mesh = false;
+  o.uncertainty.refine_mesh = o.uncertainty.refine_step = false;
   o.function_tolerance = o.parameter_tolerance = 1e-14;
   identify::SpecTolerances& t = o.uncertainty.tolerances;
   t.focal_length = 2e-3;

@@ -158,7 +158,7 @@ TEST(FitCovariance, StandardDeviationsCoverTheTrueErrorIn95PercentOfTrials) {
   FitOptions o;
   o.estimate_youngs_modulus = o.estimate_alpha = false;
   // The statistical part alone: the inputs exact, the same mesh as the truth.
-  o.uncertainty.refine_mesh = false;
+  o.uncertainty.refine_mesh = o.uncertainty.refine_step = false;
   SpecTolerances& tol = o.uncertainty.tolerances;
   tol.length_m = tol.diameter_m = tol.density_kg_m3 = tol.tip_mass_kg = tol.tip_offset_m = tol.tip_inertia_kg_m2 = 0;
   tol.scale = tol.origin_m = tol.angle_rad = tol.frame_rate = 0;

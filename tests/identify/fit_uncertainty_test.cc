@@ -19,7 +19,7 @@ FitOptions exact_inputs() {
   SpecTolerances& t = o.uncertainty.tolerances;
   t.length_m = t.diameter_m = t.width_m = t.thickness_m = t.density_kg_m3 = t.tip_mass_kg = 0.0;
   t.tip_offset_m = t.tip_inertia_kg_m2 = t.scale = t.origin_m = t.angle_rad = t.frame_rate = 0.0;
-  o.uncertainty.refine_mesh = false;
+  o.uncertainty.refine_mesh = o.uncertainty.refine_step = false;
   return o;
 }
 
@@ -114,6 +114,32 @@ TEST(FitUncertainty, DiscretisationMatchesARefitOnTheRefinedMesh) {
               fine.youngs_modulus_pa, de, ce);
   EXPECT_NEAR(ce, de, 0.1 * std::abs(de));
   EXPECT_GT(std::abs(de), 1e-4 * coarse.youngs_modulus_pa) << "the mesh must matter for the test to mean something";
+}
+
+TEST(FitUncertainty, TimeStepMatchesARefitAtHalfTheStep) {
+  // A track from the 8-element beam at 0.25 ms fitted with 2 ms steps: the component (one
+  // linearised step at 1 ms) against the refit at 1 ms, within 15 % (measured: E 6 %, alpha 11.5 %;
+  // the method's numerical damping of mode 1 lowers alpha by 1.7e-3 1/s at 2 ms). From 4 ms, where
+  // steps are split where Newton fails, the linearised step gave a third of the refit's shift.
+  ancf::BeamExperiment truth = testing::paper_case(8, 3.0);
+  truth.simulation.integrator.step_s = 2.5e-4;
+  const MeasuredPath track = testing::synthetic_track(truth, 100.0, 3.0, 0.0, 1e-4, 3);
+  FitOptions o = exact_inputs();
+  o.uncertainty.refine_step = true;
+  ancf::BeamExperiment model = testing::paper_case(8, 3.0);
+  model.simulation.integrator.step_s = 2e-3;
+  const FitSummary coarse = fit(model, track, o);
+  model.simulation.integrator.step_s = 1e-3;
+  const FitSummary fine = fit(model, track, without_budget());
+  for (const char* p : {"youngs_modulus_pa", "alpha_per_s"}) {
+    const double v_coarse = p[0] == 'y' ? coarse.youngs_modulus_pa : coarse.alpha_per_s;
+    const double v_fine = p[0] == 'y' ? fine.youngs_modulus_pa : fine.alpha_per_s;
+    const double c = component(coarse, "time_step", p);
+    std::printf("  %s: 2 ms %.6e, 1 ms %.6e (shift %+.4e), budget %+.4e\n", p, v_coarse, v_fine, v_fine - v_coarse, c);
+    EXPECT_NEAR(c, v_fine - v_coarse, 0.15 * std::abs(v_fine - v_coarse)) << p;
+  }
+  EXPECT_GT(std::abs(fine.youngs_modulus_pa - coarse.youngs_modulus_pa), 2e-5 * coarse.youngs_modulus_pa)
+      << "the step must matter for the test to mean something";
 }
 
 // Adds AR(1) noise (innovation std s, coefficient rho) to x and y.

@@ -61,6 +61,9 @@ struct FitOptions {
     /// The discretisation component: the residuals re-evaluated on a mesh twice as fine (the plate's
     /// twice in each direction) at the solution. Costs one simulation of that mesh.
     bool refine_mesh = true;
+    /// The time-step component: the residuals re-evaluated with half the simulation step (fixed
+    /// steps, as the fit's) at the solution. Costs one simulation at twice the steps.
+    bool refine_step = true;
     /// The structure's inputs (length, section, density, tip body) by two simulations each; false
     /// leaves them out of the budget (and lists them as not included): the measurement's inputs and
     /// the statistical part need no simulation.

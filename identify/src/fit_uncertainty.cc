@@ -131,11 +131,10 @@ void warn_discretisation(const ancf::Experiment<Model>& ex, const UncertaintyBud
   }
 }
 
-// The shift of the optimum to half the step (the fit's fixed steps), and a warning when it exceeds
-// the statistical part, with the step that would bring it below (the method's error ~ h^2).
+// The shift of the optimum to half the step (the fit's fixed steps).
 template <class Model>
 void add_time_step_component(const ancf::Experiment<Model>& ex, const BudgetContext& c, const Eigen::VectorXd& r,
-                             const std::string& error, UncertaintyBudget* b, std::vector<Warning>* warnings) {
+                             const std::string& error, UncertaintyBudget* b) {
   const double h = ex.simulation.integrator.step_s;
   if (!error.empty()) {
     b->not_included.push_back("the time step: the run at half the step failed (" + error + ")");
@@ -147,15 +146,29 @@ void add_time_step_component(const ancf::Experiment<Model>& ex, const BudgetCont
   d.description = "the shift of the optimum from simulation.step_s = " + format_number(h) + " s to half of it";
   d.std = c.lin.shift(r - c.r);
   b->components.push_back(d);
-  const UncertaintyComponent& stat = b->components.front();
+}
+
+// Once the budget is complete: a warning when the time step moves E or alpha by more than the
+// statistical part and carries at least a tenth of the total variance, with the step that would
+// bring it to a third of the total (or the statistical part, whichever is larger; the method's
+// error ~ h^2, the coarse step's ~ 4/3 of the shift to half of it).
+void warn_time_step(double step_s, const UncertaintyBudget& b, std::vector<Warning>* warnings) {
+  const UncertaintyComponent* d = b.find("time_step");
+  if (!d) return;
+  const Eigen::VectorXd total = b.total();
+  const UncertaintyComponent& stat = b.components.front();
   for (const char* key : {"youngs_modulus_pa", "alpha_per_s"}) {
-    const int p = b->index(key);
-    if (p < 0 || !(std::abs(d.std[p]) > stat.std[p])) continue;
-    const double ratio = std::max(std::abs(d.std[p]) * 4.0 / 3.0 / stat.std[p], 4.0);
+    const int p = b.index(key);
+    if (p < 0) continue;
+    const double v = std::abs(d->std[p]);
+    if (!(v > stat.std[p]) || !(v * v >= 0.1 * total[p] * total[p])) continue;
+    const double ratio = std::max(v * 4.0 / 3.0 / std::max(stat.std[p], total[p] / 3.0), 1.0);
     warnings->push_back({"time_step", Severity::kWarning,
-                         std::string("the simulation's time step moves ") + key + " more than its statistical "
-                             "uncertainty (" + format_number(std::abs(d.std[p])) + " vs " + format_number(stat.std[p]) +
-                             "); simulation.step_s = " + format_number(h / std::sqrt(ratio)) + " s would make it smaller",
+                         std::string("the simulation's time step moves ") + key + " by " + format_number(v) +
+                             ", more than its statistical uncertainty (" + format_number(stat.std[p]) + ") and " +
+                             format_number(100 * v * v / (total[p] * total[p])) +
+                             " % of its budget's variance; simulation.step_s = " +
+                             format_number(step_s / std::sqrt(ratio)) + " s would make it smaller",
                          key});
   }
 }
@@ -211,7 +224,7 @@ void add_simulated_components(const ancf::Experiment<Model>& ex, const FitOption
     k = 1;
   }
   if (o.uncertainty.refine_step) {
-    add_time_step_component(ex, c, r[k], errors[k], b, warnings);
+    add_time_step_component(ex, c, r[k], errors[k], b);
     ++k;
   }
   for (size_t i = 0; i < inputs.size(); ++i, k += 2) {
@@ -318,6 +331,7 @@ void add_uncertainty_budget(const ancf::Experiment<Model>& ex, const FitOptions&
   if (!add_statistical(o, c, *s, &b)) return;
   add_simulated_components(ex, o, c, &b, &s->warnings);
   add_measurement_components(o, c, &b);
+  warn_time_step(ex.simulation.integrator.step_s, b, &s->warnings);
   apply_totals(b, s);
   s->uncertainty = std::move(b);
 }

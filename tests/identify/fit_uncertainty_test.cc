@@ -140,6 +140,17 @@ TEST(FitUncertainty, TimeStepMatchesARefitAtHalfTheStep) {
   }
   EXPECT_GT(std::abs(fine.youngs_modulus_pa - coarse.youngs_modulus_pa), 2e-5 * coarse.youngs_modulus_pa)
       << "the step must matter for the test to mean something";
+  // With every input exact the time step carries most of alpha's budget: the warning names a
+  // smaller step (the h^2 rule: 2 ms / sqrt(4/3 * 1.5e-3 / max(stat, total / 3)) < 2 ms).
+  bool warned = false;
+  for (const Warning& w : coarse.warnings)
+    if (w.code == "time_step" && w.concerns == "alpha_per_s") {
+      warned = true;
+      const size_t at = w.text.find("simulation.step_s = ");
+      ASSERT_NE(at, std::string::npos) << w.text;
+      EXPECT_LT(std::stod(w.text.substr(at + 20)), 2e-3) << w.text;
+    }
+  EXPECT_TRUE(warned);
 }
 
 // Adds AR(1) noise (innovation std s, coefficient rho) to x and y.

@@ -107,9 +107,10 @@ tracker::PerspectiveCamera moved(tracker::PerspectiveCamera c, const std::string
   return c;
 }
 
-// The paper's beam (4 elements, alpha 0.3 1/s, 3 s at 100 fps) seen by beam_camera(), 0.05 px noise.
-identify::MeasuredPath pixel_track(const ancf::BeamExperiment& truth, const tracker::PerspectiveCamera& cam) {
-  identify::MeasuredPath m = identify::testing::synthetic_track(truth, 100.0, 3.0, 0.0, 0.0, 1);
+// The paper's beam (4 elements, alpha 0.3 1/s, `seconds` at 100 fps) seen by beam_camera(), 0.05 px noise.
+identify::MeasuredPath pixel_track(const ancf::BeamExperiment& truth, const tracker::PerspectiveCamera& cam,
+                                   double seconds) {
+  identify::MeasuredPath m = identify::testing::synthetic_track(truth, 100.0, seconds, 0.0, 0.0, 1);
   std::mt19937_64 rng(7);
   std::normal_distribution<double> noise(0.0, 0.05);
   for (size_t k = 0; k < m.size(); ++k) {
@@ -131,10 +132,12 @@ std::unique_ptr<identify::Observation> observation_of(const tracker::Perspective
 // the moved cameras: 1 % plus 1e5 Pa and 2e-6 1/s (measured: within 0.05 %; the world inputs'
 // test allows 5 % for inputs that move the simulation, fit_uncertainty_test.cc).
 TEST(CameraObservation, CameraInputsInTheBudgetMatchWholeRefits) {
-  ancf::BeamExperiment truth = identify::testing::paper_case(4, 3.0);
+  // The sanitized build fits 1.5 s and checks one input (each fit is ~10 s there).
+  const double seconds = identify::testing::sanitized() ? 1.5 : 3.0;
+  ancf::BeamExperiment truth = identify::testing::paper_case(4, seconds);
   truth.structure.damping.alpha_per_s = 0.3;
   const tracker::PerspectiveCamera cam = beam_camera();
-  const identify::MeasuredPath track = pixel_track(truth, cam);
+  const identify::MeasuredPath track = pixel_track(truth, cam, seconds);
   identify::FitOptions o;
   o.uncertainty.tolerances = identify::SpecTolerances::exact();
   o.uncertainty.refine_mesh = o.uncertainty.refine_step = false;
@@ -159,7 +162,7 @@ TEST(CameraObservation, CameraInputsInTheBudgetMatchWholeRefits) {
       {"focal_length", 2e-3}, {"camera_angle_x_rad", 1e-3}, {"distortion", 0.05}, {"camera_position_z_m", 1e-3}};
   double largest = 0.0;
   for (const auto& [name, std] : checked) {
-    if (identify::testing::sanitized() && std::string(name) != "focal_length") continue;  // 2 refits of ~10 s
+    if (identify::testing::sanitized() && std::string(name) != "focal_length") continue;
     const identify::FitSummary p = identify::fit(truth, track, refit, observation_of(moved(cam, name, std), track).get());
     const identify::FitSummary m = identify::fit(truth, track, refit, observation_of(moved(cam, name, -std), track).get());
     const identify::UncertaintyComponent* c = s.uncertainty.find(name);

@@ -119,6 +119,9 @@ TrackTable parse_track_csv(std::istream& in, const std::string& file) {
     const int ln = static_cast<int>(i) + 2;
     if (std::isnan(frame[i]) || std::isnan(ts[i]) || std::isnan(q[i]))
       throw InputError(file, ln, "frame, t_s and quality must not be empty");
+    // 2^53: every integer below it is exact in a double and fits a long.
+    if (!(frame[i] >= 0.0 && frame[i] < 9007199254740992.0 && frame[i] == std::floor(frame[i])))
+      throw InputError(file, ln, "frame must be a whole number from 0 to 2^53");
     if (q[i] < 0.0 || q[i] > 1.0) throw InputError(file, ln, "quality must be in [0, 1]");
     if (rep && !std::isnan((*rep)[i]) && (*rep)[i] != 0.0 && (*rep)[i] != 1.0)
       throw InputError(file, ln, "repeated must be 0 or 1");

@@ -72,31 +72,56 @@ bool cholesky_columns(double* chol, int n, int kl_runtime) {
   return true;
 }
 
-template <int KL>
-void cholesky_solve(const double* chol, int n, int kl_runtime, double* x) {
+template <int KL, int C>
+void cholesky_solve(const double* chol, int n, int kl_runtime, double* b, int ldb) {
   // The diagonal is stored as 1 / l_jj, and the back substitution's sum runs as two chains, the
   // newest x[j + 1] last: a solve of n = 32 is bound by its latency, not by its 450 multiply-adds.
+  // C right-hand sides (a ceres::Jet's value and derivative parts) go through together, C times the
+  // independent chains; each column takes exactly the operations of a solve of its own.
   const int kl = KL > 0 ? KL : kl_runtime, w = kl + 1;
+  double* x[C];
+  for (int c = 0; c < C; ++c) x[c] = b + static_cast<size_t>(c) * ldb;
   for (int j = 0; j < n; ++j) {  // L y = b
     const double* cj = chol + static_cast<size_t>(j) * w;
-    const double yj = x[j] * cj[0];
-    x[j] = yj;
+    double yj[C];
+    for (int c = 0; c < C; ++c) {
+      yj[c] = x[c][j] * cj[0];
+      x[c][j] = yj[c];
+    }
     const int m = KL > 0 && j + KL < n ? KL : std::min(kl, n - 1 - j);
-    for (int i = 1; i <= m; ++i) x[j + i] -= cj[i] * yj;
+    for (int i = 1; i <= m; ++i)
+      for (int c = 0; c < C; ++c) x[c][j + i] -= cj[i] * yj[c];
   }
   for (int j = n - 1; j >= 0; --j) {  // L^T x = y
     const double* cj = chol + static_cast<size_t>(j) * w;
     const int m = KL > 0 && j + KL < n ? KL : std::min(kl, n - 1 - j);
-    double s0 = x[j], s1 = 0.0;
+    double s0[C], s1[C];
+    for (int c = 0; c < C; ++c) {
+      s0[c] = x[c][j];
+      s1[c] = 0.0;
+    }
     int i = m;
     for (; i >= 2; i -= 2) {
-      s1 += cj[i] * x[j + i];
-      s0 -= cj[i - 1] * x[j + i - 1];
+      for (int c = 0; c < C; ++c) {
+        s1[c] += cj[i] * x[c][j + i];
+        s0[c] -= cj[i - 1] * x[c][j + i - 1];
+      }
     }
-    if (i == 1) s0 -= cj[1] * x[j + 1];
-    x[j] = (s0 - s1) * cj[0];
+    if (i == 1)
+      for (int c = 0; c < C; ++c) s0[c] -= cj[1] * x[c][j + 1];
+    for (int c = 0; c < C; ++c) x[c][j] = (s0[c] - s1[c]) * cj[0];
   }
 }
+
+// Columns [0, columns) of b, three, two or one at a time.
+template <int KL>
+void cholesky_solve_all(const double* chol, int n, int kl, double* b, int ldb, int columns) {
+  int c = 0;
+  for (; c + 3 <= columns; c += 3) cholesky_solve<KL, 3>(chol, n, kl, b + static_cast<size_t>(c) * ldb, ldb);
+  if (columns - c == 2) cholesky_solve<KL, 2>(chol, n, kl, b + static_cast<size_t>(c) * ldb, ldb);
+  if (columns - c == 1) cholesky_solve<KL, 1>(chol, n, kl, b + static_cast<size_t>(c) * ldb, ldb);
+}
+
 }  // namespace
 
 bool BandedLU::factorize_cholesky(const BandedMatrix& a) {
@@ -180,13 +205,10 @@ bool BandedLU::factorize(const BandedMatrix& a) {
 
 void BandedLU::solve_columns(double* b, int ldb, int columns) const {
   if (cholesky_) {
-    for (int c = 0; c < columns; ++c) {
-      double* x = b + static_cast<size_t>(c) * ldb;
-      if (kl_chol_ == 7) {
-        cholesky_solve<7>(chol_.data(), n_chol_, kl_chol_, x);
-      } else {
-        cholesky_solve<0>(chol_.data(), n_chol_, kl_chol_, x);
-      }
+    if (kl_chol_ == 7) {
+      cholesky_solve_all<7>(chol_.data(), n_chol_, kl_chol_, b, ldb, columns);
+    } else {
+      cholesky_solve_all<0>(chol_.data(), n_chol_, kl_chol_, b, ldb, columns);
     }
     return;
   }

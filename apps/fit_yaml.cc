@@ -9,6 +9,7 @@
 //     loss: squared            # squared, huber or cauchy
 //     loss_scale_m: 1.0e-3
 //     max_iterations: 50
+//     step_tolerance_of_std: 0.01  # converged: a step below this share of each std (0: Ceres's tolerances)
 //     estimates: true          # period / decay / lag estimates before the least squares
 //     uncertainty_budget: true # the budget of every estimate (docs/uncertainty.md)
 //     refine_mesh: true        # its discretisation component (one simulation of a mesh twice as fine)
@@ -54,7 +55,7 @@ FitFlag fit_option_flag(const std::string& option) {
 void read_fit_section(const YamlSection& top, identify::FitOptions* o) {
   std::vector<std::string> keys = fit_unknown_options();
   for (const char* k : {"initial_time_shift_s", "max_time_shift_s", "loss", "loss_scale_m", "max_iterations",
-                        "estimates", "uncertainty_budget", "refine_mesh", "refine_step", "structure_inputs"})
+                        "step_tolerance_of_std", "estimates", "uncertainty_budget", "refine_mesh", "refine_step", "structure_inputs"})
     keys.push_back(k);
   const auto fit = top.optional_section("fit", keys);
   if (!fit) return;
@@ -68,6 +69,7 @@ void read_fit_section(const YamlSection& top, identify::FitOptions* o) {
     fit->fail("loss", "'fit.loss' must be squared, huber or cauchy");
   o->loss_scale_m = fit->positive_or("loss_scale_m", o->loss_scale_m);
   o->max_iterations = fit->integer_in_or("max_iterations", 1, INT_MAX, o->max_iterations);
+  o->step_tolerance_of_std = fit->non_negative_or("step_tolerance_of_std", o->step_tolerance_of_std);
   const bool estimates = fit->boolean_or("estimates", true);
   o->estimate_youngs_modulus = o->estimate_alpha = o->estimate_time_shift = estimates;
   o->uncertainty.enabled = fit->boolean_or("uncertainty_budget", o->uncertainty.enabled);

@@ -1,5 +1,9 @@
 // Stage 3 of the fit: the least squares (Ceres), and the covariance of its solution.
 #include <cmath>
+#include <sstream>
+#include <vector>
+
+#include <Eigen/Cholesky>
 
 #include "fit_stages.h"
 #include "flexid/identify/fit.h"
@@ -40,6 +44,48 @@ std::string termination_name(ceres::TerminationType t) {
   return "UNKNOWN";
 }
 
+// Ceres's iteration callback for FitOptions::step_tolerance_of_std. After a successful step, the
+// statistical standard deviations at the new point, from the model's residuals and Jacobian there
+// (cached: the trial point was evaluated with derivatives): converged when that step moved every
+// unknown by less than the fraction of its std, and the Gauss-Newton step left, (J^T J)^-1 J^T r, is
+// below one std (a step cut short by the trust region far from the optimum does not stop the fit).
+class StepBelowStd : public ceres::IterationCallback {
+ public:
+  StepBelowStd(FitModel& model, const std::vector<double>& x, double fraction)
+      : model_(model), x_(x), previous_(x), fraction_(fraction) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    const bool stop = it.iteration > 0 && it.step_is_successful && optimum_is_near();
+    if (it.iteration == 0 || it.step_is_successful) previous_ = x_;
+    if (!stop) return ceres::SOLVER_CONTINUE;
+    converged = true;
+    return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+  }
+  bool converged = false;
+
+ private:
+  bool optimum_is_near() {
+    const int m = model_.num_residuals(), n = model_.layout().n;
+    if (m <= n) return false;
+    std::vector<double> r(m), J(static_cast<size_t>(m) * n);
+    if (!model_.try_evaluate(x_.data(), r.data(), J.data())) return false;
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), m, n);
+    const Eigen::Map<const Eigen::VectorXd> rv(r.data(), m);
+    const Eigen::LDLT<Eigen::MatrixXd> jtj(Jm.transpose() * Jm);
+    if (jtj.info() != Eigen::Success || !jtj.isPositive()) return false;
+    const Eigen::VectorXd left = jtj.solve(Jm.transpose() * rv);
+    const Eigen::VectorXd var = rv.squaredNorm() / (m - n) * jtj.solve(Eigen::MatrixXd::Identity(n, n)).diagonal();
+    for (int i = 0; i < n; ++i) {
+      const double sd = std::sqrt(var[i]);
+      if (!(sd > 0.0) || !(std::abs(x_[i] - previous_[i]) < fraction_ * sd) || !(std::abs(left[i]) < sd)) return false;
+    }
+    return true;
+  }
+  FitModel& model_;
+  const std::vector<double>& x_;
+  std::vector<double> previous_;
+  double fraction_;
+};
+
 }  // namespace
 
 LeastSquares::LeastSquares(FitModel& model, const FitOptions& o, std::vector<double>* x)
@@ -67,7 +113,19 @@ void LeastSquares::solve() {
   so.minimizer_progress_to_stdout = options_.verbose;
   so.logging_type = options_.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
   so.num_threads = 1;
+  StepBelowStd step_below_std(model_, x_, options_.step_tolerance_of_std);
+  if (options_.step_tolerance_of_std > 0.0) {
+    so.update_state_every_iteration = true;
+    so.callbacks.push_back(&step_below_std);
+  }
   ceres::Solve(so, &problem_, &ceres_summary_);
+  if (step_below_std.converged && ceres_summary_.termination_type == ceres::USER_SUCCESS) {
+    ceres_summary_.termination_type = ceres::CONVERGENCE;
+    std::ostringstream m;
+    m << "Step tolerance reached: the last step moved every unknown by less than " << options_.step_tolerance_of_std
+      << " of its statistical standard deviation, the Gauss-Newton step left by less than one.";
+    ceres_summary_.message = m.str();
+  }
   const ceres::TerminationType t = ceres_summary_.termination_type;
   if (t == ceres::FAILURE || t == ceres::USER_FAILURE)
     throw FitError("fit: the least squares failed (" + ceres_summary_.message + ")" +

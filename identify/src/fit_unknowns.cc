@@ -72,6 +72,7 @@ void FitOptions::validate() const {
   if (max_iterations < 1) bad("max_iterations must be at least 1");
   if (!(function_tolerance >= 0.0) || !(gradient_tolerance >= 0.0) || !(parameter_tolerance >= 0.0))
     bad("tolerances must be >= 0");
+  if (!(step_tolerance_of_std >= 0.0 && step_tolerance_of_std < 1.0)) bad("step_tolerance_of_std must be in [0, 1)");
   if (!(min_reciprocal_condition > 0.0 && min_reciprocal_condition < 1.0))
     bad("min_reciprocal_condition must be in (0, 1)");
   if (!(max_relative_std > 0.0) || !(alpha_std_floor_per_s > 0.0))

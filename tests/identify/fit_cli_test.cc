@@ -98,6 +98,38 @@ TEST_F(FitCli, WritesFitJsonAndTrace) {
 
 // A fit stopped after one iteration: FIT.json is written with the reason, and the exit code is 3
 // with one line on stderr saying why.
+// fit.step_tolerance_of_std on rendered, compressed footage (videos/small_release, tracked here): the
+// estimates start next to the optimum, where the simulated cost is smooth only to the simulation's
+// Newton tolerance and Ceres's own tolerances (step_tolerance_of_std: 0) take over a dozen steps of
+// 1e-8 relative. The default stops within a few iterations, at E and alpha within 5 % of a std of
+// Ceres's own optimum.
+TEST_F(FitCli, StepToleranceOnTrackedFootageStopsNearCeresOwnOptimum) {
+  if (testing::sanitized()) GTEST_SKIP() << "Release only (two 5 s fits)";
+  const std::string sample = std::string(FLEXID_SOURCE_DIR) + "/videos/small_release/";
+  const std::string trk = path("tracked.csv");
+  ASSERT_EQ(run("track " + sample + "small_release.avi --calibration " + sample + "calibration.yaml -o " + trk).code, 0);
+  const std::string yaml = flexid::testing::slurp(sample + "experiment.yaml");
+  auto fitted = [&](const std::string& name, const std::string& fit_section) {
+    const std::string exp = write(name + ".yaml", yaml + fit_section);
+    const Result r = run("fit " + exp + " " + trk + " -o " + path(name + ".json"));
+    EXPECT_EQ(r.code, 0) << r.err;
+    std::ifstream in(path(name + ".json"));
+    return nlohmann::json::parse(in);
+  };
+  const nlohmann::json stopped = fitted("stopped", "fit: {uncertainty_budget: false}\n");
+  const nlohmann::json own = fitted("own", "fit: {uncertainty_budget: false, step_tolerance_of_std: 0}\n");
+  std::printf("%d iterations (%s) against %d (%s)\n", stopped["iterations"].get<int>(),
+              stopped["termination"].get<std::string>().c_str(), own["iterations"].get<int>(),
+              own["termination"].get<std::string>().c_str());
+  ASSERT_TRUE(stopped["converged"].get<bool>() && own["converged"].get<bool>());
+  EXPECT_NE(stopped["termination"].get<std::string>().find("Step tolerance reached"), std::string::npos);
+  EXPECT_LT(stopped["iterations"].get<int>(), own["iterations"].get<int>());
+  for (const char* u : {"youngs_modulus_pa", "alpha_per_s"}) {
+    const std::string sd = std::string(u) == "alpha_per_s" ? "alpha_std_per_s" : "youngs_modulus_std_pa";
+    EXPECT_LT(std::abs(stopped[u].get<double>() - own[u].get<double>()), 0.05 * own[sd].get<double>()) << u;
+  }
+}
+
 TEST_F(FitCli, NonConvergenceIsExitThreeWithOneLineAndTheJson) {
   const MeasuredPath m = truth_track(0.3);
   const std::string exp = write("exp.yaml", kExperiment);

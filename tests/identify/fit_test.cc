@@ -266,6 +266,9 @@ TEST(FitOptionsTest, Validate) {
   o.max_iterations = 0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
   o = FitOptions();
+  o.step_tolerance_of_std = 1.0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o = FitOptions();
   o.loss_scale_m = -1;
   EXPECT_THROW(o.validate(), std::invalid_argument);
   o = FitOptions();

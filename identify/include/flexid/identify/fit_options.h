@@ -38,6 +38,13 @@ struct FitOptions {
   double function_tolerance = 1.0e-8;
   double gradient_tolerance = 1.0e-12;
   double parameter_tolerance = 1.0e-8;
+  /// The least squares has converged when a successful step moved every unknown by less than this
+  /// fraction of its statistical standard deviation (s^2 (J^T J)^-1 at the new point, s^2 the
+  /// residuals' mean square) and the Gauss-Newton step left, (J^T J)^-1 J^T r, is below one: what is
+  /// left to gain is far below what the track can tell. A simulated cost is smooth only down to the
+  /// simulation's Newton tolerance, a few tenths of that std on a long, clean track; there Ceres's
+  /// own tolerances keep it taking steps of 1e-8 relative. 0: Ceres's tolerances alone.
+  double step_tolerance_of_std = 1.0e-2;
   /// The fit counts as rank-deficient (converged false) when the reciprocal condition number of
   /// J^T J, columns scaled to unit norm, is below this.
   double min_reciprocal_condition = 1.0e-12;

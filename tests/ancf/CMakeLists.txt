@@ -6,6 +6,7 @@ flexid_test(test_ancf SOURCES
   runs_test.cc
   split_steps_test.cc
   structure_test.cc
+  banded_matrix_test.cc
   LIBS flexid::ancf flexid::identify Ceres::ceres)
 flexid_test(test_ancf_plate SOURCES
   plate_element_test.cc

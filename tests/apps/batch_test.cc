@@ -163,7 +163,7 @@ TEST_F(BatchTest, StereoFolderRunsBothCameras) {
 // broken one repaired: only it runs again, and the batch ends with exit 0.
 TEST_F(BatchTest, FourExperimentsOneBrokenResumable) {
   if (!have_snakemake()) GTEST_SKIP() << "snakemake not installed";
-  // The sanitized build: one good experiment beside the broken one (each run is half a minute there).
+  // The sanitized build: one good experiment beside the broken one (each run is minutes there).
   const std::vector<std::string> good =
       std::getenv("FLEXID_SANITIZED") ? std::vector<std::string>{"a"} : std::vector<std::string>{"a", "b", "c"};
   const size_t n = good.size() + 1;
@@ -222,6 +222,8 @@ TEST_F(BatchTest, FourExperimentsOneBrokenResumable) {
   EXPECT_EQ(o.code, 2) << o.err;
   EXPECT_NE(o.err.find("Nothing to be done"), std::string::npos) << o.err;
   for (const std::string& w : watched) EXPECT_EQ(mtime(w), before[w]) << w;
+  // The sanitized build stops here: the mended experiment's run is the same code as a's (minutes there).
+  if (std::getenv("FLEXID_SANITIZED")) return;
 
   write_experiment("broken", "", "");
   o = batch("-j 2");

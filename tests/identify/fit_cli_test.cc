@@ -96,12 +96,10 @@ TEST_F(FitCli, WritesFitJsonAndTrace) {
   EXPECT_EQ(rows, m.size() - lost);
 }
 
-// A fit stopped after one iteration: FIT.json is written with the reason, and the exit code is 3
-// with one line on stderr saying why.
 // fit.step_tolerance_of_std on rendered, compressed footage (videos/small_release, tracked here): the
 // estimates start next to the optimum, where the simulated cost is smooth only to the simulation's
-// Newton tolerance and Ceres's own tolerances (step_tolerance_of_std: 0) take over a dozen steps of
-// 1e-8 relative. The default stops within a few iterations, at E and alpha within 5 % of a std of
+// Newton tolerance and Ceres's own tolerances (step_tolerance_of_std: 0) take over a dozen steps of about
+// 1e-7 relative. The default stops within a few iterations, at E and alpha within 5 % of a std of
 // Ceres's own optimum.
 TEST_F(FitCli, StepToleranceOnTrackedFootageStopsNearCeresOwnOptimum) {
   if (testing::sanitized()) GTEST_SKIP() << "Release only (two 5 s fits)";
@@ -130,6 +128,8 @@ TEST_F(FitCli, StepToleranceOnTrackedFootageStopsNearCeresOwnOptimum) {
   }
 }
 
+// A fit stopped after one iteration: FIT.json is written with the reason, and the exit code is 3
+// with one line on stderr saying why.
 TEST_F(FitCli, NonConvergenceIsExitThreeWithOneLineAndTheJson) {
   const MeasuredPath m = truth_track(0.3);
   const std::string exp = write("exp.yaml", kExperiment);

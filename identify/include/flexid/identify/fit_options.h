@@ -43,7 +43,7 @@ struct FitOptions {
   /// residuals' mean square) and the Gauss-Newton step left, (J^T J)^-1 J^T r, is below one: what is
   /// left to gain is far below what the track can tell. A simulated cost is smooth only down to the
   /// simulation's Newton tolerance, a few tenths of that std on a long, clean track; there Ceres's
-  /// own tolerances keep it taking steps of 1e-8 relative. 0: Ceres's tolerances alone.
+  /// own tolerances keep it taking steps of about 1e-7 relative. 0: Ceres's tolerances alone.
   double step_tolerance_of_std = 1.0e-2;
   /// The fit counts as rank-deficient (converged false) when the reciprocal condition number of
   /// J^T J, columns scaled to unit norm, is below this.

@@ -185,7 +185,8 @@ void add_identify_uncertainty(const IdentifyBudgets& b, int bandwidth_blocks, nl
         all.not_included.push_back(s);
   add_uncertainty(all, j);
   (*j)["uncertainty_method"]["statistical"] =
-      "Newey-West (Bartlett kernel) covariance of the damped-sinusoid fit on its block means; bandwidth in blocks";
+      "Newey-West (Bartlett kernel) covariance of the damped-sinusoid fit on its block means, their AR(1) part "
+      "moved into the Jacobian first; bandwidth in blocks";
 }
 
 nlohmann::json estimate_uncertainty_json(const identify::ModulusEstimate& e) {

@@ -36,7 +36,9 @@ void add_uncertainty(const identify::UncertaintyBudget& b, nlohmann::json* j) {
   (*j)["uncertainty"] = u;
   (*j)["uncertainty_method"] = {
       {"total", "root-sum-square of independent components (GUM); *_std_* is this total"},
-      {"statistical", "Newey-West (Bartlett kernel) covariance of the least-squares estimates"},
+      {"statistical",
+       "Newey-West (Bartlett kernel) covariance of the least-squares estimates, each residual series' AR(1) part "
+       "moved into the Jacobian first"},
       {"bandwidth_samples", b.bandwidth},
       {"not_included", b.not_included}};
 }

@@ -268,7 +268,7 @@ RobustCovariance robust_covariance(const Model& model, const std::vector<double>
   model.evaluate(p.data(), 0, n, r.data(), J.data());
   // Columns scaled to unit norm (they differ by orders of magnitude), the covariance scaled back.
   const Eigen::VectorXd d = J.colwise().norm().transpose().cwiseMax(1e-300).cwiseInverse();
-  RobustCovariance c = newey_west_covariance(J * d.asDiagonal(), r, 1);
+  RobustCovariance c = newey_west_covariance(J * d.asDiagonal(), r, 1, -1, Prewhitening::kResidualAr1);
   c.covariance = (d.asDiagonal() * c.covariance * d.asDiagonal()).eval();
   return c;
 }

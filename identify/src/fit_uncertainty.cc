@@ -284,7 +284,7 @@ void add_measurement_components(const FitOptions& o, const BudgetContext& c, Unc
 bool add_statistical(const FitOptions& o, const BudgetContext& c, const FitSummary& s, UncertaintyBudget* b) {
   RobustCovariance rc;
   try {
-    rc = newey_west_covariance(c.lin.J(), c.r, c.model.dimensions(), o.uncertainty.bandwidth);
+    rc = newey_west_covariance(c.lin.J(), c.r, c.model.dimensions(), o.uncertainty.bandwidth, Prewhitening::kResidualAr1);
   } catch (const std::invalid_argument&) {
     return false;
   }
@@ -292,7 +292,8 @@ bool add_statistical(const FitOptions& o, const BudgetContext& c, const FitSumma
   st.name = "statistical";
   st.kind = "A";
   std::ostringstream d;
-  d << "the residuals' scatter, robust to their autocorrelation (Newey-West, " << rc.bandwidth << " samples)";
+  d << "the residuals' scatter, robust to their autocorrelation (their AR(1) part, rho " << rc.residual_ar1
+    << ", moved into the Jacobian; then Newey-West, " << rc.bandwidth << " samples)";
   st.description = d.str();
   st.std = rc.covariance.diagonal().cwiseSqrt();
   b->components.push_back(st);

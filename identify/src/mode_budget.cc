@@ -17,7 +17,7 @@ UncertaintyBudget mode_budget(const FittedMode& m, const SpecTolerances& toleran
   UncertaintyComponent stat;
   stat.name = "statistical";
   stat.kind = "A";
-  stat.description = "the damped-sinusoid fit's Newey-West standard errors (correlated residuals)";
+  stat.description = "the damped-sinusoid fit's standard errors, robust to correlated residuals (AR(1) prewhitened Newey-West)";
   stat.std = Eigen::Vector2d(m.f_std_robust_hz, m.zeta_std_robust);
   b.statistical_covariance = stat.std.cwiseAbs2().asDiagonal();
   b.components.push_back(stat);

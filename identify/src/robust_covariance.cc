@@ -19,6 +19,29 @@ Eigen::MatrixXd scores(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, int d
   return g;
 }
 
+// The scores after each residual series' AR(1) part is moved into the Jacobian (the header's
+// Prewhitening::kResidualAr1); *rho_max = the largest |rho| removed.
+Eigen::MatrixXd prewhitened_scores(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, int d, double* rho_max) {
+  const Eigen::Index F = r.size() / d, n = J.cols();
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(F, n);
+  *rho_max = 0;
+  for (int i = 0; i < d; ++i) {
+    const Eigen::Map<const Eigen::VectorXd, 0, Eigen::InnerStride<>> ri(r.data() + i, F, Eigen::InnerStride<>(d));
+    const double den = ri.head(F - 1).squaredNorm();
+    const double raw = den > 0 ? ri.head(F - 1).dot(ri.tail(F - 1)) / den : 0.0;
+    const double rho = std::clamp(raw + (1 + 3 * raw) / static_cast<double>(F), -0.99, 0.99);  // Kendall's bias
+    const double c = std::sqrt(1 - rho * rho);
+    *rho_max = std::max(*rho_max, std::abs(rho));
+    Eigen::RowVectorXd K = J.row(d * (F - 1) + i);
+    for (Eigen::Index f = F - 1; f >= 0; --f) {
+      if (f < F - 1) K = J.row(d * f + i) + rho * K;
+      const double e = f > 0 ? ri[f] - rho * ri[f - 1] : c * ri[0];
+      h.row(f) += (f > 0 ? e : e / c) * K;
+    }
+  }
+  return h;
+}
+
 // Andrews' AR(1) plug-in bandwidth for the Bartlett kernel, and the largest AR(1) coefficient.
 int andrews_bandwidth(const Eigen::MatrixXd& g, double* ar1) {
   const Eigen::Index F = g.rows();
@@ -55,7 +78,8 @@ Eigen::MatrixXd bartlett(const Eigen::MatrixXd& e, int L) {
 
 }  // namespace
 
-RobustCovariance newey_west_covariance(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, int d, int bandwidth) {
+RobustCovariance newey_west_covariance(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, int d, int bandwidth,
+                                       Prewhitening prewhitening) {
   if (d < 1 || r.size() == 0 || r.size() % d != 0 || J.rows() != r.size())
     throw std::invalid_argument("newey_west_covariance: J and r do not fit the rows per sample");
   const Eigen::Index n = J.cols(), F = r.size() / d;
@@ -64,8 +88,9 @@ RobustCovariance newey_west_covariance(const Eigen::MatrixXd& J, const Eigen::Ve
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(B);
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0))
     throw std::invalid_argument("newey_west_covariance: J is rank-deficient");
-  const Eigen::MatrixXd g = scores(J, r, d);
   RobustCovariance out;
+  const Eigen::MatrixXd g =
+      prewhitening == Prewhitening::kResidualAr1 ? prewhitened_scores(J, r, d, &out.residual_ar1) : scores(J, r, d);
   out.bandwidth = bandwidth >= 0 ? std::min<int>(bandwidth, static_cast<int>(F - 1)) : andrews_bandwidth(g, &out.ar1);
   const Eigen::MatrixXd S = bartlett(g, out.bandwidth);
   const Eigen::MatrixXd Binv = ldlt.solve(Eigen::MatrixXd::Identity(n, n));

@@ -1,4 +1,4 @@
-// Throughput of the tracker on 640 x 480 8-bit footage:
+// Throughput of the tracker on 8-bit footage (640 x 480 unless the name gives a size):
 //  - BM_TrackOnly: tracking alone on frames already decoded (one thread), frames/s;
 //  - BM_DecodeOnly/<codec>: cv::VideoCapture (FFmpeg) reading the file, nothing else: the baseline;
 //  - BM_FlexidTrack/<codec>: the whole `flexid track` (run_track: open, decode, grey, detect, track,
@@ -7,6 +7,8 @@
 // whole process (all threads: `flexid track` decodes on a second thread while it tracks).
 //  - BM_DecodeBoth/MJPG: two such videos read frame by frame in one loop (the stereo baseline);
 //  - BM_FlexidTrackStereo/MJPG: the whole `flexid track LEFT RIGHT --calibration STEREO.yaml` on them.
+//  - BM_DecodeReader/<codec>/<size>: flexid's own footage reader (open_footage, colour frames as
+//    `flexid track` asks for them), nothing else: the yardstick for BM_FlexidTrack/<codec>/<size>.
 // The videos (1500 frames of a disk-and-ring target on a damped path, noise sigma 2) are written once
 // to the temporary folder.
 #include <benchmark/benchmark.h>
@@ -21,6 +23,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "../tracker/test_scene.h"
+#include "flexid/tracker/footage.h"
 #include "flexid/tracker/target.h"
 #include "flexid/tracker/tracker.h"
 #include "verb_track.h"
@@ -31,11 +34,12 @@ using namespace flexid::tracker;
 
 constexpr int kW = 640, kH = 480, kFrames = 1500;
 
-cv::Mat render_frame(int i, cv::RNG& rng) {
+// Frame i of a w x h clip: the target swings over about half the width and a sixth of the height.
+cv::Mat render_frame(int i, cv::RNG& rng, int w = kW, int h = kH) {
   test::DampedPath path;
-  path.centre = {320, 240};
-  path.amplitude_u = 150, path.amplitude_v = 40, path.period_frames = 120;
-  test::Scene s(kW, kH, 120.0);
+  path.centre = {w / 2.0, h / 2.0};
+  path.amplitude_u = 0.23 * w, path.amplitude_v = 0.083 * h, path.period_frames = 120;
+  test::Scene s(w, h, 120.0);
   s.disk_ring(path.at(i), {}, 4);
   return test::expose(s.image(), {}, 2.0, rng);
 }
@@ -50,13 +54,29 @@ const std::vector<cv::Mat>& frames() {
   return f;
 }
 
-std::string video(const std::string& ext, int fourcc) {
-  const std::string path = (std::filesystem::temp_directory_path() / ("flexid_bench_tracker" + ext)).string();
+// A kFrames clip of w x h written once to the temporary folder (640 x 480: the frames above).
+std::string video(const std::string& ext, int fourcc, int w = kW, int h = kH) {
+  const std::string size = w == kW && h == kH ? "" : "_" + std::to_string(w) + "x" + std::to_string(h);
+  const std::string path = (std::filesystem::temp_directory_path() / ("flexid_bench_tracker" + size + ext)).string();
   if (!std::filesystem::exists(path)) {
-    cv::VideoWriter w(path, cv::CAP_FFMPEG, fourcc, 500.0, cv::Size(kW, kH), false);
-    for (const cv::Mat& f : frames()) w.write(f);
+    cv::VideoWriter out(path, cv::CAP_FFMPEG, fourcc, 500.0, cv::Size(w, h), false);
+    cv::RNG rng(1);
+    for (int i = 0; i < kFrames; ++i) out.write(w == kW && h == kH ? frames()[static_cast<size_t>(i)] : render_frame(i, rng, w, h));
   }
   return path;
+}
+
+// flexid's footage reader alone (the frames `flexid track` gets, decoded on this thread).
+void decode_reader(benchmark::State& state, const std::string& path) {
+  long n = 0;
+  FootageOptions o;
+  o.keep_colour = true;
+  for (auto _ : state) {
+    const auto reader = open_footage(path, o);
+    cv::Mat m;
+    while (reader->read(m)) ++n;
+  }
+  state.SetItemsProcessed(n);
 }
 
 void BM_TrackOnly(benchmark::State& state) {
@@ -155,6 +175,15 @@ void BM_DecodeOnly_H264(benchmark::State& s) { decode_only(s, video(".mp4", cv::
 void BM_FlexidTrack_H264(benchmark::State& s) { flexid_track(s, video(".mp4", cv::VideoWriter::fourcc('a', 'v', 'c', '1'))); }
 void BM_DecodeBoth_MJPG(benchmark::State& s) { decode_both(s, stereo_videos(".avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'))); }
 void BM_FlexidTrackStereo_MJPG(benchmark::State& s) { flexid_track_stereo(s, stereo_videos(".avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'))); }
+const int kMJPG = cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), kH264 = cv::VideoWriter::fourcc('a', 'v', 'c', '1');
+void BM_DecodeReader_H264_640x560(benchmark::State& s) { decode_reader(s, video(".mp4", kH264, 640, 560)); }
+void BM_FlexidTrack_H264_640x560(benchmark::State& s) { flexid_track(s, video(".mp4", kH264, 640, 560)); }
+void BM_DecodeReader_MJPG_512x160(benchmark::State& s) { decode_reader(s, video(".avi", kMJPG, 512, 160)); }
+void BM_FlexidTrack_MJPG_512x160(benchmark::State& s) { flexid_track(s, video(".avi", kMJPG, 512, 160)); }
+BENCHMARK(BM_DecodeReader_H264_640x560)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_FlexidTrack_H264_640x560)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_DecodeReader_MJPG_512x160)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_FlexidTrack_MJPG_512x160)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_DecodeBoth_MJPG)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_FlexidTrackStereo_MJPG)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_DecodeOnly_MJPG)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();

@@ -44,7 +44,8 @@ struct Trial {
   Eigen::VectorXd robust_var, white_var, beta;
 };
 
-Trial one(const Eigen::MatrixXd& X, double rho, double s, std::mt19937_64& rng, int rows_per_sample = 1) {
+Trial one(const Eigen::MatrixXd& X, double rho, double s, std::mt19937_64& rng, int rows_per_sample = 1,
+          Prewhitening prewhitening = Prewhitening::kNone) {
   const int N = static_cast<int>(X.rows());
   std::normal_distribution<double> g(0.0, s);
   Eigen::VectorXd e(N);
@@ -52,7 +53,7 @@ Trial one(const Eigen::MatrixXd& X, double rho, double s, std::mt19937_64& rng, 
   for (int i = 1; i < N; ++i) e[i] = rho * e[i - 1] + g(rng);
   const Eigen::VectorXd beta = (X.transpose() * X).ldlt().solve(X.transpose() * e);  // truth 0
   const Eigen::VectorXd r = X * beta - e;
-  const RobustCovariance rc = newey_west_covariance(X, r, rows_per_sample);
+  const RobustCovariance rc = newey_west_covariance(X, r, rows_per_sample, -1, prewhitening);
   const double s2 = r.squaredNorm() / (N - X.cols());
   return {rc.covariance.diagonal(), s2 * (X.transpose() * X).inverse().diagonal(), beta};
 }
@@ -82,6 +83,40 @@ TEST(RobustCovariance, MatchesTheExactCovarianceUnderAr1Noise) {
     EXPECT_LT(white[j] / exact[j], 0.5) << j;
     EXPECT_NEAR(scatter[j] / exact[j], 1.0, 0.5) << j;  // the exact formula is right (40 draws: +-35 % at 2 sigma)
   }
+}
+
+TEST(RobustCovariance, PrewhitenedMatchesTheExactCovarianceUnderAr1Noise) {
+  // The same draws with the residuals' AR(1) part moved into the Jacobian: the kernel's downward
+  // bias goes. Bounds: the mean of 40 variances within 15 % of the exact one at rho 0.9 and 0.97
+  // (the mean's own scatter ~4 %, rho's estimation bias ~(1 + 3 rho) / N in rho), where the plain
+  // kernel is 22 % and ~40 % low; the plain one is checked to be lower at 0.97 (the test can fail).
+  const int N = 4000;
+  const Eigen::MatrixXd X = design(N);
+  for (const double rho : {0.9, 0.97}) {
+    const Eigen::VectorXd exact = exact_covariance(X, rho, 1.0).diagonal();
+    std::mt19937_64 rng(42), rng_plain(42);
+    Eigen::VectorXd pre = Eigen::VectorXd::Zero(3), plain = Eigen::VectorXd::Zero(3);
+    const int trials = 40;
+    for (int k = 0; k < trials; ++k) {
+      pre += one(X, rho, 1.0, rng, 1, Prewhitening::kResidualAr1).robust_var / trials;
+      plain += one(X, rho, 1.0, rng_plain).robust_var / trials;
+    }
+    for (int j = 0; j < 3; ++j) {
+      std::printf("  rho %.2f column %d: prewhitened %.3f, plain %.3f of the exact variance\n", rho, j, pre[j] / exact[j],
+                  plain[j] / exact[j]);
+      EXPECT_NEAR(pre[j] / exact[j], 1.0, 0.15) << rho << " " << j;
+      if (rho > 0.95) { EXPECT_LT(plain[j], pre[j]) << j; }
+    }
+  }
+}
+
+TEST(RobustCovariance, PrewhiteningLeavesWhiteNoiseAlone) {
+  // White residuals: rho ~ 1/sqrt(N) = 0.016, and the plain covariance back within 10 %.
+  const Eigen::MatrixXd X = design(4000);
+  std::mt19937_64 rng(7), rng2(7);
+  const Trial pre = one(X, 0.0, 1.0, rng, 1, Prewhitening::kResidualAr1);
+  const Trial plain = one(X, 0.0, 1.0, rng2);
+  for (int j = 0; j < 3; ++j) EXPECT_NEAR(pre.robust_var[j] / plain.robust_var[j], 1.0, 0.1) << j;
 }
 
 TEST(RobustCovariance, IsTheClassicalOneForWhiteNoise) {

@@ -5,8 +5,10 @@
 #include <cstdio>
 #include <string>
 #include <optional>
+#include <variant>
 
 #include "flexid/identify/amplitude_shift.h"
+#include "flexid/identify/finer_mesh.h"
 #include "flexid/identify/mode_budget.h"
 #include "flexid/identify/modulus_estimates.h"
 #include "flexid/identify/youngs_modulus.h"
@@ -65,14 +67,9 @@ std::optional<identify::AmplitudeShift> shift_of(const identify::Identification&
   }
 }
 
-// The mesh whose discretisation error would be `ratio` times smaller (an error falling as h^2).
+// The mesh whose discretisation error would be `ratio` times smaller.
 std::string finer_mesh(const ExperimentFile& ex, double ratio) {
-  const double k = std::sqrt(ratio);
-  if (const auto* beam = std::get_if<ancf::BeamExperiment>(&ex.experiment))
-    return std::to_string(static_cast<int>(std::ceil(beam->structure.elements * k))) + " elements";
-  const ancf::PlateSpec& p = std::get<ancf::PlateExperiment>(ex.experiment).structure;
-  return std::to_string(static_cast<int>(std::ceil(p.elements_x * k))) + " x " +
-         std::to_string(static_cast<int>(std::ceil(p.elements_y * k))) + " elements";
+  return std::visit([ratio](const auto& e) { return identify::finer_mesh(e.structure, ratio); }, ex.experiment);
 }
 
 /// A warning when the best estimate's discretisation component exceeds its statistical one, with

@@ -19,6 +19,7 @@ flexid_library(identify
     src/fit_plausibility.cc
     src/fit_start.cc
     src/fit_summary.cc
+    src/finer_mesh.cc
     src/fit_uncertainty.cc
     src/fit_unknowns.cc
     src/free_decays.cc

@@ -14,7 +14,10 @@ equilibrium (its eigenproblem, reached by a bracketed root find over inversions 
 zeta1 = alpha / (2 omega_1) (mass-proportional damping). `--truths-only DIR` recomputes f1's truth
 and the summary of an existing study folder.
 
-  scripts/coverage_study.py [--flexid build/release/apps/flexid] [--out DIR] [--cases 20] [--jobs 2]
+  scripts/coverage_study.py [--flexid build/release/apps/flexid] [--out DIR] [--cases 20] [--jobs 2] [--resume]
+
+Run it on an installed flexid (cmake --install) or a build nobody rebuilds meanwhile: a relinked
+binary fails the cases that were running.
 """
 import argparse
 import concurrent.futures
@@ -195,9 +198,21 @@ def true_first_frequency(flexid, d, e_true, f_start):
     return f
 
 
-def one_case(case, out, flexid):
+def one_case(case, out, flexid, resume=False):
     d = f"{out}/case{case['index']:02d}"
     os.makedirs(d, exist_ok=True)
+    if resume and os.path.exists(f"{d}/row.json"):
+        with open(f"{d}/row.json") as f:
+            return json.load(f)
+    row = fitted_case(case, d, flexid, resume)
+    with open(f"{d}/row.json", "w") as f:
+        json.dump(row, f)
+    return row
+
+
+def fitted_case(case, d, flexid, resume):
+    """The case's track, fit and identification (kept from an interrupted study with resume), and the
+    row of its results against the truths."""
     duration, fps = (6.0, 100.0) if case["kind"] == "rendered" else (6.0, 200.0)
     nominal = dict(NOMINAL, offset_t=0.0, offset_n=0.0)
     with open(f"{d}/truth.yaml", "w") as f:
@@ -206,23 +221,35 @@ def one_case(case, out, flexid):
         f.write(experiment_yaml(nominal, 8, 1.9e11, 0.0, initial_of(case), duration))
     with open(f"{d}/nominal_cal.yaml", "w") as f:
         f.write(calibration_yaml(MPP, ORIGIN_PX, 0.0))
-    (track_rendered if case["kind"] == "rendered" else track_simulated)(case, d, flexid, fps, duration)
-    fit = run([flexid, "fit", f"{d}/nominal.yaml", f"{d}/track.csv", "-o", f"{d}/fit.json"])
-    try:
-        ident = run([flexid, "identify", f"{d}/track.csv", "--experiment", f"{d}/nominal.yaml", "-o", f"{d}/id.json"])
+    done = resume and all(os.path.exists(f"{d}/{n}") for n in ("track.csv", "fit.json", "fit.exit", "id.json", "id.exit"))
+    if not done:
+        (track_rendered if case["kind"] == "rendered" else track_simulated)(case, d, flexid, fps, duration)
+        fit = run([flexid, "fit", f"{d}/nominal.yaml", f"{d}/track.csv", "-o", f"{d}/fit.json"])
+        with open(f"{d}/fit.exit", "w") as f:
+            f.write(str(fit.returncode))
+        try:
+            ident = run([flexid, "identify", f"{d}/track.csv", "--experiment", f"{d}/nominal.yaml", "-o", f"{d}/id.json"])
+            identify_exit = ident.returncode
+        except RuntimeError as e:  # counted, not hidden: the summary reports identify's failures
+            print(f"case {case['index']}: {e}", file=sys.stderr)
+            identify_exit = 2
+        with open(f"{d}/id.exit", "w") as f:
+            f.write(str(identify_exit))
+    with open(f"{d}/fit.exit") as f:
+        fit_exit = int(f.read())
+    with open(f"{d}/id.exit") as f:
+        identify_exit = int(f.read())
+    ij = {}
+    if identify_exit != 2:
         with open(f"{d}/id.json") as f:
             ij = json.load(f)
-        identify_exit = ident.returncode
-    except RuntimeError as e:  # counted, not hidden: the summary reports identify's failures
-        print(f"case {case['index']}: {e}", file=sys.stderr)
-        ij, identify_exit = {}, 2
     with open(f"{d}/fit.json") as f:
         fj = json.load(f)
     row = dict(case=case["index"], kind=case["kind"], codec=case["codec"] if case["kind"] == "rendered" else "",
                e_true=case["e_pa"], alpha_true=case["alpha"], e_fit=fj["youngs_modulus_pa"],
                e_std=fj["youngs_modulus_std_pa"], alpha_fit=fj["alpha_per_s"], alpha_std=fj["alpha_std_per_s"],
                e_white=fj["uncertainty"]["youngs_modulus_pa"]["white_noise_std"],
-               alpha_white=fj["uncertainty"]["alpha_per_s"]["white_noise_std"], exit_fit=fit.returncode,
+               alpha_white=fj["uncertainty"]["alpha_per_s"]["white_noise_std"], exit_fit=fit_exit,
                exit_identify=identify_exit)
     for e in ij.get("youngs_modulus_estimates", []):
         row[f"id_{e['method']}"] = e["youngs_modulus_pa"]
@@ -317,6 +344,8 @@ def main():
     ap.add_argument("--cases", type=int, default=20)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--resume", action="store_true",
+                    help="keep the cases of --out that an earlier run finished (their row.json) or fitted")
     ap.add_argument("--truths-only", action="store_true",
                     help="recompute identify's f1 and zeta1 truths of the study in --out, and its summary")
     a = ap.parse_args()
@@ -326,7 +355,7 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     cases = [draw_case(i, a.seed) for i in range(a.cases)]
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
-        rows = list(pool.map(lambda c: one_case(c, a.out, flexid), cases))
+        rows = list(pool.map(lambda c: one_case(c, a.out, flexid, a.resume), cases))
     return report(rows, a.out)
 
 

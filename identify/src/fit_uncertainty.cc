@@ -15,6 +15,7 @@
 #include <Eigen/Cholesky>
 
 #include "fit_stages.h"
+#include "flexid/identify/finer_mesh.h"
 #include "flexid/identify/robust_covariance.h"
 #include "flexid/identify/tolerances.h"
 
@@ -33,15 +34,6 @@ void refine(ancf::PlateSpec* s) {
 std::string mesh_of(const ancf::CantileverSpec& s) { return std::to_string(s.elements) + " elements"; }
 std::string mesh_of(const ancf::PlateSpec& s) {
   return std::to_string(s.elements_x) + " x " + std::to_string(s.elements_y) + " elements";
-}
-// The mesh whose error would be about `ratio` times smaller, for an error falling as h^2.
-std::string finer_mesh(const ancf::CantileverSpec& s, double ratio) {
-  return std::to_string(static_cast<int>(std::ceil(s.elements * std::sqrt(ratio)))) + " elements";
-}
-std::string finer_mesh(const ancf::PlateSpec& s, double ratio) {
-  const double k = std::sqrt(ratio);
-  return std::to_string(static_cast<int>(std::ceil(s.elements_x * k))) + " x " +
-         std::to_string(static_cast<int>(std::ceil(s.elements_y * k))) + " elements";
 }
 
 // The linearised least squares at the solution, in SI columns.
@@ -114,21 +106,28 @@ std::vector<Eigen::VectorXd> residuals_of(const std::vector<ancf::Experiment<Mod
   return out;
 }
 
-template <class Model>
-void warn_discretisation(const ancf::Experiment<Model>& ex, const UncertaintyBudget& b, const UncertaintyComponent& d,
-                         std::vector<Warning>* warnings) {
+// f(key, index, |shift|, statistical std) for E and alpha where the model component d moves the
+// estimate by more than its statistical standard error (the first component).
+template <class F>
+void for_each_above_statistical(const UncertaintyBudget& b, const UncertaintyComponent& d, F&& f) {
   const UncertaintyComponent& stat = b.components.front();
   for (const char* key : {"youngs_modulus_pa", "alpha_per_s"}) {
     const int p = b.index(key);
-    if (p < 0 || !(std::abs(d.std[p]) > stat.std[p])) continue;
-    const double ratio = std::abs(d.std[p]) * 4.0 / 3.0 / stat.std[p];  // the coarse mesh's error ~ 4/3 the shift
+    if (p >= 0 && std::abs(d.std[p]) > stat.std[p]) f(key, p, std::abs(d.std[p]), stat.std[p]);
+  }
+}
+
+template <class Model>
+void warn_discretisation(const ancf::Experiment<Model>& ex, const UncertaintyBudget& b, const UncertaintyComponent& d,
+                         std::vector<Warning>* warnings) {
+  for_each_above_statistical(b, d, [&](const char* key, int, double v, double stat) {
+    const double ratio = v * 4.0 / 3.0 / stat;  // the coarse mesh's error ~ 4/3 the shift
     warnings->push_back({"discretisation", Severity::kWarning,
                          std::string("the mesh's discretisation moves ") + key + " more than its statistical "
-                             "uncertainty (" + format_number(std::abs(d.std[p])) + " vs " + format_number(stat.std[p]) +
-                             "); a mesh of about " + finer_mesh(ex.structure, std::max(ratio, 4.0)) +
-                             " would make it smaller",
+                             "uncertainty (" + format_number(v) + " vs " + format_number(stat) + "); a mesh of about " +
+                             finer_mesh(ex.structure, std::max(ratio, 4.0)) + " would make it smaller",
                          key});
-  }
+  });
 }
 
 // The shift of the optimum to half the step (the fit's fixed steps).
@@ -156,21 +155,17 @@ void warn_time_step(double step_s, const UncertaintyBudget& b, std::vector<Warni
   const UncertaintyComponent* d = b.find("time_step");
   if (!d) return;
   const Eigen::VectorXd total = b.total();
-  const UncertaintyComponent& stat = b.components.front();
-  for (const char* key : {"youngs_modulus_pa", "alpha_per_s"}) {
-    const int p = b.index(key);
-    if (p < 0) continue;
-    const double v = std::abs(d->std[p]);
-    if (!(v > stat.std[p]) || !(v * v >= 0.1 * total[p] * total[p])) continue;
-    const double ratio = std::max(v * 4.0 / 3.0 / std::max(stat.std[p], total[p] / 3.0), 1.0);
+  for_each_above_statistical(b, *d, [&](const char* key, int p, double v, double stat) {
+    if (!(v * v >= 0.1 * total[p] * total[p])) return;
+    const double ratio = std::max(v * 4.0 / 3.0 / std::max(stat, total[p] / 3.0), 1.0);
     warnings->push_back({"time_step", Severity::kWarning,
                          std::string("the simulation's time step moves ") + key + " by " + format_number(v) +
-                             ", more than its statistical uncertainty (" + format_number(stat.std[p]) + ") and " +
+                             ", more than its statistical uncertainty (" + format_number(stat) + ") and " +
                              format_number(100 * v * v / (total[p] * total[p])) +
                              " % of its budget's variance; simulation.step_s = " +
                              format_number(step_s / std::sqrt(ratio)) + " s would make it smaller",
                          key});
-  }
+  });
 }
 
 // The refined mesh (one simulation) and every structure input with a tolerance (two: the central

@@ -2,9 +2,11 @@
 // track at 250 fps, 8 elements, 1 ms steps): one simulation in double and in Jet (2 and 4
 // derivatives; the fit's evaluation with its Jacobian), and the whole fit from 20 % off in E.
 // The plate: one 3D fit of the paper's plate (400 x 204 x 0.4 mm, 400 g, gravity; 4 x 2 mesh, 2 ms
-// steps, 3 s of track at 250 fps with x, y, z) from 15 % off in E.
+// steps, 3 s of track at 250 fps with x, y, z) from 15 % off in E. BM_LongTrackFit: 10, 20 and 60 s
+// of track at 1000 fps.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include <ceres/jet.h>
@@ -91,6 +93,36 @@ void BM_PaperPlateFit3D(benchmark::State& state) {
   state.counters["converged"] = s.converged;
 }
 BENCHMARK(BM_PaperPlateFit3D)->Unit(benchmark::kSecond)->Iterations(1);
+
+// A long record: the paper's beam at 1000 fps for `seconds` (60 s: 60 001 samples), the truth on 16
+// elements (the fit's model has 8), 0.1 mm noise, start E +20 %, alpha 0; the whole fit with its
+// uncertainty budget. The 60 s fit's E is printed beside the fit of the first 10 s of the same track.
+void BM_LongTrackFit(benchmark::State& state) {
+  const double seconds = static_cast<double>(state.range(0));
+  static const identify::MeasuredPath whole =
+      identify::testing::synthetic_track(identify::testing::paper_case(16, 60.0), 1000, 60.0, 0.0, 1e-4, 2026);
+  identify::MeasuredPath track = whole;
+  const size_t n = static_cast<size_t>(std::lround(seconds * 1000)) + 1;
+  track.t_s.resize(n), track.x_m.resize(n), track.y_m.resize(n);
+  ancf::BeamExperiment start = identify::testing::paper_case(8, seconds);
+  start.structure.youngs_modulus_pa *= 1.2;
+  start.structure.damping.alpha_per_s = 0.0;
+  identify::FitSummary s;
+  for (auto _ : state) {
+    s = identify::fit(start, track);
+    benchmark::DoNotOptimize(s.youngs_modulus_pa);
+  }
+  std::fprintf(stderr, "%.0f s fit: E %.6e +- %.3e Pa (truth 2e11 on 16 elements), alpha %.5f +- %.5f 1/s (0.02)\n  %s\n",
+               seconds, s.youngs_modulus_pa, s.youngs_modulus_std_pa, s.alpha_per_s, s.alpha_std_per_s,
+               s.brief_report().c_str());
+  state.counters["samples"] = static_cast<double>(n);
+  state.counters["iterations"] = s.iterations;
+  state.counters["double_sims"] = s.double_simulations;
+  state.counters["jet_sims"] = s.jet_simulations;
+  state.counters["E_GPa"] = s.youngs_modulus_pa * 1e-9;
+  state.counters["E_std_GPa"] = s.youngs_modulus_std_pa * 1e-9;
+}
+BENCHMARK(BM_LongTrackFit)->Arg(10)->Arg(20)->Arg(60)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 

@@ -10,6 +10,7 @@ flexid_test(test_identify SOURCES
   free_decays_test.cc
   robust_covariance_test.cc
   identify_budget_test.cc
+  finer_mesh_test.cc
   LIBS flexid::identify)
 target_link_libraries(test_identify PRIVATE nlohmann_json::nlohmann_json)
 flexid_test(test_fit SOURCES

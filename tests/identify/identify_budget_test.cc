@@ -71,13 +71,14 @@ TEST(IdentifyBudget, RobustStandardErrorMatchesTheScatterUnderCorrelatedNoise) {
   // blocks of the fit): the white-noise standard error misses the scatter by a factor ~2.5 (the
   // test checks it does, so that it can fail), the Newey-West one should match it. Bound [0.6, 1.4]:
   // the scatter of 60 fits is itself uncertain by ~9 % (1/sqrt(2 n)), and the Bartlett kernel is
-  // biased low by ~10-20 % under this correlation (robust_covariance.h). Sanitizers: 15 fits, [0.4, 1.8].
-  // Measured: robust 0.99 (Release), 1.03 (sanitizers); white 0.59, 0.63; robust / white ~1.65.
+  // biased low by ~10-20 % under this correlation unless prewhitened (robust_covariance.h). Sanitizers:
+  // 15 fits, [0.4, 1.8]. zeta's the same way. Measured (Release): f robust 0.98, white 0.59; zeta
+  // robust 0.99.
   const TrueMode mode{4.3, 0.01, 1.0, 0.4};
   const bool san = testing::sanitized();
   const int n = san ? 15 : 60;
-  std::vector<double> f;
-  double robust = 0, white = 0;
+  std::vector<double> f, zeta;
+  double robust = 0, white = 0, zeta_robust = 0;
   Identifier id;
   for (int i = 0; i < n; ++i) {
     const Identification r = id.identify(ar1_signal(mode, 500.0, 4000, 0.95, 0.05, 100 + static_cast<unsigned>(i)));
@@ -87,15 +88,22 @@ TEST(IdentifyBudget, RobustStandardErrorMatchesTheScatterUnderCorrelatedNoise) {
     for (const ModeReport& k : r.modes)
       if (std::abs(k.fit.f_hz - mode.f_hz) < std::abs(m->f_hz - mode.f_hz)) m = &k.fit;
     f.push_back(m->f_hz);
+    zeta.push_back(m->zeta);
+    zeta_robust += m->zeta_std_robust / n;
     robust += m->f_std_robust_hz / n;
     white += m->f_std_hz / n;
   }
-  double mean = 0, var = 0;
-  for (double v : f) mean += v / n;
-  for (double v : f) var += (v - mean) * (v - mean) / (n - 1);
-  const double scatter = std::sqrt(var);
-  std::printf("f scatter %.3g Hz; mean robust std %.3g (ratio %.2f), white %.3g (ratio %.2f)\n", scatter, robust,
-              robust / scatter, white, white / scatter);
+  const auto stdev = [n](const std::vector<double>& v) {
+    double mean = 0, var = 0;
+    for (double x : v) mean += x / n;
+    for (double x : v) var += (x - mean) * (x - mean) / (n - 1);
+    return std::sqrt(var);
+  };
+  const double scatter = stdev(f), zeta_scatter = stdev(zeta);
+  std::printf("f scatter %.3g Hz; mean robust std %.3g (ratio %.2f), white %.3g (ratio %.2f); zeta ratio %.2f\n",
+              scatter, robust, robust / scatter, white, white / scatter, zeta_robust / zeta_scatter);
+  EXPECT_GT(zeta_robust / zeta_scatter, san ? 0.4 : 0.6);
+  EXPECT_LT(zeta_robust / zeta_scatter, san ? 1.8 : 1.4);
   EXPECT_GT(robust / scatter, san ? 0.4 : 0.6);
   EXPECT_LT(robust / scatter, san ? 1.8 : 1.4);
   // The white-noise error misses the scatter (bound 0.6; 0.8 under the sanitizers, whose 15 fits

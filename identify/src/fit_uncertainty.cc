@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <thread>
 
@@ -287,8 +288,9 @@ bool add_statistical(const FitOptions& o, const BudgetContext& c, const FitSumma
   st.name = "statistical";
   st.kind = "A";
   std::ostringstream d;
-  d << "the residuals' scatter, robust to their autocorrelation (their AR(1) part, rho " << rc.residual_ar1
-    << ", moved into the Jacobian; then Newey-West, " << rc.bandwidth << " samples)";
+  d << "the residuals' scatter, robust to their autocorrelation (their AR(1) part, rho " << std::fixed
+    << std::setprecision(2) << rc.residual_ar1 << ", moved into the Jacobian; then Newey-West, " << rc.bandwidth
+    << " samples)";
   st.description = d.str();
   st.std = rc.covariance.diagonal().cwiseSqrt();
   b->components.push_back(st);

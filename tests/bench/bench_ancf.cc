@@ -38,6 +38,20 @@ void BM_PaperCaseRelease10s(benchmark::State& state) {
 }
 BENCHMARK(BM_PaperCaseRelease10s)->Unit(benchmark::kMillisecond);
 
+// The same 10 s on N elements: how the cost grows with the mesh (the banded matrices: ~N per step).
+void BM_PaperCaseElements(benchmark::State& state) {
+  BeamExperiment ex = paper_case();
+  ex.structure.elements = static_cast<int>(state.range(0));
+  IntegratorSummary summary;
+  for (auto _ : state) {
+    auto path = simulate_marker(ex, &summary);
+    benchmark::DoNotOptimize(path.position_m.back());
+  }
+  state.counters["newton_per_step"] = static_cast<double>(summary.newton_iterations) / summary.steps;
+  state.counters["split_steps"] = static_cast<double>(summary.substepped_steps);
+}
+BENCHMARK(BM_PaperCaseElements)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond);
+
 void BM_ElementForcesAndJacobian(benchmark::State& state) {
   const double d = 1e-3, E = 2e11, A = M_PI * d * d / 4, I = M_PI * std::pow(d, 4) / 64;
   const BeamElement el(0.05, E * A, E * I, 7850 * A);

@@ -1,8 +1,9 @@
 // How `flexid track` scales with a recording's length and frame size, as a whole process:
 //   BM_TrackScale/<width>/<height>/<frames>: the installed-layout `flexid track` binary run on an
 //   H.264 clip of that size and length (written once to the temporary folder by this program), in a
-//   child process; counters: the child's peak resident set (peak_rss_MB, from wait4's rusage), its
-//   CPU time, and frames per second of wall time.
+//   child process; counters: the child's peak resident set (peak_rss_MB: its VmHWM, read from
+//   /proc every 10 ms until it exits; wait4's ru_maxrss would also count this program's own memory,
+//   which Linux charges to a spawned child at its exec), its CPU time, and frames per second of wall time.
 // The clip: a disk-and-ring target (outer radius 10 px) on a damped elliptical path over a lit,
 // vignetted background with a slow flicker, 8-bit grey, 500 fps; no sensor noise, so that a 20 000
 // frame 1024 x 1024 clip stays small on disk (the decoder's work per pixel is the codec's either way).
@@ -13,11 +14,14 @@
 #include <sys/resource.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -81,7 +85,16 @@ struct ChildRun {
   double wall_s = 0, cpu_s = 0, peak_rss_mb = 0;
 };
 
-// argv run as a child process, its peak RSS and CPU time from wait4.
+// The VmHWM line of /proc/<pid>/status [MB]; 0 when it cannot be read.
+double peak_rss_mb(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // kB
+  return 0.0;
+}
+
+// argv run as a child process: its wall and CPU time (wait4) and peak RSS (VmHWM, polled).
 ChildRun run_child(const std::vector<std::string>& args) {
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -91,12 +104,15 @@ ChildRun run_child(const std::vector<std::string>& args) {
   if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) throw std::runtime_error("cannot start " + args[0]);
   int status = 0;
   rusage ru{};
-  if (wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error(args[0] + " failed");
   ChildRun r;
+  pid_t done = 0;
+  while ((done = wait4(pid, &status, WNOHANG, &ru)) == 0) {
+    r.peak_rss_mb = std::max(r.peak_rss_mb, peak_rss_mb(pid));
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (done != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error(args[0] + " failed");
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.cpu_s = ru.ru_utime.tv_sec + ru.ru_stime.tv_sec + 1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-  r.peak_rss_mb = ru.ru_maxrss / 1024.0;  // kilobytes on Linux
   return r;
 }
 

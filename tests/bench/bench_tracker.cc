@@ -54,14 +54,14 @@ const std::vector<cv::Mat>& frames() {
   return f;
 }
 
-// A kFrames clip of w x h written once to the temporary folder (640 x 480: the frames above).
-std::string video(const std::string& ext, int fourcc, int w = kW, int h = kH) {
-  const std::string size = w == kW && h == kH ? "" : "_" + std::to_string(w) + "x" + std::to_string(h);
+// A clip of w x h and `n` frames written once to the temporary folder (640 x 480: the frames above).
+std::string video(const std::string& ext, int fourcc, int w = kW, int h = kH, int n = kFrames) {
+  const std::string size = w == kW && h == kH ? "" : "_" + std::to_string(w) + "x" + std::to_string(h) + "_" + std::to_string(n);
   const std::string path = (std::filesystem::temp_directory_path() / ("flexid_bench_tracker" + size + ext)).string();
   if (!std::filesystem::exists(path)) {
     cv::VideoWriter out(path, cv::CAP_FFMPEG, fourcc, 500.0, cv::Size(w, h), false);
     cv::RNG rng(1);
-    for (int i = 0; i < kFrames; ++i) out.write(w == kW && h == kH ? frames()[static_cast<size_t>(i)] : render_frame(i, rng, w, h));
+    for (int i = 0; i < n; ++i) out.write(w == kW && h == kH ? frames()[static_cast<size_t>(i)] : render_frame(i, rng, w, h));
   }
   return path;
 }
@@ -99,6 +99,14 @@ void BM_TrackOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_TrackOnly)->MinTime(2.0);
 
+// The first frame's detection (once per file: `flexid track` cannot track before it).
+void BM_DetectFirstFrame(benchmark::State& state) {
+  cv::RNG rng(1);
+  const cv::Mat f = render_frame(0, rng, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  for (auto _ : state) benchmark::DoNotOptimize(detect_targets(f, {}));
+}
+BENCHMARK(BM_DetectFirstFrame)->Args({512, 160})->Args({640, 560})->Args({1024, 1024})->Unit(benchmark::kMillisecond);
+
 void decode_only(benchmark::State& state, const std::string& path) {
   long n = 0;
   for (auto _ : state) {
@@ -109,23 +117,23 @@ void decode_only(benchmark::State& state, const std::string& path) {
   state.SetItemsProcessed(n);
 }
 
-// The whole `flexid track` with arguments a (quiet), kFrames frames per iteration.
-void run_track_verb(benchmark::State& state, flexid::app::TrackArgs a) {
+// The whole `flexid track` with arguments a (quiet), `frames` frames per iteration.
+void run_track_verb(benchmark::State& state, flexid::app::TrackArgs a, int frames = kFrames) {
   a.progress = false;
   a.quiet = true;
   long n = 0;
   for (auto _ : state) {
     flexid::app::run_track(a);
-    n += kFrames;
+    n += frames;
   }
   state.SetItemsProcessed(n);
 }
 
-void flexid_track(benchmark::State& state, const std::string& path) {
+void flexid_track(benchmark::State& state, const std::string& path, int frames = kFrames) {
   flexid::app::TrackArgs a;
   a.video = path;
   a.output = (std::filesystem::temp_directory_path() / "flexid_bench_track.csv").string();
-  run_track_verb(state, a);
+  run_track_verb(state, a, frames);
 }
 
 // Two copies of a video (the same frames under two names) and a pair of cameras 0.2 m apart, 1 m
@@ -180,10 +188,14 @@ void BM_DecodeReader_H264_640x560(benchmark::State& s) { decode_reader(s, video(
 void BM_FlexidTrack_H264_640x560(benchmark::State& s) { flexid_track(s, video(".mp4", kH264, 640, 560)); }
 void BM_DecodeReader_MJPG_512x160(benchmark::State& s) { decode_reader(s, video(".avi", kMJPG, 512, 160)); }
 void BM_FlexidTrack_MJPG_512x160(benchmark::State& s) { flexid_track(s, video(".avi", kMJPG, 512, 160)); }
+void BM_DecodeReader_MJPG_512x160_6000(benchmark::State& s) { decode_reader(s, video(".avi", kMJPG, 512, 160, 6000)); }
+void BM_FlexidTrack_MJPG_512x160_6000(benchmark::State& s) { flexid_track(s, video(".avi", kMJPG, 512, 160, 6000), 6000); }
 BENCHMARK(BM_DecodeReader_H264_640x560)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_FlexidTrack_H264_640x560)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_DecodeReader_MJPG_512x160)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_FlexidTrack_MJPG_512x160)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_DecodeReader_MJPG_512x160_6000)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_FlexidTrack_MJPG_512x160_6000)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_DecodeBoth_MJPG)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_FlexidTrackStereo_MJPG)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_DecodeOnly_MJPG)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();

@@ -2,11 +2,13 @@
 // written here (and the real Photron recording in tests/data/photron-sample).
 #include "flexid/tracker/footage.h"
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -245,6 +247,56 @@ TEST(Footage, CorruptVideoFrameIsLost) {
     auto p = prefetch(open_footage(d / "c.avi", o));
     expect_lost_frames(*p, 20, {10}, 3.0);
   }
+}
+
+/// Frames 0, 1, ... as 1 x 1 images holding their number, each after a pause of 0-`max_pause_us`
+/// (so the two threads of a prefetch interleave every way); a FootageError after `error_after` frames.
+class CountingReader : public FootageReader {
+ public:
+  CountingReader(int frames, int error_after, int max_pause_us, unsigned seed)
+      : frames_(frames), error_after_(error_after), max_pause_us_(max_pause_us), rng_(seed) {}
+  bool read(cv::Mat& frame) override {
+    if (max_pause_us_ > 0) std::this_thread::sleep_for(std::chrono::microseconds(rng_.uniform(0, max_pause_us_)));
+    if (frames_read_ == error_after_) throw FootageError("damaged after " + std::to_string(frames_read_), frames_read_);
+    if (frames_read_ == frames_) return false;
+    frame = cv::Mat(1, 1, CV_32S, cv::Scalar(static_cast<double>(frames_read_)));
+    ++frames_read_;
+    return true;
+  }
+  bool fresh_frames() const override { return true; }
+
+ private:
+  int frames_, error_after_, max_pause_us_;
+  cv::RNG rng_;
+};
+
+TEST(Footage, PrefetchDeliversEveryFrameInOrderThenTheError) {
+  // Every depth (1: no batch; 2, 3: odd; 16: the default) with the decoder and the reader each
+  // pausing at random: all frames in order, the end or the error after the frames before it, and a
+  // reader that stops early leaves (the destructor stops the decoder, waiting or not).
+  for (const size_t depth : {1u, 2u, 3u, 16u})
+    for (unsigned seed = 0; seed < 4; ++seed) {
+      const bool fails = seed % 2 == 1;
+      auto p = prefetch(std::make_unique<CountingReader>(200, fails ? 137 : -1, 50, seed), depth);
+      cv::RNG rng(seed + 100);
+      cv::Mat f;
+      int n = 0;
+      try {
+        while (p->read(f)) {
+          ASSERT_EQ(f.at<int>(0, 0), n) << depth << " " << seed;
+          ++n;
+          std::this_thread::sleep_for(std::chrono::microseconds(rng.uniform(0, 50)));
+        }
+        EXPECT_FALSE(fails) << depth << " " << seed;
+      } catch (const FootageError& e) {
+        EXPECT_TRUE(fails) << e.what();
+        EXPECT_EQ(n, 137) << depth << " " << seed;
+      }
+      if (!fails) { EXPECT_EQ(n, 200) << depth << " " << seed; }
+      auto early = prefetch(std::make_unique<CountingReader>(1000, -1, 0, seed), depth);
+      for (int k = 0; k < 5; ++k) ASSERT_TRUE(early->read(f));
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));  // the decoder fills the queue and waits
+    }
 }
 
 std::string cih_text(int w, int h, int bits, long frames, double rate, long step) {

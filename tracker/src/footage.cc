@@ -308,7 +308,8 @@ class PhotronReader : public FootageReader {
 // ---- prefetching on a second thread ----------------------------------------------------------------
 class PrefetchReader : public FootageReader {
  public:
-  PrefetchReader(std::unique_ptr<FootageReader> inner, size_t depth) : inner_(std::move(inner)), depth_(std::max<size_t>(depth, 1)) {
+  PrefetchReader(std::unique_ptr<FootageReader> inner, size_t depth)
+      : inner_(std::move(inner)), depth_(std::max<size_t>(depth, 1)), batch_(std::min<size_t>(2, depth_)) {
     info_ = inner_->info();
     worker_ = std::thread([this] { run(); });
   }
@@ -317,12 +318,22 @@ class PrefetchReader : public FootageReader {
       std::lock_guard<std::mutex> l(m_);
       stop_ = true;
     }
-    cv_.notify_all();
+    not_full_.notify_one();
     worker_.join();
   }
+  // The two threads hand frames over in batches: a reader that finds the queue empty sleeps until two
+  // frames are there (or the footage ends), a decoder that finds it full sleeps until two are taken.
+  // A tracker is much faster than a decoder, and waking a sleeping thread costs a futex call and, in
+  // a virtual machine, an interrupt to the other core: once per batch, not per frame. (Batches of
+  // half the queue were tried: one wake-up per 8 frames; MJPG decoding ran faster beside it, H.264's
+  // own decoding threads slower, docs/performance.md.)
   bool read(cv::Mat& frame) override {
     std::unique_lock<std::mutex> l(m_);
-    cv_.wait(l, [this] { return !q_.empty() || done_; });
+    if (q_.empty()) {
+      reader_waits_ = true;
+      not_empty_.wait(l, [this] { return q_.size() >= batch_ || done_; });
+      reader_waits_ = false;
+    }
     if (q_.empty()) {
       if (error_) std::rethrow_exception(error_);
       return false;
@@ -330,8 +341,9 @@ class PrefetchReader : public FootageReader {
     frame = std::move(q_.front());
     q_.pop_front();
     ++frames_read_;
+    const bool wake = decoder_waits_ && q_.size() <= depth_ - batch_;
     l.unlock();
-    cv_.notify_all();
+    if (wake) not_full_.notify_one();
     return true;
   }
 
@@ -342,30 +354,39 @@ class PrefetchReader : public FootageReader {
       while (true) {
         {
           std::unique_lock<std::mutex> l(m_);
-          cv_.wait(l, [this] { return q_.size() < depth_ || stop_; });
+          if (q_.size() >= depth_) {
+            decoder_waits_ = true;
+            not_full_.wait(l, [this] { return q_.size() <= depth_ - batch_ || stop_; });
+            decoder_waits_ = false;
+          }
           if (stop_) break;
         }
         if (!inner_->read(f)) break;
         cv::Mat copy = inner_->fresh_frames() ? f : f.clone();
         f = cv::Mat();
-        std::lock_guard<std::mutex> l(m_);
+        std::unique_lock<std::mutex> l(m_);
         q_.push_back(std::move(copy));
-        cv_.notify_all();
+        const bool wake = reader_waits_ && q_.size() >= batch_;
+        l.unlock();
+        if (wake) not_empty_.notify_one();
       }
     } catch (...) {
       std::lock_guard<std::mutex> l(m_);
       error_ = std::current_exception();
     }
-    std::lock_guard<std::mutex> l(m_);
-    done_ = true;
-    cv_.notify_all();
+    {
+      std::lock_guard<std::mutex> l(m_);
+      done_ = true;
+    }
+    not_empty_.notify_one();
   }
   std::unique_ptr<FootageReader> inner_;
-  size_t depth_;
+  size_t depth_, batch_;
   std::thread worker_;
   std::mutex m_;
-  std::condition_variable cv_;
+  std::condition_variable not_empty_, not_full_;
   std::deque<cv::Mat> q_;
+  bool reader_waits_ = false, decoder_waits_ = false;
   bool stop_ = false, done_ = false;
   std::exception_ptr error_;
 };

@@ -31,7 +31,7 @@ struct TrackingOptions {
   /// Flag frames that repeat the previous one (RepeatedFrames): Track::repeated; their positions are
   /// measured where the target was, and the motion is carried over them.
   bool flag_repeated = true;
-  size_t prefetch_depth = 8;  ///< frames decoded ahead on a second thread (0: none)
+  size_t prefetch_depth = 16; ///< frames decoded ahead on a second thread (0: none)
 
   /// The number of targets followed: one per seed, else detect.count.
   int target_count() const { return detect.seeds.empty() ? detect.count : static_cast<int>(detect.seeds.size()); }

@@ -173,17 +173,21 @@ def true_first_frequency(flexid, d, e_true, f_start):
     E (the rod swings like a pendulum), so an unbracketed secant can leave the branch."""
     def g(f):
         return math.log(identified_modulus(flexid, f"{d}/truth.yaml", f, d)[0] / e_true)
-    lo, hi = 0.9 * f_start, 1.1 * f_start
+    # A narrow bracket about the measured f, widened until it holds a sign change: the root nearest
+    # the decay's frequency (a 10 % bracket once took in a jump of E(f) between two roots).
+    lo, hi = 0.998 * f_start, 1.002 * f_start
     glo, ghi = g(lo), g(hi)
     while glo > 0:
-        lo, glo = lo * 0.9, g(lo * 0.9)
+        lo, glo = lo * 0.99, g(lo * 0.99)
     while ghi < 0:
-        hi, ghi = hi * 1.1, g(hi * 1.1)
+        hi, ghi = hi * 1.01, g(hi * 1.01)
     side = 0
     for _ in range(60):
         f = (lo * ghi - hi * glo) / (ghi - glo)
         gf = g(f)
         if abs(gf) < 1e-9 or (hi - lo) < 1e-7 * f:
+            if abs(gf) > 1e-5:  # the bracket closed on a jump of E(f), not on a root
+                raise RuntimeError(f"{d}: f1's truth: E(f) jumps at {f} Hz (ln E / E_true = {gf})")
             return f
         if gf > 0:
             hi, ghi = f, gf

@@ -84,13 +84,22 @@ AncfModulus ancf_youngs_modulus(const typename Model::Spec& spec, double f1, con
     *sag = -af.marker_m.y();
     return std::log(af.f1_hz) - lf;
   };
-  double x0 = std::log(r.no_gravity_pa / E_spec), sag = 0.0;
+  // From the experiment's own E: a sagging rod's f1(E) can have a maximum, so that two moduli give one
+  // frequency (the paper's rod with a 20 g tip: 1.0815 Hz at about 188 and 415 GPa), and the root
+  // nearest the stated E is the one meant; the no-gravity value can lie beyond the maximum.
+  double x0 = 0.0, sag = 0.0;
   double g0 = g(x0, &sag);
   double slope = 0.5;  // the no-gravity slope; gravity's sag makes it smaller
   Bracket bracket;
   double x1 = x0 - std::clamp(g0 / slope, -0.7, 0.7);
+  bool slope_measured = false;
   for (int it = 0; it < 40; ++it) {
     if (std::abs(g0) < tolerance) {
+      if (!slope_measured) {  // converged at the start: d ln f1 / d ln E by a step of 1e-3
+        double unused = 0.0;
+        const double sl = (g(x0 + 1e-3, &unused) - g0) / 1e-3;
+        if (sl > 1e-3 && sl < 10.0) slope = sl;
+      }
       r.youngs_modulus_pa = E_spec * std::exp(x0);
       r.log_slope = slope;
       r.marker_sag_m = sag;
@@ -100,7 +109,7 @@ AncfModulus ancf_youngs_modulus(const typename Model::Spec& spec, double f1, con
     const double g1 = g(x1, &sag1);
     if (x1 != x0 && g1 != g0) {
       const double sl = (g1 - g0) / (x1 - x0);
-      if (sl > 1e-3 && sl < 10.0) slope = sl;
+      if (sl > 1e-3 && sl < 10.0) slope = sl, slope_measured = true;
     }
     bracket.update(x0, g0, x1, g1);
     x0 = x1;
@@ -126,6 +135,7 @@ std::vector<ModulusEstimate> ancf_modulus_estimates(const typename Model::Spec& 
     // E ~ f^(1 / log_slope): sigma_E / E = sigma_f / (f log_slope).
     e.std_from_frequency_pa = E * f1_std / (f1 * log_slope);
     e.std_pa = e.std_from_frequency_pa;
+    e.log_slope = log_slope;
     out.push_back(e);
   };
   if (with_no_gravity)

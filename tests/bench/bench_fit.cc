@@ -62,7 +62,8 @@ void BM_PaperCaseFit(benchmark::State& state) {
   identify::FitSummary s;
   for (auto _ : state) {
     s = identify::fit(start, track);
-    benchmark::DoNotOptimize(s.youngs_modulus_pa);
+    benchmark::DoNotOptimize(s);  // the whole summary: DoNotOptimize of one double member ("+m,r"
+                                  // with GCC) left garbage in it
   }
   std::fprintf(stderr, "paper-case fit: %s\n", s.brief_report().c_str());
   state.counters["iterations"] = s.iterations;
@@ -83,7 +84,7 @@ void BM_PaperPlateFit3D(benchmark::State& state) {
   identify::FitSummary s;
   for (auto _ : state) {
     s = identify::fit(start, track);
-    benchmark::DoNotOptimize(s.youngs_modulus_pa);
+    benchmark::DoNotOptimize(s);
   }
   std::fprintf(stderr, "paper-plate 3D fit: %s\n  E error %+.4f %%, alpha error %+.3f %%\n", s.brief_report().c_str(),
                100.0 * (s.youngs_modulus_pa / 2e11 - 1.0), 100.0 * (s.alpha_per_s / 0.05 - 1.0));
@@ -110,7 +111,7 @@ void BM_LongTrackFit(benchmark::State& state) {
   identify::FitSummary s;
   for (auto _ : state) {
     s = identify::fit(start, track);
-    benchmark::DoNotOptimize(s.youngs_modulus_pa);
+    benchmark::DoNotOptimize(s);
   }
   std::fprintf(stderr, "%.0f s fit: E %.6e +- %.3e Pa (truth 2e11 on 16 elements), alpha %.5f +- %.5f 1/s (0.02)\n  %s\n",
                seconds, s.youngs_modulus_pa, s.youngs_modulus_std_pa, s.alpha_per_s, s.alpha_std_per_s,

@@ -41,7 +41,8 @@ struct AncfModulus {
 
 /// Solves ancf_first_frequency<Model>(spec, E) = f1_hz for E. Without gravity the stiffness scales
 /// the whole K while M stays, so omega ~ sqrt(E) and E = E_spec (f1 / f1(E_spec))^2 exactly (one
-/// eigenproblem). With gravity that is the start of a safeguarded secant iteration on
+/// eigenproblem). With gravity a safeguarded secant iteration from E_spec (the root nearest the
+/// stated E: a sagging rod's f1(E) can have a maximum, two moduli then give one frequency) on
 /// g(ln E) = ln f1(E) - ln f1_measured (steps at most 0.7 in ln E, bisection inside a sign change
 /// once one is bracketed) to |g| < max(1e-8, 10 statics.tolerance) (the static solve's tolerance
 /// leaves noise of that order in ln f). Throws std::invalid_argument for f1 <= 0, std::runtime_error

@@ -84,32 +84,31 @@ AncfModulus ancf_youngs_modulus(const typename Model::Spec& spec, double f1, con
     *sag = -af.marker_m.y();
     return std::log(af.f1_hz) - lf;
   };
-  // From the experiment's own E: a sagging rod's f1(E) can have a maximum, so that two moduli give one
-  // frequency (the paper's rod with a 20 g tip: 1.0815 Hz at about 188 and 415 GPa), and the root
-  // nearest the stated E is the one meant; the no-gravity value can lie beyond the maximum.
+  // From the experiment's own E, usually near the answer. (From the no-gravity value, which for a rod
+  // sagging by a third of its length lies a factor ~16 low, the search once returned 415 GPa for a
+  // 188 GPa decay of the coverage study's rod.)
   double x0 = 0.0, sag = 0.0;
   double g0 = g(x0, &sag);
   double slope = 0.5;  // the no-gravity slope; gravity's sag makes it smaller
   Bracket bracket;
   double x1 = x0 - std::clamp(g0 / slope, -0.7, 0.7);
-  bool slope_measured = false;
   for (int it = 0; it < 40; ++it) {
-    if (std::abs(g0) < tolerance) {
-      if (!slope_measured) {  // converged at the start: d ln f1 / d ln E by a step of 1e-3
-        double unused = 0.0;
-        const double sl = (g(x0 + 1e-3, &unused) - g0) / 1e-3;
-        if (sl > 1e-3 && sl < 10.0) slope = sl;
-      }
+    // Converged: g below the tolerance, or the root bracketed within 1e-9 in ln E (where g is the
+    // static solve's noise: ~1e-7 in ln f on 32 elements, above the tolerance).
+    if (std::abs(g0) < tolerance || (bracket.valid && std::abs(bracket.hi - bracket.lo) < 1e-9)) {
+      // d ln f1 / d ln E at the root by a step of 1e-3 (the last secant step can be too short for it:
+      // its difference of g is then the static solve's noise).
+      double unused = 0.0;
       r.youngs_modulus_pa = E_spec * std::exp(x0);
-      r.log_slope = slope;
+      r.log_slope = (g(x0 + 1e-3, &unused) - g0) / 1e-3;
       r.marker_sag_m = sag;
       return r;
     }
     double sag1 = 0.0;
     const double g1 = g(x1, &sag1);
-    if (x1 != x0 && g1 != g0) {
+    if (std::abs(x1 - x0) > 1e-6 && g1 != g0) {  // shorter steps measure the noise, not the slope
       const double sl = (g1 - g0) / (x1 - x0);
-      if (sl > 1e-3 && sl < 10.0) slope = sl, slope_measured = true;
+      if (sl > 1e-3 && sl < 10.0) slope = sl;
     }
     bracket.update(x0, g0, x1, g1);
     x0 = x1;

@@ -100,5 +100,54 @@ TEST(YoungsModulusEstimate, GravityAwareRecoversTheSimulatedModulus) {
   EXPECT_LT(g.log_slope, 0.5);  // f grows slower than sqrt(E): gravity's share does not scale with E
 }
 
+TEST(YoungsModulusEstimate, GravityAwareRootDoesNotDependOnTheStatedModulus) {
+  // A rod of the coverage study (the paper's, 32 elements, a 20 g tip 0.35 mm off its end) sags by
+  // about 0.26 m; f1(E) rises monotonically. Whatever experiment.yaml states, from 150 GPa to 1 TPa
+  // and the no-gravity value (414 GPa here), the root find returns the one root (f1 recomputed there
+  // within 1e-7), with d ln f1 / d ln E within 5 % of a central difference of f1: the slope of its last
+  // secant step was up to 12 times too large (E's std from f1 as much too small).
+  ancf::CantileverSpec s = paper_beam();
+  s.length_m = 0.40007384982191485, s.section = ancf::CrossSection::circle(0.0009989561721770678);
+  s.density_kg_m3 = 7854.380083433944, s.elements = 32;
+  s.tip_body = ancf::TipBodySpec{0.02000752633124527, Eigen::Vector2d(-0.000354062157024646, -4.9977351490692894e-05), 0.0};
+  const double f1 = 1.0815;
+  s.youngs_modulus_pa = 2e11;
+  const double root = ancf_youngs_modulus<ancf::CantileverModel>(s, f1).youngs_modulus_pa;
+  EXPECT_NEAR(ancf_first_frequency<ancf::CantileverModel>(s, root).f1_hz / f1, 1.0, 1e-7);
+  const double h = 1e-2;
+  const double slope = std::log(ancf_first_frequency<ancf::CantileverModel>(s, root * std::exp(h)).f1_hz /
+                                ancf_first_frequency<ancf::CantileverModel>(s, root * std::exp(-h)).f1_hz) / (2 * h);
+  const double no_gravity = ancf_youngs_modulus<ancf::CantileverModel>(s, f1).no_gravity_pa;
+  for (double stated : {no_gravity, 1.5e11, 4.15e11, 1e12, root}) {
+    s.youngs_modulus_pa = stated;
+    const AncfModulus m = ancf_youngs_modulus<ancf::CantileverModel>(s, f1);
+    std::printf("  stated %.3e Pa: E %.6e Pa, slope %.4f (central difference %.4f)\n", stated, m.youngs_modulus_pa,
+                m.log_slope, slope);
+    EXPECT_NEAR(m.youngs_modulus_pa / root, 1.0, 1e-6) << stated;
+    EXPECT_NEAR(m.log_slope / slope, 1.0, 0.05) << stated;
+  }
+}
+
+TEST(YoungsModulusEstimate, GravityAwareConvergesWhenStartedAtTheRoot) {
+  // A rod of the coverage study stated at its true E and given its own f1: the secant starts on the
+  // root, where g = ln f1(E) - ln f1 is the static solve's noise (~1e-7 on 32 elements, above the
+  // 1e-8 tolerance) and its steps measure that noise: `flexid identify` of this rod's clean decay at
+  // 1.0889617294 Hz gave up after 40 evaluations, and 1e-7 off it the last secant slope was 0.46 or
+  // 0.11 (0.148). Now: E within 1e-5 of the truth and the slope within 0.005.
+  ancf::CantileverSpec s = paper_beam();
+  s.length_m = 0.39973614218784836, s.section = ancf::CrossSection::circle(0.000997386860052895);
+  s.density_kg_m3 = 7857.35952875716, s.elements = 32;
+  s.tip_body = ancf::TipBodySpec{0.0200069418086476, Eigen::Vector2d(-0.00033332406775748557, 2.2313766116885936e-05), 0.0};
+  s.youngs_modulus_pa = 197349434844.61002;
+  const double f1 = ancf_first_frequency<ancf::CantileverModel>(s, s.youngs_modulus_pa).f1_hz;
+  for (double f : {f1, 1.0889617294383098, 1.0889617294383098 * (1 + 1e-7), 1.0889617294383098 * (1 - 1e-7)}) {
+    const AncfModulus m = ancf_youngs_modulus<ancf::CantileverModel>(s, f);
+    std::printf("  f %.10f: E %.8e Pa after %d evaluations, slope %.4f\n", f, m.youngs_modulus_pa, m.evaluations,
+                m.log_slope);
+    EXPECT_NEAR(m.youngs_modulus_pa / s.youngs_modulus_pa, 1.0, 1e-5);  // f within 1.5e-7 of f1: E within 1e-6
+    EXPECT_NEAR(m.log_slope, 0.148, 0.005);
+  }
+}
+
 }  // namespace
 }  // namespace flexid::identify

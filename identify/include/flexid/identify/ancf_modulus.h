@@ -41,11 +41,11 @@ struct AncfModulus {
 
 /// Solves ancf_first_frequency<Model>(spec, E) = f1_hz for E. Without gravity the stiffness scales
 /// the whole K while M stays, so omega ~ sqrt(E) and E = E_spec (f1 / f1(E_spec))^2 exactly (one
-/// eigenproblem). With gravity a safeguarded secant iteration from E_spec (the root nearest the
-/// stated E: a sagging rod's f1(E) can have a maximum, two moduli then give one frequency) on
+/// eigenproblem). With gravity a safeguarded secant iteration from E_spec on
 /// g(ln E) = ln f1(E) - ln f1_measured (steps at most 0.7 in ln E, bisection inside a sign change
 /// once one is bracketed) to |g| < max(1e-8, 10 statics.tolerance) (the static solve's tolerance
-/// leaves noise of that order in ln f). Throws std::invalid_argument for f1 <= 0, std::runtime_error
+/// leaves noise of that order in ln f); log_slope by a step of 1e-3 in ln E from the root (one more
+/// eigenproblem: a last secant step can be too short for it). Throws std::invalid_argument for f1 <= 0, std::runtime_error
 /// when it does not converge in 40 evaluations, ancf::SimulationError from the model.
 template <class Model>
 AncfModulus ancf_youngs_modulus(const typename Model::Spec& spec, double f1_hz,

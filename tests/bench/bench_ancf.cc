@@ -25,9 +25,11 @@ BeamExperiment paper_case() {
   return ex;
 }
 
-// The paper's beam (L = 0.4 m, d = 1 mm, 20 g tip mass) released straight: 10 s at 1 ms, 8 elements.
-void BM_PaperCaseRelease10s(benchmark::State& state) {
-  const BeamExperiment ex = paper_case();
+// The paper's beam (L = 0.4 m, d = 1 mm, 20 g tip mass) released straight: 10 s at 1 ms on
+// `elements` elements, with the integrator's counts.
+void run_paper_case(benchmark::State& state, int elements) {
+  BeamExperiment ex = paper_case();
+  ex.structure.elements = elements;
   IntegratorSummary summary;
   for (auto _ : state) {
     auto path = simulate_marker(ex, &summary);
@@ -35,21 +37,14 @@ void BM_PaperCaseRelease10s(benchmark::State& state) {
   }
   state.counters["newton_per_step"] = static_cast<double>(summary.newton_iterations) / summary.steps;
   state.counters["factorizations"] = static_cast<double>(summary.factorizations);
+  state.counters["split_steps"] = static_cast<double>(summary.substepped_steps);
 }
+
+void BM_PaperCaseRelease10s(benchmark::State& state) { run_paper_case(state, 8); }
 BENCHMARK(BM_PaperCaseRelease10s)->Unit(benchmark::kMillisecond);
 
 // The same 10 s on N elements: how the cost grows with the mesh (the banded matrices: ~N per step).
-void BM_PaperCaseElements(benchmark::State& state) {
-  BeamExperiment ex = paper_case();
-  ex.structure.elements = static_cast<int>(state.range(0));
-  IntegratorSummary summary;
-  for (auto _ : state) {
-    auto path = simulate_marker(ex, &summary);
-    benchmark::DoNotOptimize(path.position_m.back());
-  }
-  state.counters["newton_per_step"] = static_cast<double>(summary.newton_iterations) / summary.steps;
-  state.counters["split_steps"] = static_cast<double>(summary.substepped_steps);
-}
+void BM_PaperCaseElements(benchmark::State& state) { run_paper_case(state, static_cast<int>(state.range(0))); }
 BENCHMARK(BM_PaperCaseElements)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond);
 
 void BM_ElementForcesAndJacobian(benchmark::State& state) {

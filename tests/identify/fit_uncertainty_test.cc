@@ -173,7 +173,8 @@ TEST(FitUncertainty, StatisticalPartMatchesTheScatterOfRepeatedFits) {
   // Tracker-like noise correlated over ~10 frames (rho 0.9 at 100 fps): the white-noise standard
   // error of E is ~3.5 times too small. Over N realisations the robust one must be within
   // [0.65, 1.5] of the fitted E's scatter (the scatter's own relative std is 1/sqrt(2(N-1)): 13 %
-  // for N = 30; the estimator's bias a few %).
+  // for N = 30; the estimator's bias a few %). Measured: 1.20 (over 150 fits 1.04); with the kernel
+  // alone, before the residuals' AR(1) part was moved into the Jacobian, 0.89 (0.74 over 150).
   // A statistical check needs its 30 fits; the sanitizers see the same code in the tests above.
   if (testing::sanitized()) GTEST_SKIP() << "30 fits: Release only";
   const int N = 30;

@@ -26,9 +26,7 @@ void add_plate_model_components(const ancf::PlateExperiment& plate, double f1, c
   const ancf::StaticOptions& statics = plate.simulation.statics;
   const bool gravity = spec.gravity_m_s2.norm() > 0;
   const double e_no_gravity = out->front().youngs_modulus_pa, e_best = out->back().youngs_modulus_pa;
-  const double known = out->back().log_slope;  // the gravity-aware estimate's, from its root find
-  const double log_slope =
-      !gravity ? 0.5 : known > 0 ? known : ancf_youngs_modulus<ancf::PlateModel>(spec, f1, statics).log_slope;
+  const double log_slope = gravity ? out->back().log_slope : 0.5;  // the gravity-aware estimate's, at its root
   auto no_gravity_e = [&](ancf::PlateSpec s) {
     s.gravity_m_s2.setZero();
     const double r = f1 / ancf_first_frequency<ancf::PlateModel>(s, e_no_gravity, statics).f1_hz;

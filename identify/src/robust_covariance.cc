@@ -30,13 +30,12 @@ Eigen::MatrixXd prewhitened_scores(const Eigen::MatrixXd& J, const Eigen::Vector
     const double den = ri.head(F - 1).squaredNorm();
     const double raw = den > 0 ? ri.head(F - 1).dot(ri.tail(F - 1)) / den : 0.0;
     const double rho = std::clamp(raw + (1 + 3 * raw) / static_cast<double>(F), -0.99, 0.99);  // Kendall's bias
-    const double c = std::sqrt(1 - rho * rho);
     *rho_max = std::max(*rho_max, std::abs(rho));
+    // h_f = K_f e_f; at f = 0 the header's sqrt(1 - rho^2) of K_0 and of e_0 cancel.
     Eigen::RowVectorXd K = J.row(d * (F - 1) + i);
     for (Eigen::Index f = F - 1; f >= 0; --f) {
       if (f < F - 1) K = J.row(d * f + i) + rho * K;
-      const double e = f > 0 ? ri[f] - rho * ri[f - 1] : c * ri[0];
-      h.row(f) += (f > 0 ? e : e / c) * K;
+      h.row(f) += (f > 0 ? ri[f] - rho * ri[f - 1] : ri[0]) * K;
     }
   }
   return h;

@@ -100,6 +100,14 @@ TEST(YoungsModulusEstimate, GravityAwareRecoversTheSimulatedModulus) {
   EXPECT_LT(g.log_slope, 0.5);  // f grows slower than sqrt(E): gravity's share does not scale with E
 }
 
+// d ln f1 / d ln E of spec's model at E by a central difference of +-1 % in E (the reference for the
+// root find's own one-sided slope).
+double central_log_slope(const ancf::CantileverSpec& s, double E) {
+  const double h = 1e-2;
+  return std::log(ancf_first_frequency<ancf::CantileverModel>(s, E * std::exp(h)).f1_hz /
+                  ancf_first_frequency<ancf::CantileverModel>(s, E * std::exp(-h)).f1_hz) / (2 * h);
+}
+
 TEST(YoungsModulusEstimate, GravityAwareRootDoesNotDependOnTheStatedModulus) {
   // A rod of the coverage study (the paper's, 32 elements, a 20 g tip 0.35 mm off its end) sags by
   // about 0.26 m; f1(E) rises monotonically. Whatever experiment.yaml states, from 150 GPa to 1 TPa
@@ -114,9 +122,7 @@ TEST(YoungsModulusEstimate, GravityAwareRootDoesNotDependOnTheStatedModulus) {
   s.youngs_modulus_pa = 2e11;
   const double root = ancf_youngs_modulus<ancf::CantileverModel>(s, f1).youngs_modulus_pa;
   EXPECT_NEAR(ancf_first_frequency<ancf::CantileverModel>(s, root).f1_hz / f1, 1.0, 1e-7);
-  const double h = 1e-2;
-  const double slope = std::log(ancf_first_frequency<ancf::CantileverModel>(s, root * std::exp(h)).f1_hz /
-                                ancf_first_frequency<ancf::CantileverModel>(s, root * std::exp(-h)).f1_hz) / (2 * h);
+  const double slope = central_log_slope(s, root);
   const double no_gravity = ancf_youngs_modulus<ancf::CantileverModel>(s, f1).no_gravity_pa;
   for (double stated : {no_gravity, 1.5e11, 4.15e11, 1e12, root}) {
     s.youngs_modulus_pa = stated;
@@ -133,19 +139,20 @@ TEST(YoungsModulusEstimate, GravityAwareConvergesWhenStartedAtTheRoot) {
   // root, where g = ln f1(E) - ln f1 is the static solve's noise (~1e-7 on 32 elements, above the
   // 1e-8 tolerance) and its steps measure that noise: `flexid identify` of this rod's clean decay at
   // 1.0889617294 Hz gave up after 40 evaluations, and 1e-7 off it the last secant slope was 0.46 or
-  // 0.11 (0.148). Now: E within 1e-5 of the truth and the slope within 0.005.
+  // 0.11 (0.148). Now: E within 1e-5 of the truth and the slope within 3 % of a central difference.
   ancf::CantileverSpec s = paper_beam();
   s.length_m = 0.39973614218784836, s.section = ancf::CrossSection::circle(0.000997386860052895);
   s.density_kg_m3 = 7857.35952875716, s.elements = 32;
   s.tip_body = ancf::TipBodySpec{0.0200069418086476, Eigen::Vector2d(-0.00033332406775748557, 2.2313766116885936e-05), 0.0};
   s.youngs_modulus_pa = 197349434844.61002;
   const double f1 = ancf_first_frequency<ancf::CantileverModel>(s, s.youngs_modulus_pa).f1_hz;
+  const double slope = central_log_slope(s, s.youngs_modulus_pa);
   for (double f : {f1, 1.0889617294383098, 1.0889617294383098 * (1 + 1e-7), 1.0889617294383098 * (1 - 1e-7)}) {
     const AncfModulus m = ancf_youngs_modulus<ancf::CantileverModel>(s, f);
     std::printf("  f %.10f: E %.8e Pa after %d evaluations, slope %.4f\n", f, m.youngs_modulus_pa, m.evaluations,
                 m.log_slope);
     EXPECT_NEAR(m.youngs_modulus_pa / s.youngs_modulus_pa, 1.0, 1e-5);  // f within 1.5e-7 of f1: E within 1e-6
-    EXPECT_NEAR(m.log_slope, 0.148, 0.005);
+    EXPECT_NEAR(m.log_slope / slope, 1.0, 0.03);
   }
 }
 

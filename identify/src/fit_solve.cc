@@ -44,11 +44,28 @@ std::string termination_name(ceres::TerminationType t) {
   return "UNKNOWN";
 }
 
-// Ceres's iteration callback for FitOptions::step_tolerance_of_std. After a successful step, the
-// statistical standard deviations at the new point, from the model's residuals and Jacobian there
-// (cached: the trial point was evaluated with derivatives): converged when that step moved every
-// unknown by less than the fraction of its std, and the Gauss-Newton step left, (J^T J)^-1 J^T r, is
-// below one std (a step cut short by the trust region far from the optimum does not stop the fit).
+// The Gauss-Newton step left at x, (J^T J)^-1 J^T r, and the statistical variances s^2 (J^T J)^-1
+// (s^2 the residuals' mean square) from the model's residuals and Jacobian there (cached when the
+// point was just evaluated with derivatives). False when they cannot be had.
+bool gauss_newton_step_left(FitModel& model, const std::vector<double>& x, Eigen::VectorXd* left,
+                            Eigen::VectorXd* var) {
+  const int m = model.num_residuals(), n = model.layout().n;
+  if (m <= n) return false;
+  std::vector<double> r(m), J(static_cast<size_t>(m) * n);
+  if (!model.try_evaluate(x.data(), r.data(), J.data())) return false;
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), m, n);
+  const Eigen::Map<const Eigen::VectorXd> rv(r.data(), m);
+  const Eigen::LDLT<Eigen::MatrixXd> jtj(Jm.transpose() * Jm);
+  if (jtj.info() != Eigen::Success || !jtj.isPositive()) return false;
+  *left = jtj.solve(Jm.transpose() * rv);
+  *var = rv.squaredNorm() / (m - n) * jtj.solve(Eigen::MatrixXd::Identity(n, n)).diagonal();
+  return true;
+}
+
+// Ceres's iteration callback for FitOptions::step_tolerance_of_std. After a successful step, at the
+// new point: converged when that step moved every unknown by less than the fraction of its
+// statistical std, and the Gauss-Newton step left is below one std (a step cut short by the trust
+// region far from the optimum does not stop the fit).
 class StepBelowStd : public ceres::IterationCallback {
  public:
   StepBelowStd(FitModel& model, const std::vector<double>& x, double fraction)
@@ -64,17 +81,9 @@ class StepBelowStd : public ceres::IterationCallback {
 
  private:
   bool optimum_is_near() {
-    const int m = model_.num_residuals(), n = model_.layout().n;
-    if (m <= n) return false;
-    std::vector<double> r(m), J(static_cast<size_t>(m) * n);
-    if (!model_.try_evaluate(x_.data(), r.data(), J.data())) return false;
-    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), m, n);
-    const Eigen::Map<const Eigen::VectorXd> rv(r.data(), m);
-    const Eigen::LDLT<Eigen::MatrixXd> jtj(Jm.transpose() * Jm);
-    if (jtj.info() != Eigen::Success || !jtj.isPositive()) return false;
-    const Eigen::VectorXd left = jtj.solve(Jm.transpose() * rv);
-    const Eigen::VectorXd var = rv.squaredNorm() / (m - n) * jtj.solve(Eigen::MatrixXd::Identity(n, n)).diagonal();
-    for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd left, var;
+    if (!gauss_newton_step_left(model_, x_, &left, &var)) return false;
+    for (Eigen::Index i = 0; i < left.size(); ++i) {
       const double sd = std::sqrt(var[i]);
       if (!(sd > 0.0) || !(std::abs(x_[i] - previous_[i]) < fraction_ * sd) || !(std::abs(left[i]) < sd)) return false;
     }
@@ -84,6 +93,30 @@ class StepBelowStd : public ceres::IterationCallback {
   const std::vector<double>& x_;
   std::vector<double> previous_;
   double fraction_;
+};
+
+// Ceres's iteration callback for LeastSquares::solve_until_step_below: at the start point and after
+// every successful step, converged when the Gauss-Newton step left is below the tolerance.
+class StepLeftBelow : public ceres::IterationCallback {
+ public:
+  StepLeftBelow(FitModel& model, const std::vector<double>& x, const Eigen::VectorXd& tolerance)
+      : model_(model), x_(x), tolerance_(tolerance) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    if (it.iteration > 0 && !it.step_is_successful) return ceres::SOLVER_CONTINUE;
+    Eigen::VectorXd left, var;
+    if (!gauss_newton_step_left(model_, x_, &left, &var)) return ceres::SOLVER_CONTINUE;
+    if (!(left.cwiseAbs().array() < tolerance_.array()).all()) return ceres::SOLVER_CONTINUE;
+    converged = true;
+    last_left = left;
+    return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+  }
+  bool converged = false;
+  Eigen::VectorXd last_left;
+
+ private:
+  FitModel& model_;
+  const std::vector<double>& x_;
+  Eigen::VectorXd tolerance_;
 };
 
 }  // namespace
@@ -103,21 +136,28 @@ LeastSquares::LeastSquares(FitModel& model, const FitOptions& o, std::vector<dou
   }
 }
 
-void LeastSquares::solve() {
+namespace {
+
+ceres::Solver::Options solver_options(const FitOptions& o) {
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options_.max_iterations;
-  so.function_tolerance = options_.function_tolerance;
-  so.gradient_tolerance = options_.gradient_tolerance;
-  so.parameter_tolerance = options_.parameter_tolerance;
-  so.minimizer_progress_to_stdout = options_.verbose;
-  so.logging_type = options_.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+  so.max_num_iterations = o.max_iterations;
+  so.function_tolerance = o.function_tolerance;
+  so.gradient_tolerance = o.gradient_tolerance;
+  so.parameter_tolerance = o.parameter_tolerance;
+  so.minimizer_progress_to_stdout = o.verbose;
+  so.logging_type = o.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
   so.num_threads = 1;
+  so.update_state_every_iteration = true;  // the callbacks read x
+  return so;
+}
+
+}  // namespace
+
+void LeastSquares::solve() {
+  ceres::Solver::Options so = solver_options(options_);
   StepBelowStd step_below_std(model_, x_, options_.step_tolerance_of_std);
-  if (options_.step_tolerance_of_std > 0.0) {
-    so.update_state_every_iteration = true;
-    so.callbacks.push_back(&step_below_std);
-  }
+  if (options_.step_tolerance_of_std > 0.0) so.callbacks.push_back(&step_below_std);
   ceres::Solve(so, &problem_, &ceres_summary_);
   if (step_below_std.converged && ceres_summary_.termination_type == ceres::USER_SUCCESS) {
     ceres_summary_.termination_type = ceres::CONVERGENCE;
@@ -126,6 +166,29 @@ void LeastSquares::solve() {
       << " of its statistical standard deviation, the Gauss-Newton step left by less than one.";
     ceres_summary_.message = m.str();
   }
+  throw_on_failure();
+}
+
+bool LeastSquares::solve_until_step_below(const Eigen::VectorXd& tolerance, int max_iterations) {
+  ceres::Solver::Options so = solver_options(options_);
+  so.max_num_iterations = max_iterations;
+  StepLeftBelow step_left(model_, x_, tolerance);
+  so.callbacks.push_back(&step_left);
+  ceres::Solve(so, &problem_, &ceres_summary_);
+  throw_on_failure();
+  if (!step_left.converged) return false;
+  // The step left is known: taking it costs nothing (a Gauss-Newton step, within the bounds).
+  const Layout& L = model_.layout();
+  for (FitUnknown u : L.unknowns) {
+    const int i = L.at(u);
+    const FitUnknownInfo& info = fit_unknown_info(u);
+    const double moved = x_[i] - step_left.last_left[i];
+    if (moved >= info.lower(options_) && moved <= info.upper(options_)) x_[i] = moved;
+  }
+  return true;
+}
+
+void LeastSquares::throw_on_failure() const {
   const ceres::TerminationType t = ceres_summary_.termination_type;
   if (t == ceres::FAILURE || t == ceres::USER_FAILURE)
     throw FitError("fit: the least squares failed (" + ceres_summary_.message + ")" +

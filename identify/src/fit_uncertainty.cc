@@ -72,10 +72,25 @@ Eigen::VectorXd measurement_shift(const std::string& name, double s, const FitMo
 
 struct BudgetContext {
   FitModel& model;
-  const std::vector<double>& x;
+  const std::vector<double>& x;  ///< the solution, internal units
+  const Eigen::VectorXd& unit;   ///< SI = x * unit
   const Linearised& lin;
   const Eigen::VectorXd& r;
 };
+
+// f(i) for i = 0 .. n-1 on the machine's cores.
+template <class F>
+void parallel_for(size_t n, F&& f) {
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t i = next++; i < n; i = next++) f(i);
+  };
+  const size_t threads = std::min<size_t>(n, std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+}
 
 // The residuals at x of each experiment (same track, options, layout and observation), run on
 // the machine's cores; a failed simulation leaves its entry empty and its message in *errors.
@@ -86,24 +101,16 @@ std::vector<Eigen::VectorXd> residuals_of(const std::vector<ancf::Experiment<Mod
   const size_t n = experiments.size();
   std::vector<Eigen::VectorXd> out(n);
   errors->assign(n, "");
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    for (size_t i = next++; i < n; i = next++) {
-      try {
-        Eigen::VectorXd r(c.r.size());
-        make_fit_model(experiments[i], c.model.track(), o, c.model.layout(), c.model.observation())
-            ->evaluate(c.x.data(), r.data(), nullptr, true);
-        out[i] = std::move(r);
-      } catch (const std::exception& e) {
-        (*errors)[i] = e.what();
-      }
+  parallel_for(n, [&](size_t i) {
+    try {
+      Eigen::VectorXd r(c.r.size());
+      make_fit_model(experiments[i], c.model.track(), o, c.model.layout(), c.model.observation())
+          ->evaluate(c.x.data(), r.data(), nullptr, true);
+      out[i] = std::move(r);
+    } catch (const std::exception& e) {
+      (*errors)[i] = e.what();
     }
-  };
-  const size_t threads = std::min<size_t>(n, std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+  });
   return out;
 }
 
@@ -169,13 +176,24 @@ void warn_time_step(double step_s, const UncertaintyBudget& b, std::vector<Warni
   });
 }
 
+// A structure input's two sides (+-1 standard uncertainty): the experiments and the linearised
+// shifts of the optimum (SI), which refit_structure_inputs() replaces by refits.
+template <class Model>
+struct StructureInput {
+  size_t component;  ///< its index in the budget
+  ancf::Experiment<Model> side[2];
+  Eigen::VectorXd shift[2];
+};
+
 // The refined mesh (one simulation) and every structure input with a tolerance (two: the central
-// difference over +-1 standard uncertainty), in parallel. A one-sided increment (Kragten's) was
-// tried: at a 0.5 % length tolerance its second-order term, projected on alpha, made alpha's
-// sensitivity to the length 2.5 times that of whole refits (the central one: within 12 %).
+// difference over +-1 standard uncertainty), in parallel, linearised; the inputs' sides into
+// *inputs_out for the refits. A one-sided increment (Kragten's) was tried: at a 0.5 % length
+// tolerance its second-order term, projected on alpha, made alpha's sensitivity to the length 2.5
+// times that of whole refits (the central one: within 12 %).
 template <class Model>
 void add_simulated_components(const ancf::Experiment<Model>& ex, const FitOptions& o, const BudgetContext& c,
-                              UncertaintyBudget* b, std::vector<Warning>* warnings) {
+                              UncertaintyBudget* b, std::vector<Warning>* warnings,
+                              std::vector<StructureInput<Model>>* inputs_out) {
   std::vector<ancf::Experiment<Model>> runs;
   std::vector<InputTolerance> inputs;
   if (o.uncertainty.refine_mesh) {
@@ -229,8 +247,88 @@ void add_simulated_components(const ancf::Experiment<Model>& ex, const FitOption
       b->not_included.push_back(inputs[i].name + ": the simulation failed at its tolerance (" + failed + ")");
       continue;
     }
-    b->components.push_back(
-        input_component(inputs[i], c.lin.shift(0.5 * (r[k] - r[k + 1])), "the experiment's " + inputs[i].name));
+    StructureInput<Model> in{b->components.size(), {runs[k], runs[k + 1]},
+                             {c.lin.shift(r[k] - c.r), c.lin.shift(r[k + 1] - c.r)}};
+    b->components.push_back(input_component(inputs[i], 0.5 * (in.shift[0] - in.shift[1]),
+                                            "the experiment's " + inputs[i].name + ", linearised"));
+    inputs_out->push_back(std::move(in));
+  }
+}
+
+// The optimum of the experiment e, refitted from the solution moved by `shift` (SI) until the
+// Gauss-Newton step left is below `tolerance` (SI): its shift from the solution (SI) and the
+// simulations it took. Throws what the fit throws.
+template <class Model>
+Eigen::VectorXd refitted_shift(const ancf::Experiment<Model>& e, const FitOptions& o, const BudgetContext& c,
+                               const Eigen::VectorXd& shift, const Eigen::VectorXd& tolerance, bool* converged,
+                               int* simulations) {
+  std::vector<double> x = c.x;
+  const Layout& L = c.model.layout();
+  for (FitUnknown u : L.unknowns) {  // the linearised start, within the unknown's bounds
+    const int i = L.at(u);
+    const FitUnknownInfo& info = fit_unknown_info(u);
+    const double moved = c.x[i] + shift[i] / c.unit[i];
+    if (moved >= info.lower(o) && moved <= info.upper(o)) x[i] = moved;
+  }
+  std::unique_ptr<FitModel> model = make_fit_model(e, c.model.track(), o, L, c.model.observation());
+  LeastSquares solver(*model, o, &x);
+  *converged = solver.solve_until_step_below(tolerance.cwiseQuotient(c.unit), o.uncertainty.refit_max_iterations);
+  *simulations = model->jet_simulations + model->double_simulations;
+  Eigen::VectorXd out(x.size());
+  for (Eigen::Index i = 0; i < out.size(); ++i) out[i] = (x[i] - c.x[i]) * c.unit[i];
+  return out;
+}
+
+// Each structure input's component as the half difference of its two sides' refits (in parallel),
+// stopped at refit_tolerance of the budget's linearised total. On a large release with the model off
+// the data the linearised shift can be far from the refit's (the least squares' curvature then has
+// a large part from the residuals, which the linearisation J^T J leaves out). A side whose refit fails
+// keeps the linearised component and says so; so does an input with a small share (kRefitShare).
+// Below this fraction of every unknown's total std, an input keeps its linearised component: were
+// a refit to double it, the total would grow by under 2 %.
+constexpr double kRefitShare = 0.1;
+
+template <class Model>
+void refit_structure_inputs(const FitOptions& o, const BudgetContext& c, const std::vector<StructureInput<Model>>& in,
+                            UncertaintyBudget* b) {
+  if (!(o.uncertainty.refit_tolerance > 0) || in.empty()) return;
+  const Eigen::VectorXd floor = Eigen::VectorXd::Constant(c.unit.size(), 1e-300);
+  const Eigen::VectorXd tolerance = (o.uncertainty.refit_tolerance * b->total()).cwiseMax(floor);
+  const Eigen::VectorXd total = b->total();
+  std::vector<size_t> refitted;  // the inputs that carry at least kRefitShare of some unknown's variance
+  for (size_t i = 0; i < in.size(); ++i)
+    if ((b->components[in[i].component].std.cwiseAbs().array() >= kRefitShare * total.array()).any())
+      refitted.push_back(i);
+  std::vector<Eigen::VectorXd> shift(2 * in.size());
+  std::vector<std::string> errors(shift.size());
+  std::vector<int> simulations(shift.size(), 0);
+  std::vector<char> converged(shift.size(), 0);
+  parallel_for(2 * refitted.size(), [&](size_t k) {
+    const size_t j = 2 * refitted[k / 2] + k % 2;
+    const StructureInput<Model>& s = in[j / 2];
+    try {
+      bool ok = false;
+      shift[j] = refitted_shift(s.side[j % 2], o, c, s.shift[j % 2], tolerance, &ok, &simulations[j]);
+      converged[j] = ok;
+    } catch (const std::exception& e) {
+      errors[j] = e.what();
+    }
+  });
+  for (size_t i : refitted) {
+    UncertaintyComponent& d = b->components[in[i].component];
+    const std::string& failed = errors[2 * i].empty() ? errors[2 * i + 1] : errors[2 * i];
+    const std::string what = "the experiment's " + d.name;
+    if (!failed.empty()) {
+      d.description = what + ", linearised (its refit failed: " + failed + ")";
+      continue;
+    }
+    d.std = 0.5 * (shift[2 * i] - shift[2 * i + 1]);
+    const int sims = simulations[2 * i] + simulations[2 * i + 1];
+    d.description = what + ", refitted at +-1 standard uncertainty (" + std::to_string(sims) + " simulations" +
+                    (converged[2 * i] && converged[2 * i + 1]
+                         ? ")"
+                         : "; stopped after " + std::to_string(o.uncertainty.refit_max_iterations) +
+                               " iterations before its tolerance)");
   }
 }
 
@@ -325,10 +423,12 @@ void add_uncertainty_budget(const ancf::Experiment<Model>& ex, const FitOptions&
   if (!lin.ok()) return;
   UncertaintyBudget b;
   for (const FitParameter& p : s->parameters) b.parameters.push_back(p.name);
-  const BudgetContext c{model, x, lin, r};
+  const BudgetContext c{model, x, unit, lin, r};
   if (!add_statistical(o, c, *s, &b)) return;
-  add_simulated_components(ex, o, c, &b, &s->warnings);
+  std::vector<StructureInput<Model>> inputs;
+  add_simulated_components(ex, o, c, &b, &s->warnings, &inputs);
   add_measurement_components(o, c, &b);
+  refit_structure_inputs(o, c, inputs, &b);
   warn_time_step(ex.simulation.integrator.step_s, b, &s->warnings);
   apply_totals(b, s);
   s->uncertainty = std::move(b);

@@ -79,6 +79,9 @@ void FitOptions::validate() const {
     bad("max_relative_std and alpha_std_floor_per_s must be positive");
   if (!(max_unexplained_share > 0.0 && max_unexplained_share <= 1.0)) bad("max_unexplained_share must be in (0, 1]");
   if (!(max_damping_ratio > 0.0)) bad("max_damping_ratio must be positive");
+  if (!(uncertainty.refit_tolerance >= 0.0 && uncertainty.refit_tolerance < 1.0))
+    bad("uncertainty.refit_tolerance must be in [0, 1)");
+  if (uncertainty.refit_max_iterations < 1) bad("uncertainty.refit_max_iterations must be at least 1");
   try {
     uncertainty.tolerances.validate();
   } catch (const std::invalid_argument& e) {

@@ -53,6 +53,12 @@ BENCHMARK_TEMPLATE(BM_Simulation6sJet, 4)->Unit(benchmark::kMillisecond);
 
 // The whole fit (E and alpha; estimates, least squares, covariance), 0.1 mm noise, start E +20 %,
 // alpha 0.
+// The budget's components, each with how it was had.
+void print_budget(const identify::FitSummary& s) {
+  for (const identify::UncertaintyComponent& c : s.uncertainty.components)
+    std::fprintf(stderr, "  %-18s %s\n", c.name.c_str(), c.description.c_str());
+}
+
 void BM_PaperCaseFit(benchmark::State& state) {
   const ancf::BeamExperiment truth = identify::testing::paper_case(8, 6.0);
   const identify::MeasuredPath track = identify::testing::synthetic_track(truth, 250, 6.0, 0.0, 1e-4, 2026);
@@ -66,6 +72,7 @@ void BM_PaperCaseFit(benchmark::State& state) {
                                   // with GCC) left garbage in it
   }
   std::fprintf(stderr, "paper-case fit: %s\n", s.brief_report().c_str());
+  print_budget(s);
   state.counters["iterations"] = s.iterations;
   state.counters["double_sims"] = s.double_simulations;
   state.counters["jet_sims"] = s.jet_simulations;
@@ -88,6 +95,7 @@ void BM_PaperPlateFit3D(benchmark::State& state) {
   }
   std::fprintf(stderr, "paper-plate 3D fit: %s\n  E error %+.4f %%, alpha error %+.3f %%\n", s.brief_report().c_str(),
                100.0 * (s.youngs_modulus_pa / 2e11 - 1.0), 100.0 * (s.alpha_per_s / 0.05 - 1.0));
+  print_budget(s);
   state.counters["iterations"] = s.iterations;
   state.counters["double_sims"] = s.double_simulations;
   state.counters["jet_sims"] = s.jet_simulations;

@@ -99,6 +99,42 @@ TEST(FitUncertainty, InputSensitivitiesMatchWholeRefits) {
   EXPECT_GT(s.youngs_modulus_std_pa, 10 * s.uncertainty.white_noise_std[0]);
 }
 
+TEST(FitUncertainty, InputSensitivitiesMatchWholeRefitsOnALargeReleaseWithTheModelOff) {
+  // The paper's large release (straight, under gravity) from a 16-element beam whose length,
+  // diameter, density and tip mass are off the nominal by about their tolerances, fitted with the
+  // nominal 8-element model: the residuals at the optimum are five times the noise, and the least
+  // squares' curvature has a large part from them that the linearisation J^T J leaves out. There the
+  // linearised components were wrong (alpha's sensitivity to the diameter -1.4e-4 1/s against the
+  // refits' +2.0e-5, and the coverage study's large releases had E's 30-45 % small); the budget's
+  // refits must match whole refits, within the same bounds as above.
+  ancf::BeamExperiment truth = testing::paper_case(16, 6.0);
+  truth.structure.length_m *= 1 - 1e-3;
+  truth.structure.section = ancf::CrossSection::circle(1e-3 * (1 + 2e-3));
+  truth.structure.density_kg_m3 *= 1 + 5e-3;
+  truth.structure.tip_body->mass_kg *= 1 - 1e-3;
+  truth.structure.youngs_modulus_pa = 1.95e11;
+  truth.structure.damping.alpha_per_s = 0.1;
+  const MeasuredPath track = testing::synthetic_track(truth, 200.0, 6.0, 0.0, 1e-4, 5);
+  const ancf::BeamExperiment nominal = testing::paper_case(8, 6.0);
+  FitOptions o = exact_inputs();
+  o.uncertainty.tolerances.length_m = 4e-4;
+  o.uncertainty.tolerances.diameter_m = 2e-6;
+  const FitSummary s = fit(nominal, track, o);
+  ASSERT_TRUE(s.trusted()) << s.brief_report();
+  ASSERT_GT(s.rms_residual_m, 4e-4) << "the model must be off the data (the noise is 1e-4 m)";
+  auto refit_spec = [&](const std::string& input, double delta) {
+    ancf::BeamExperiment e = nominal;
+    perturb_spec(&e.structure, input, delta);
+    return fit(e, track, without_budget());
+  };
+  auto both = [](const FitSummary& p, const FitSummary& m) {
+    return Refits{p.youngs_modulus_pa, m.youngs_modulus_pa, p.alpha_per_s, m.alpha_per_s};
+  };
+  expect_matches(s, "diameter_m", both(refit_spec("diameter_m", 2e-6), refit_spec("diameter_m", -2e-6)));
+  if (!testing::sanitized())
+    expect_matches(s, "length_m", both(refit_spec("length_m", 4e-4), refit_spec("length_m", -4e-4)));
+}
+
 TEST(FitUncertainty, DiscretisationMatchesARefitOnTheRefinedMesh) {
   // A track from a 16-element beam fitted with 4 elements: the component (one linearised step on
   // 8 elements) against the 8-element refit, within 10 % (the linearisation of a 0.1 % shift).

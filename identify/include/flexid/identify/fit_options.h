@@ -75,6 +75,13 @@ struct FitOptions {
     /// leaves them out of the budget (and lists them as not included): the measurement's inputs and
     /// the statistical part need no simulation.
     bool structure_inputs = true;
+    /// The structure inputs' components are refits: from the solution moved by the linearised shift,
+    /// the least squares on the experiment with the input at +-1 standard uncertainty, stopped when the
+    /// Gauss-Newton step left is below this fraction of every unknown's linearised total, that step
+    /// then taken (each side costs one Jet simulation besides the double one; more where the shift is
+    /// nonlinear, as on a large release with the model off the data). 0: the linearised shift alone.
+    double refit_tolerance = 0.05;
+    int refit_max_iterations = 10;  ///< per side; a refit stopped by it says so in its description
     SpecTolerances tolerances;  ///< the type B inputs (not given: the defaults of tolerances.h)
     int bandwidth = -1;         ///< the robust covariance's lag window [samples]; < 0: chosen from the data
   } uncertainty;

@@ -14,7 +14,8 @@
 //     uncertainty_budget: true # the budget of every estimate (docs/uncertainty.md)
 //     refine_mesh: true        # its discretisation component (one simulation of a mesh twice as fine)
 //     refine_step: true        # its time-step component (one simulation at half the step)
-//     structure_inputs: true   # its structure inputs' components (two simulations each)
+//     structure_inputs: true   # its structure inputs' components (two simulations each, then refits)
+//     refit_tolerance: 0.05    # those refits stop at this share of each linearised total (0: no refits)
 #include "fit_yaml.h"
 
 #include <algorithm>
@@ -55,7 +56,8 @@ FitFlag fit_option_flag(const std::string& option) {
 void read_fit_section(const YamlSection& top, identify::FitOptions* o) {
   std::vector<std::string> keys = fit_unknown_options();
   for (const char* k : {"initial_time_shift_s", "max_time_shift_s", "loss", "loss_scale_m", "max_iterations",
-                        "step_tolerance_of_std", "estimates", "uncertainty_budget", "refine_mesh", "refine_step", "structure_inputs"})
+                        "step_tolerance_of_std", "estimates", "uncertainty_budget", "refine_mesh", "refine_step", "structure_inputs",
+                        "refit_tolerance"})
     keys.push_back(k);
   const auto fit = top.optional_section("fit", keys);
   if (!fit) return;
@@ -76,6 +78,7 @@ void read_fit_section(const YamlSection& top, identify::FitOptions* o) {
   o->uncertainty.refine_mesh = fit->boolean_or("refine_mesh", o->uncertainty.refine_mesh);
   o->uncertainty.refine_step = fit->boolean_or("refine_step", o->uncertainty.refine_step);
   o->uncertainty.structure_inputs = fit->boolean_or("structure_inputs", o->uncertainty.structure_inputs);
+  o->uncertainty.refit_tolerance = fit->non_negative_or("refit_tolerance", o->uncertainty.refit_tolerance);
   try {
     o->validate();
   } catch (const std::exception& e) {

@@ -1,4 +1,5 @@
 // Stage 3 of the fit: the least squares (Ceres), and the covariance of its solution.
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <vector>
@@ -96,15 +97,19 @@ class StepBelowStd : public ceres::IterationCallback {
 };
 
 // Ceres's iteration callback for LeastSquares::solve_until_step_below: at the start point and after
-// every successful step, converged when the Gauss-Newton step left is below the tolerance.
+// every successful step, converged when the Gauss-Newton step left is below the tolerance (an
+// unknown on a bound that the step would leave it through counts as there: it cannot move).
 class StepLeftBelow : public ceres::IterationCallback {
  public:
-  StepLeftBelow(FitModel& model, const std::vector<double>& x, const Eigen::VectorXd& tolerance)
-      : model_(model), x_(x), tolerance_(tolerance) {}
+  StepLeftBelow(FitModel& model, const std::vector<double>& x, const Eigen::VectorXd& tolerance,
+                const Eigen::VectorXd& lower, const Eigen::VectorXd& upper)
+      : model_(model), x_(x), tolerance_(tolerance), lower_(lower), upper_(upper) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
     if (it.iteration > 0 && !it.step_is_successful) return ceres::SOLVER_CONTINUE;
     Eigen::VectorXd left, var;
     if (!gauss_newton_step_left(model_, x_, &left, &var)) return ceres::SOLVER_CONTINUE;
+    for (Eigen::Index i = 0; i < left.size(); ++i)
+      if ((x_[i] <= lower_[i] && left[i] > 0) || (x_[i] >= upper_[i] && left[i] < 0)) left[i] = 0.0;
     if (!(left.cwiseAbs().array() < tolerance_.array()).all()) return ceres::SOLVER_CONTINUE;
     converged = true;
     last_left = left;
@@ -116,7 +121,7 @@ class StepLeftBelow : public ceres::IterationCallback {
  private:
   FitModel& model_;
   const std::vector<double>& x_;
-  Eigen::VectorXd tolerance_;
+  Eigen::VectorXd tolerance_, lower_, upper_;
 };
 
 }  // namespace
@@ -172,19 +177,19 @@ void LeastSquares::solve() {
 bool LeastSquares::solve_until_step_below(const Eigen::VectorXd& tolerance, int max_iterations) {
   ceres::Solver::Options so = solver_options(options_);
   so.max_num_iterations = max_iterations;
-  StepLeftBelow step_left(model_, x_, tolerance);
+  const Layout& L = model_.layout();
+  Eigen::VectorXd lower(L.n), upper(L.n);
+  for (FitUnknown u : L.unknowns) {
+    lower[L.at(u)] = fit_unknown_info(u).lower(options_);
+    upper[L.at(u)] = fit_unknown_info(u).upper(options_);
+  }
+  StepLeftBelow step_left(model_, x_, tolerance, lower, upper);
   so.callbacks.push_back(&step_left);
   ceres::Solve(so, &problem_, &ceres_summary_);
   throw_on_failure();
   if (!step_left.converged) return false;
   // The step left is known: taking it costs nothing (a Gauss-Newton step, within the bounds).
-  const Layout& L = model_.layout();
-  for (FitUnknown u : L.unknowns) {
-    const int i = L.at(u);
-    const FitUnknownInfo& info = fit_unknown_info(u);
-    const double moved = x_[i] - step_left.last_left[i];
-    if (moved >= info.lower(options_) && moved <= info.upper(options_)) x_[i] = moved;
-  }
+  for (int i = 0; i < L.n; ++i) x_[i] = std::clamp(x_[i] - step_left.last_left[i], lower[i], upper[i]);
   return true;
 }
 

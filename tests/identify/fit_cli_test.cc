@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -126,6 +127,38 @@ TEST_F(FitCli, StepToleranceOnTrackedFootageStopsNearCeresOwnOptimum) {
     const std::string sd = std::string(u) == "alpha_per_s" ? "alpha_std_per_s" : "youngs_modulus_std_pa";
     EXPECT_LT(std::abs(stopped[u].get<double>() - own[u].get<double>()), 0.05 * own[sd].get<double>()) << u;
   }
+}
+
+// fit.refit_tolerance: by default the structure inputs that carry a tenth of a total are refitted
+// (their description says so and how many simulations it took); 0 leaves every one linearised, and
+// a share of 1 or more is bad input.
+TEST_F(FitCli, RefitToleranceChoosesRefitsOrTheLinearisedInputs) {
+  const std::string trk = track_csv(truth_track(testing::sanitized() ? 0.3 : 1.5));
+  auto descriptions = [&](const std::string& name, const std::string& fit_section) {
+    const Result r = run("fit " + write(name + ".yaml", kExperiment + fit_section) + " " + trk + " -o " +
+                         path(name + ".json"));
+    EXPECT_EQ(r.code, 0) << r.err;
+    std::ifstream in(path(name + ".json"));
+    std::vector<std::string> out;
+    const nlohmann::json j = nlohmann::json::parse(in);
+    for (const auto& c : j["uncertainty"]["youngs_modulus_pa"]["components"])
+      if (c["description"].get<std::string>().rfind("the experiment's ", 0) == 0)
+        out.push_back(c["description"].get<std::string>());
+    return out;
+  };
+  const std::vector<std::string> refitted = descriptions("default", "");
+  ASSERT_FALSE(refitted.empty());
+  EXPECT_TRUE(std::any_of(refitted.begin(), refitted.end(), [](const std::string& d) {
+    return d.find("refitted at +-1 standard uncertainty (") != std::string::npos;
+  }));
+  for (const std::string& d : descriptions("linearised", "fit: {refit_tolerance: 0}\n"))
+    EXPECT_NE(d.find(", linearised"), std::string::npos) << d;
+  const Result bad = run("fit " + write("bad.yaml", std::string(kExperiment) + "fit: {refit_tolerance: 1.5}\n") + " " +
+                         trk + " -o " + path("bad.json"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(lines(bad.err), 1) << bad.err;
+  EXPECT_NE(bad.err.find("refit_tolerance"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(path("bad.json")));
 }
 
 // A fit stopped after one iteration: FIT.json is written with the reason, and the exit code is 3

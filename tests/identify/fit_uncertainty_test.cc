@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "fit_test_util.h"
+#include "plate_test_util.h"
 #include "flexid/identify/fit.h"
 
 namespace flexid::identify {
@@ -133,6 +134,32 @@ TEST(FitUncertainty, InputSensitivitiesMatchWholeRefitsOnALargeReleaseWithTheMod
   expect_matches(s, "diameter_m", both(refit_spec("diameter_m", 2e-6), refit_spec("diameter_m", -2e-6)));
   if (!testing::sanitized())
     expect_matches(s, "length_m", both(refit_spec("length_m", 4e-4), refit_spec("length_m", -4e-4)));
+}
+
+TEST(FitUncertainty, PlateInputSensitivitiesMatchWholeRefits) {
+  // The plate's own inputs (thickness, width) through the same refits: a 3D track from a 4 x 2 plate
+  // 1 % thicker than the nominal, fitted with the nominal 2 x 1 model (off the data by its mesh and
+  // its thickness), against whole refits, within the bounds above.
+  if (testing::sanitized()) GTEST_SKIP() << "Release only (five plate fits)";
+  ancf::PlateExperiment truth = testing::paper_plate(4, 2);
+  truth.structure.thickness_m *= 1.01;
+  const MeasuredPath track = testing::synthetic_plate_track(truth, 250, 1.5, 1e-4, 7);
+  const ancf::PlateExperiment nominal = testing::paper_plate(2, 1);
+  FitOptions o = exact_inputs();
+  o.uncertainty.tolerances.thickness_m = 4e-6;
+  o.uncertainty.tolerances.width_m = 1e-3;
+  const FitSummary s = fit(nominal, track, o);
+  ASSERT_TRUE(s.trusted()) << s.brief_report();
+  auto refit_spec = [&](const std::string& input, double delta) {
+    ancf::PlateExperiment e = nominal;
+    perturb_spec(&e.structure, input, delta);
+    return fit(e, track, without_budget());
+  };
+  auto both = [](const FitSummary& p, const FitSummary& m) {
+    return Refits{p.youngs_modulus_pa, m.youngs_modulus_pa, p.alpha_per_s, m.alpha_per_s};
+  };
+  expect_matches(s, "thickness_m", both(refit_spec("thickness_m", 4e-6), refit_spec("thickness_m", -4e-6)));
+  expect_matches(s, "width_m", both(refit_spec("width_m", 1e-3), refit_spec("width_m", -1e-3)));
 }
 
 TEST(FitUncertainty, DiscretisationMatchesARefitOnTheRefinedMesh) {

@@ -279,53 +279,64 @@ Eigen::VectorXd refitted_shift(const ancf::Experiment<Model>& e, const FitOption
   return out;
 }
 
-// Each structure input's component as the half difference of its two sides' refits (in parallel),
-// stopped at refit_tolerance of the budget's linearised total. On a large release with the model off
-// the data the linearised shift can be far from the refit's (the least squares' curvature then has
-// a large part from the residuals, which the linearisation J^T J leaves out). A side whose refit fails
-// keeps the linearised component and says so; so does an input with a small share (kRefitShare).
 // Below this fraction of every unknown's total std, an input keeps its linearised component: were
 // a refit to double it, the total would grow by under 2 %.
 constexpr double kRefitShare = 0.1;
 
+// One side's refit: its shift of the optimum (SI), or the error that stopped it.
+struct Refit {
+  Eigen::VectorXd shift;
+  std::string error;
+  int simulations = 0;
+  bool converged = false;
+};
+
+// The refits of both sides of the inputs `which` (in parallel), to `tolerance` (SI).
+template <class Model>
+std::vector<Refit> refit_sides(const FitOptions& o, const BudgetContext& c, const std::vector<StructureInput<Model>>& in,
+                               const std::vector<size_t>& which, const Eigen::VectorXd& tolerance) {
+  std::vector<Refit> out(2 * which.size());
+  parallel_for(out.size(), [&](size_t k) {
+    const StructureInput<Model>& s = in[which[k / 2]];
+    try {
+      out[k].shift = refitted_shift(s.side[k % 2], o, c, s.shift[k % 2], tolerance, &out[k].converged,
+                                    &out[k].simulations);
+    } catch (const std::exception& e) {
+      out[k].error = e.what();
+    }
+  });
+  return out;
+}
+
+// Each structure input's component as the half difference of its two sides' refits, stopped at
+// refit_tolerance of the budget's linearised total. On a large release with the model off the data
+// the linearised shift can be far from the refit's (the least squares' curvature then has a large
+// part from the residuals, which the linearisation J^T J leaves out). A side whose refit fails keeps
+// the linearised component and says so; so does an input with a small share (kRefitShare).
 template <class Model>
 void refit_structure_inputs(const FitOptions& o, const BudgetContext& c, const std::vector<StructureInput<Model>>& in,
                             UncertaintyBudget* b) {
   if (!(o.uncertainty.refit_tolerance > 0) || in.empty()) return;
-  const Eigen::VectorXd floor = Eigen::VectorXd::Constant(c.unit.size(), 1e-300);
-  const Eigen::VectorXd tolerance = (o.uncertainty.refit_tolerance * b->total()).cwiseMax(floor);
   const Eigen::VectorXd total = b->total();
-  std::vector<size_t> refitted;  // the inputs that carry at least kRefitShare of some unknown's variance
+  std::vector<size_t> which;
   for (size_t i = 0; i < in.size(); ++i)
     if ((b->components[in[i].component].std.cwiseAbs().array() >= kRefitShare * total.array()).any())
-      refitted.push_back(i);
-  std::vector<Eigen::VectorXd> shift(2 * in.size());
-  std::vector<std::string> errors(shift.size());
-  std::vector<int> simulations(shift.size(), 0);
-  std::vector<char> converged(shift.size(), 0);
-  parallel_for(2 * refitted.size(), [&](size_t k) {
-    const size_t j = 2 * refitted[k / 2] + k % 2;
-    const StructureInput<Model>& s = in[j / 2];
-    try {
-      bool ok = false;
-      shift[j] = refitted_shift(s.side[j % 2], o, c, s.shift[j % 2], tolerance, &ok, &simulations[j]);
-      converged[j] = ok;
-    } catch (const std::exception& e) {
-      errors[j] = e.what();
-    }
-  });
-  for (size_t i : refitted) {
-    UncertaintyComponent& d = b->components[in[i].component];
-    const std::string& failed = errors[2 * i].empty() ? errors[2 * i + 1] : errors[2 * i];
+      which.push_back(i);
+  const Eigen::VectorXd tolerance =
+      (o.uncertainty.refit_tolerance * total).cwiseMax(Eigen::VectorXd::Constant(total.size(), 1e-300));
+  const std::vector<Refit> r = refit_sides(o, c, in, which, tolerance);
+  for (size_t k = 0; k < which.size(); ++k) {
+    UncertaintyComponent& d = b->components[in[which[k]].component];
+    const Refit &plus = r[2 * k], &minus = r[2 * k + 1];
     const std::string what = "the experiment's " + d.name;
-    if (!failed.empty()) {
-      d.description = what + ", linearised (its refit failed: " + failed + ")";
+    if (!plus.error.empty() || !minus.error.empty()) {
+      d.description = what + ", linearised (its refit failed: " + (plus.error.empty() ? minus.error : plus.error) + ")";
       continue;
     }
-    d.std = 0.5 * (shift[2 * i] - shift[2 * i + 1]);
-    const int sims = simulations[2 * i] + simulations[2 * i + 1];
-    d.description = what + ", refitted at +-1 standard uncertainty (" + std::to_string(sims) + " simulations" +
-                    (converged[2 * i] && converged[2 * i + 1]
+    d.std = 0.5 * (plus.shift - minus.shift);
+    d.description = what + ", refitted at +-1 standard uncertainty (" +
+                    std::to_string(plus.simulations + minus.simulations) + " simulations" +
+                    (plus.converged && minus.converged
                          ? ")"
                          : "; stopped after " + std::to_string(o.uncertainty.refit_max_iterations) +
                                " iterations before its tolerance)");

@@ -38,10 +38,15 @@ double component(const FitSummary& s, const std::string& name, const std::string
   return c ? c->std[s.uncertainty.index(parameter)] : NAN;
 }
 
-MeasuredPath transformed(MeasuredPath m, double time_factor, double scale) {
+// The track with its times scaled, its coordinates scaled, turned by `angle` about z and moved by
+// `dy` along y: what a frame rate, a calibration scale, angle and origin off by that much give.
+MeasuredPath transformed(MeasuredPath m, double time_factor, double scale, double angle = 0.0, double dy = 0.0) {
   for (double& t : m.t_s) t *= time_factor;
-  for (double& x : m.x_m) x *= scale;
-  for (double& y : m.y_m) y *= scale;
+  for (size_t k = 0; k < m.size(); ++k) {
+    const double x = scale * m.x_m[k], y = scale * m.y_m[k];
+    m.x_m[k] = std::cos(angle) * x - std::sin(angle) * y;
+    m.y_m[k] = std::sin(angle) * x + std::cos(angle) * y + dy;
+  }
   return m;
 }
 
@@ -49,16 +54,16 @@ struct Refits {
   double e_plus, e_minus, a_plus, a_minus;
 };
 
-// Checks a component of E and alpha against half the difference of the refits at +- its tolerance.
-void expect_matches(const FitSummary& s, const std::string& name, const Refits& r) {
+// Checks a component of E and alpha against half the difference of the refits at +- its tolerance:
+// 5 % (the refits' nonlinearity over +-1 sigma and their convergence), plus 1e5 Pa and 2e-6 1/s
+// (1e-4 of the smallest ones checked), plus of_total times the parameter's total std.
+void expect_matches(const FitSummary& s, const std::string& name, const Refits& r, double of_total = 0.0) {
   const double de = 0.5 * (r.e_plus - r.e_minus), da = 0.5 * (r.a_plus - r.a_minus);
   const double ce = component(s, name, "youngs_modulus_pa"), ca = component(s, name, "alpha_per_s");
   std::printf("  %-12s E: budget %+.4e Pa, refits %+.4e Pa;  alpha: budget %+.3e, refits %+.3e 1/s\n", name.c_str(),
               ce, de, ca, da);
-  // First-order sensitivities against the secant of two refits: 5 % (the refits' nonlinearity over
-  // +-1 sigma and their convergence), plus 1e5 Pa and 2e-6 1/s (1e-4 of the smallest ones checked).
-  EXPECT_NEAR(ce, de, 0.05 * std::abs(de) + 1e5) << name;
-  EXPECT_NEAR(ca, da, 0.05 * std::abs(da) + 2e-6) << name;
+  EXPECT_NEAR(ce, de, 0.05 * std::abs(de) + 1e5 + of_total * s.youngs_modulus_std_pa) << name;
+  EXPECT_NEAR(ca, da, 0.05 * std::abs(da) + 2e-6 + of_total * s.alpha_std_per_s) << name;
 }
 
 TEST(FitUncertainty, InputSensitivitiesMatchWholeRefits) {
@@ -74,6 +79,8 @@ TEST(FitUncertainty, InputSensitivitiesMatchWholeRefits) {
   t.tip_mass_kg = 2e-5;
   t.frame_rate = 1e-3;
   t.scale = 2e-3;
+  t.angle_rad = 2e-3;
+  t.origin_m = 2e-4;
   const FitSummary s = fit(truth, track, o);
   ASSERT_TRUE(s.trusted()) << s.brief_report();
   auto refit_spec = [&](const std::string& input, double delta) {
@@ -81,8 +88,8 @@ TEST(FitUncertainty, InputSensitivitiesMatchWholeRefits) {
     perturb_spec(&e.structure, input, delta);
     return fit(e, track, without_budget());
   };
-  auto refit_track = [&](double time_factor, double scale) {
-    return fit(truth, transformed(track, time_factor, scale), without_budget());
+  auto refit_track = [&](double time_factor, double scale, double angle = 0.0, double dy = 0.0) {
+    return fit(truth, transformed(track, time_factor, scale, angle, dy), without_budget());
   };
   auto both = [](const FitSummary& p, const FitSummary& m) {
     return Refits{p.youngs_modulus_pa, m.youngs_modulus_pa, p.alpha_per_s, m.alpha_per_s};
@@ -92,6 +99,8 @@ TEST(FitUncertainty, InputSensitivitiesMatchWholeRefits) {
   if (!testing::sanitized()) {
     expect_matches(s, "tip_mass_kg", both(refit_spec("tip_mass_kg", 2e-5), refit_spec("tip_mass_kg", -2e-5)));
     expect_matches(s, "frame_rate", both(refit_track(1 + 1e-3, 1.0), refit_track(1 - 1e-3, 1.0)));
+    expect_matches(s, "angle_rad", both(refit_track(1.0, 1.0, 2e-3), refit_track(1.0, 1.0, -2e-3)));
+    expect_matches(s, "origin_y_m", both(refit_track(1.0, 1.0, 0.0, 2e-4), refit_track(1.0, 1.0, 0.0, -2e-4)));
   }
   expect_matches(s, "scale", both(refit_track(1.0, 1 + 2e-3), refit_track(1.0, 1 - 2e-3)));
   // The total is the root-sum-square of the components, and the inputs dominate the white noise.
@@ -107,7 +116,9 @@ TEST(FitUncertainty, InputSensitivitiesMatchWholeRefitsOnALargeReleaseWithTheMod
   // squares' curvature has a large part from them that the linearisation J^T J leaves out. There the
   // linearised components were wrong (alpha's sensitivity to the diameter -1.4e-4 1/s against the
   // refits' +2.0e-5, and the coverage study's large releases had E's 30-45 % small); the budget's
-  // refits must match whole refits, within the same bounds as above.
+  // refits must match whole refits, within the same bounds as above plus 1 % of the total: an input
+  // under a tenth of every total keeps its linearised component (the density here: alpha's 1.5e-5
+  // against the refits' 2.2e-5 1/s, 0.4 % of alpha's total 1.6e-3).
   ancf::BeamExperiment truth = testing::paper_case(16, 6.0);
   truth.structure.length_m *= 1 - 1e-3;
   truth.structure.section = ancf::CrossSection::circle(1e-3 * (1 + 2e-3));
@@ -120,6 +131,8 @@ TEST(FitUncertainty, InputSensitivitiesMatchWholeRefitsOnALargeReleaseWithTheMod
   FitOptions o = exact_inputs();
   o.uncertainty.tolerances.length_m = 4e-4;
   o.uncertainty.tolerances.diameter_m = 2e-6;
+  o.uncertainty.tolerances.density_kg_m3 = 40;
+  o.uncertainty.tolerances.tip_offset_m = 5e-4;
   const FitSummary s = fit(nominal, track, o);
   ASSERT_TRUE(s.trusted()) << s.brief_report();
   ASSERT_GT(s.rms_residual_m, 4e-4) << "the model must be off the data (the noise is 1e-4 m)";
@@ -131,9 +144,15 @@ TEST(FitUncertainty, InputSensitivitiesMatchWholeRefitsOnALargeReleaseWithTheMod
   auto both = [](const FitSummary& p, const FitSummary& m) {
     return Refits{p.youngs_modulus_pa, m.youngs_modulus_pa, p.alpha_per_s, m.alpha_per_s};
   };
-  expect_matches(s, "diameter_m", both(refit_spec("diameter_m", 2e-6), refit_spec("diameter_m", -2e-6)));
-  if (!testing::sanitized())
-    expect_matches(s, "length_m", both(refit_spec("length_m", 4e-4), refit_spec("length_m", -4e-4)));
+  const double of_total = 0.01;
+  std::printf("  totals: E %.4e Pa, alpha %.3e 1/s\n", s.youngs_modulus_std_pa, s.alpha_std_per_s);
+  expect_matches(s, "diameter_m", both(refit_spec("diameter_m", 2e-6), refit_spec("diameter_m", -2e-6)), of_total);
+  if (testing::sanitized()) return;  // ~10 s a refit there
+  expect_matches(s, "length_m", both(refit_spec("length_m", 4e-4), refit_spec("length_m", -4e-4)), of_total);
+  expect_matches(s, "density_kg_m3", both(refit_spec("density_kg_m3", 40), refit_spec("density_kg_m3", -40)),
+                 of_total);
+  expect_matches(s, "tip_offset_n_m", both(refit_spec("tip_offset_n_m", 5e-4), refit_spec("tip_offset_n_m", -5e-4)),
+                 of_total);
 }
 
 TEST(FitUncertainty, PlateInputSensitivitiesMatchWholeRefits) {

@@ -119,6 +119,7 @@ TEST(FitUncertainty, InputSensitivitiesMatchWholeRefitsOnALargeReleaseWithTheMod
   // refits must match whole refits, within the same bounds as above plus 1 % of the total: an input
   // under a tenth of every total keeps its linearised component (the density here: alpha's 1.5e-5
   // against the refits' 2.2e-5 1/s, 0.4 % of alpha's total 1.6e-3).
+  if (testing::sanitized()) GTEST_SKIP() << "Release only (200 s there; the refits run in the test above)";
   ancf::BeamExperiment truth = testing::paper_case(16, 6.0);
   truth.structure.length_m *= 1 - 1e-3;
   truth.structure.section = ancf::CrossSection::circle(1e-3 * (1 + 2e-3));
@@ -147,7 +148,6 @@ TEST(FitUncertainty, InputSensitivitiesMatchWholeRefitsOnALargeReleaseWithTheMod
   const double of_total = 0.01;
   std::printf("  totals: E %.4e Pa, alpha %.3e 1/s\n", s.youngs_modulus_std_pa, s.alpha_std_per_s);
   expect_matches(s, "diameter_m", both(refit_spec("diameter_m", 2e-6), refit_spec("diameter_m", -2e-6)), of_total);
-  if (testing::sanitized()) return;  // ~10 s a refit there
   expect_matches(s, "length_m", both(refit_spec("length_m", 4e-4), refit_spec("length_m", -4e-4)), of_total);
   expect_matches(s, "density_kg_m3", both(refit_spec("density_kg_m3", 40), refit_spec("density_kg_m3", -40)),
                  of_total);

@@ -147,6 +147,7 @@ FitSummary fit_with_continuation(const ancf::Experiment<Model>& ex, const Measur
     take_fitted_values(s, &start, &stage);
   }
   stage.uncertainty = o.uncertainty;
+  stage.continuation_window_s = window;  // the budget's refits follow the same windows
   FitSummary out = fit_whole_track(start, track, stage, obs);
   report_whole_continuation(ex, o, std::move(log), doubles, jets, failed, &out);
   out.warnings.insert(out.warnings.begin(), fallbacks.begin(), fallbacks.end());

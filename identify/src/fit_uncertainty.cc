@@ -255,9 +255,25 @@ void add_simulated_components(const ancf::Experiment<Model>& ex, const FitOption
   }
 }
 
+// The least squares of experiment e on `track` from *x (internal units) until the Gauss-Newton step
+// left is below `tolerance` (SI); adds its simulations to *simulations. True when it stopped so.
+template <class Model>
+bool refit_from(const ancf::Experiment<Model>& e, const MeasuredPath& track, const FitOptions& o,
+                const BudgetContext& c, const Eigen::VectorXd& tolerance, std::vector<double>* x, int* simulations) {
+  std::unique_ptr<FitModel> model = make_fit_model(e, track, o, c.model.layout(), c.model.observation());
+  LeastSquares solver(*model, o, x);
+  const bool ok = solver.solve_until_step_below(tolerance.cwiseQuotient(c.unit), o.uncertainty.refit_max_iterations);
+  *simulations += model->jet_simulations + model->double_simulations;
+  return ok;
+}
+
 // The optimum of the experiment e, refitted from the solution moved by `shift` (SI) until the
 // Gauss-Newton step left is below `tolerance` (SI): its shift from the solution (SI) and the
-// simulations it took. Throws what the fit throws.
+// simulations it took. A track longer than the fit's continuation allows in one stage is refitted
+// on the same windows first (the first continuation_window_s, then twice as long...): over many
+// periods the linearised start can be off by tens of degrees of phase, from where the whole track's
+// least squares creeps (the 60 s track of BM_LongTrackFit: three sides stopped after 10 iterations).
+// Throws what the fit throws.
 template <class Model>
 Eigen::VectorXd refitted_shift(const ancf::Experiment<Model>& e, const FitOptions& o, const BudgetContext& c,
                                const Eigen::VectorXd& shift, const Eigen::VectorXd& tolerance, bool* converged,
@@ -270,10 +286,13 @@ Eigen::VectorXd refitted_shift(const ancf::Experiment<Model>& e, const FitOption
     const double moved = c.x[i] + shift[i] / c.unit[i];
     if (moved >= info.lower(o) && moved <= info.upper(o)) x[i] = moved;
   }
-  std::unique_ptr<FitModel> model = make_fit_model(e, c.model.track(), o, L, c.model.observation());
-  LeastSquares solver(*model, o, &x);
-  *converged = solver.solve_until_step_below(tolerance.cwiseQuotient(c.unit), o.uncertainty.refit_max_iterations);
-  *simulations = model->jet_simulations + model->double_simulations;
+  const MeasuredPath& track = c.model.track();
+  const double window = o.continuation_window_s, span = track.t_s.back() - track.t_s.front();
+  *simulations = 0;
+  if (window > 0.0 && span > 1.5 * window)
+    for (double w = window; w < span / 1.5; w *= 2.0)
+      refit_from(e, samples_until(track, track.t_s.front() + w), o, c, tolerance, &x, simulations);
+  *converged = refit_from(e, track, o, c, tolerance, &x, simulations);
   Eigen::VectorXd out(x.size());
   for (Eigen::Index i = 0; i < out.size(); ++i) out[i] = (x[i] - c.x[i]) * c.unit[i];
   return out;
@@ -315,7 +334,7 @@ std::vector<Refit> refit_sides(const FitOptions& o, const BudgetContext& c, cons
 // the linearised component and says so; so does an input with a small share (kRefitShare).
 template <class Model>
 void refit_structure_inputs(const FitOptions& o, const BudgetContext& c, const std::vector<StructureInput<Model>>& in,
-                            UncertaintyBudget* b) {
+                            UncertaintyBudget* b, std::vector<Warning>* warnings) {
   if (!(o.uncertainty.refit_tolerance > 0) || in.empty()) return;
   const Eigen::VectorXd total = b->total();
   std::vector<size_t> which;
@@ -334,12 +353,17 @@ void refit_structure_inputs(const FitOptions& o, const BudgetContext& c, const s
       continue;
     }
     d.std = 0.5 * (plus.shift - minus.shift);
+    const bool converged = plus.converged && minus.converged;
+    const std::string stopped =
+        "stopped after " + std::to_string(o.uncertainty.refit_max_iterations) + " iterations before its tolerance";
     d.description = what + ", refitted at +-1 standard uncertainty (" +
                     std::to_string(plus.simulations + minus.simulations) + " simulations" +
-                    (plus.converged && minus.converged
-                         ? ")"
-                         : "; stopped after " + std::to_string(o.uncertainty.refit_max_iterations) +
-                               " iterations before its tolerance)");
+                    (converged ? ")" : "; " + stopped + ")");
+    if (!converged)
+      warnings->push_back({"refit_not_converged", Severity::kWarning,
+                           "the budget's refit of " + d.name + " " + stopped +
+                               " (fit.refit_tolerance): its component, and the totals, may be off",
+                           d.name});
   }
 }
 
@@ -439,7 +463,7 @@ void add_uncertainty_budget(const ancf::Experiment<Model>& ex, const FitOptions&
   std::vector<StructureInput<Model>> inputs;
   add_simulated_components(ex, o, c, &b, &s->warnings, &inputs);
   add_measurement_components(o, c, &b);
-  refit_structure_inputs(o, c, inputs, &b);
+  refit_structure_inputs(o, c, inputs, &b, &s->warnings);
   warn_time_step(ex.simulation.integrator.step_s, b, &s->warnings);
   apply_totals(b, s);
   s->uncertainty = std::move(b);

@@ -66,8 +66,10 @@ void BM_PaperCaseFit(benchmark::State& state) {
   start.structure.youngs_modulus_pa *= 1.2;
   start.structure.damping.alpha_per_s = 0.0;
   identify::FitSummary s;
+  identify::FitOptions o;
+  if (state.range(0) == 0) o.uncertainty.refit_tolerance = 0.0;  // the structure inputs linearised
   for (auto _ : state) {
-    s = identify::fit(start, track);
+    s = identify::fit(start, track, o);
     benchmark::DoNotOptimize(s);  // the whole summary: DoNotOptimize of one double member ("+m,r"
                                   // with GCC) left garbage in it
   }
@@ -78,7 +80,8 @@ void BM_PaperCaseFit(benchmark::State& state) {
   state.counters["jet_sims"] = s.jet_simulations;
   state.counters["converged"] = s.converged;
 }
-BENCHMARK(BM_PaperCaseFit)->Unit(benchmark::kSecond)->Iterations(1);
+// Argument 1: the whole budget; 0: its structure inputs linearised (fit.refit_tolerance 0).
+BENCHMARK(BM_PaperCaseFit)->Arg(1)->Arg(0)->Unit(benchmark::kSecond)->Iterations(1);
 
 // The plate's fit (E and alpha from x, y, z; estimates, least squares, covariance), 0.1 mm noise,
 // start E +15 %, alpha 0; truth alpha 0.05 /s.
@@ -89,8 +92,10 @@ void BM_PaperPlateFit3D(benchmark::State& state) {
   start.structure.material = ancf::PlateMaterial::isotropic(2.3e11, 0.3);
   start.structure.damping.alpha_per_s = 0.0;
   identify::FitSummary s;
+  identify::FitOptions o;
+  if (state.range(0) == 0) o.uncertainty.refit_tolerance = 0.0;
   for (auto _ : state) {
-    s = identify::fit(start, track);
+    s = identify::fit(start, track, o);
     benchmark::DoNotOptimize(s);
   }
   std::fprintf(stderr, "paper-plate 3D fit: %s\n  E error %+.4f %%, alpha error %+.3f %%\n", s.brief_report().c_str(),
@@ -101,7 +106,7 @@ void BM_PaperPlateFit3D(benchmark::State& state) {
   state.counters["jet_sims"] = s.jet_simulations;
   state.counters["converged"] = s.converged;
 }
-BENCHMARK(BM_PaperPlateFit3D)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_PaperPlateFit3D)->Arg(1)->Arg(0)->Unit(benchmark::kSecond)->Iterations(1);
 
 // A long record: the paper's beam at 1000 fps for `seconds` (60 s: 60 001 samples), the truth on 16
 // elements (the fit's model has 8), 0.1 mm noise, start E +20 %, alpha 0; the whole fit with its
@@ -124,6 +129,7 @@ void BM_LongTrackFit(benchmark::State& state) {
   std::fprintf(stderr, "%.0f s fit: E %.6e +- %.3e Pa (truth 2e11 on 16 elements), alpha %.5f +- %.5f 1/s (0.02)\n  %s\n",
                seconds, s.youngs_modulus_pa, s.youngs_modulus_std_pa, s.alpha_per_s, s.alpha_std_per_s,
                s.brief_report().c_str());
+  print_budget(s);
   state.counters["samples"] = static_cast<double>(n);
   state.counters["iterations"] = s.iterations;
   state.counters["double_sims"] = s.double_simulations;

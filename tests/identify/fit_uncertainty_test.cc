@@ -66,6 +66,22 @@ void expect_matches(const FitSummary& s, const std::string& name, const Refits& 
   EXPECT_NEAR(ca, da, 0.05 * std::abs(da) + 2e-6 + of_total * s.alpha_std_per_s) << name;
 }
 
+Refits refits_of(const FitSummary& plus, const FitSummary& minus) {
+  return Refits{plus.youngs_modulus_pa, minus.youngs_modulus_pa, plus.alpha_per_s, minus.alpha_per_s};
+}
+
+// A structure input's component against the refits of `nominal` with the input at +-delta.
+template <class Experiment>
+void expect_refits_match(const FitSummary& s, const Experiment& nominal, const MeasuredPath& track,
+                         const std::string& input, double delta, double of_total = 0.0) {
+  auto refit = [&](double d) {
+    Experiment e = nominal;
+    perturb_spec(&e.structure, input, d);
+    return fit(e, track, without_budget());
+  };
+  expect_matches(s, input, refits_of(refit(delta), refit(-delta)), of_total);
+}
+
 TEST(FitUncertainty, InputSensitivitiesMatchWholeRefits) {
   // Damped enough (alpha 0.3 1/s: the amplitude falls by 36 % in 3 s) for alpha to be determined
   // well below its sensitivities.
@@ -83,26 +99,18 @@ TEST(FitUncertainty, InputSensitivitiesMatchWholeRefits) {
   t.origin_m = 2e-4;
   const FitSummary s = fit(truth, track, o);
   ASSERT_TRUE(s.trusted()) << s.brief_report();
-  auto refit_spec = [&](const std::string& input, double delta) {
-    ancf::BeamExperiment e = truth;
-    perturb_spec(&e.structure, input, delta);
-    return fit(e, track, without_budget());
-  };
   auto refit_track = [&](double time_factor, double scale, double angle = 0.0, double dy = 0.0) {
     return fit(truth, transformed(track, time_factor, scale, angle, dy), without_budget());
   };
-  auto both = [](const FitSummary& p, const FitSummary& m) {
-    return Refits{p.youngs_modulus_pa, m.youngs_modulus_pa, p.alpha_per_s, m.alpha_per_s};
-  };
-  expect_matches(s, "length_m", both(refit_spec("length_m", 4e-4), refit_spec("length_m", -4e-4)));
+  expect_refits_match(s, truth, track, "length_m", 4e-4);
   // The sanitized build checks one simulated and one measurement input (each refit is ~10 s there).
   if (!testing::sanitized()) {
-    expect_matches(s, "tip_mass_kg", both(refit_spec("tip_mass_kg", 2e-5), refit_spec("tip_mass_kg", -2e-5)));
-    expect_matches(s, "frame_rate", both(refit_track(1 + 1e-3, 1.0), refit_track(1 - 1e-3, 1.0)));
-    expect_matches(s, "angle_rad", both(refit_track(1.0, 1.0, 2e-3), refit_track(1.0, 1.0, -2e-3)));
-    expect_matches(s, "origin_y_m", both(refit_track(1.0, 1.0, 0.0, 2e-4), refit_track(1.0, 1.0, 0.0, -2e-4)));
+    expect_refits_match(s, truth, track, "tip_mass_kg", 2e-5);
+    expect_matches(s, "frame_rate", refits_of(refit_track(1 + 1e-3, 1.0), refit_track(1 - 1e-3, 1.0)));
+    expect_matches(s, "angle_rad", refits_of(refit_track(1.0, 1.0, 2e-3), refit_track(1.0, 1.0, -2e-3)));
+    expect_matches(s, "origin_y_m", refits_of(refit_track(1.0, 1.0, 0.0, 2e-4), refit_track(1.0, 1.0, 0.0, -2e-4)));
   }
-  expect_matches(s, "scale", both(refit_track(1.0, 1 + 2e-3), refit_track(1.0, 1 - 2e-3)));
+  expect_matches(s, "scale", refits_of(refit_track(1.0, 1 + 2e-3), refit_track(1.0, 1 - 2e-3)));
   // The total is the root-sum-square of the components, and the inputs dominate the white noise.
   const Eigen::VectorXd total = s.uncertainty.total();
   EXPECT_DOUBLE_EQ(s.youngs_modulus_std_pa, total[0]);
@@ -137,22 +145,12 @@ TEST(FitUncertainty, InputSensitivitiesMatchWholeRefitsOnALargeReleaseWithTheMod
   const FitSummary s = fit(nominal, track, o);
   ASSERT_TRUE(s.trusted()) << s.brief_report();
   ASSERT_GT(s.rms_residual_m, 4e-4) << "the model must be off the data (the noise is 1e-4 m)";
-  auto refit_spec = [&](const std::string& input, double delta) {
-    ancf::BeamExperiment e = nominal;
-    perturb_spec(&e.structure, input, delta);
-    return fit(e, track, without_budget());
-  };
-  auto both = [](const FitSummary& p, const FitSummary& m) {
-    return Refits{p.youngs_modulus_pa, m.youngs_modulus_pa, p.alpha_per_s, m.alpha_per_s};
-  };
   const double of_total = 0.01;
   std::printf("  totals: E %.4e Pa, alpha %.3e 1/s\n", s.youngs_modulus_std_pa, s.alpha_std_per_s);
-  expect_matches(s, "diameter_m", both(refit_spec("diameter_m", 2e-6), refit_spec("diameter_m", -2e-6)), of_total);
-  expect_matches(s, "length_m", both(refit_spec("length_m", 4e-4), refit_spec("length_m", -4e-4)), of_total);
-  expect_matches(s, "density_kg_m3", both(refit_spec("density_kg_m3", 40), refit_spec("density_kg_m3", -40)),
-                 of_total);
-  expect_matches(s, "tip_offset_n_m", both(refit_spec("tip_offset_n_m", 5e-4), refit_spec("tip_offset_n_m", -5e-4)),
-                 of_total);
+  expect_refits_match(s, nominal, track, "diameter_m", 2e-6, of_total);
+  expect_refits_match(s, nominal, track, "length_m", 4e-4, of_total);
+  expect_refits_match(s, nominal, track, "density_kg_m3", 40, of_total);
+  expect_refits_match(s, nominal, track, "tip_offset_n_m", 5e-4, of_total);
 }
 
 TEST(FitUncertainty, PlateInputSensitivitiesMatchWholeRefits) {
@@ -169,16 +167,8 @@ TEST(FitUncertainty, PlateInputSensitivitiesMatchWholeRefits) {
   o.uncertainty.tolerances.width_m = 1e-3;
   const FitSummary s = fit(nominal, track, o);
   ASSERT_TRUE(s.trusted()) << s.brief_report();
-  auto refit_spec = [&](const std::string& input, double delta) {
-    ancf::PlateExperiment e = nominal;
-    perturb_spec(&e.structure, input, delta);
-    return fit(e, track, without_budget());
-  };
-  auto both = [](const FitSummary& p, const FitSummary& m) {
-    return Refits{p.youngs_modulus_pa, m.youngs_modulus_pa, p.alpha_per_s, m.alpha_per_s};
-  };
-  expect_matches(s, "thickness_m", both(refit_spec("thickness_m", 4e-6), refit_spec("thickness_m", -4e-6)));
-  expect_matches(s, "width_m", both(refit_spec("width_m", 1e-3), refit_spec("width_m", -1e-3)));
+  expect_refits_match(s, nominal, track, "thickness_m", 4e-6);
+  expect_refits_match(s, nominal, track, "width_m", 1e-3);
 }
 
 TEST(FitUncertainty, DiscretisationMatchesARefitOnTheRefinedMesh) {

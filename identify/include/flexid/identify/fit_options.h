@@ -71,17 +71,18 @@ struct FitOptions {
     /// The time-step component: the residuals re-evaluated with half the simulation step (fixed
     /// steps, as the fit's) at the solution. Costs one simulation at twice the steps.
     bool refine_step = true;
-    /// The structure's inputs (length, section, density, tip body) by two simulations each; false
-    /// leaves them out of the budget (and lists them as not included): the measurement's inputs and
-    /// the statistical part need no simulation.
+    /// The structure's inputs (length, section, density, tip body): two simulations each, then the
+    /// refits below; false leaves them out of the budget (and lists them as not included): the
+    /// measurement's inputs and the statistical part need no simulation.
     bool structure_inputs = true;
     /// The structure inputs' components are refits: from the solution moved by the linearised shift,
     /// the least squares on the experiment with the input at +-1 standard uncertainty, stopped when the
     /// Gauss-Newton step left is below this fraction of every unknown's linearised total, that step
     /// then taken (each side costs one Jet simulation besides the double one; more where the shift is
     /// nonlinear, as on a large release with the model off the data). 0: the linearised shift alone.
+    /// On a track the fit takes in continuation stages, the refits follow the same windows.
     double refit_tolerance = 0.05;
-    int refit_max_iterations = 10;  ///< per side; a refit stopped by it says so in its description
+    int refit_max_iterations = 10;  ///< per side and window; stopped by it: a refit_not_converged warning
     SpecTolerances tolerances;  ///< the type B inputs (not given: the defaults of tolerances.h)
     int bandwidth = -1;         ///< the robust covariance's lag window [samples]; < 0: chosen from the data
   } uncertainty;

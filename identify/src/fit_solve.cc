@@ -187,7 +187,8 @@ bool LeastSquares::solve_until_step_below(const Eigen::VectorXd& tolerance, int 
   so.callbacks.push_back(&step_left);
   ceres::Solve(so, &problem_, &ceres_summary_);
   throw_on_failure();
-  if (!step_left.converged) return false;
+  // Ceres's own tolerances may end it first: converged too, without a step left to take.
+  if (!step_left.converged) return ceres_summary_.termination_type == ceres::CONVERGENCE;
   // The step left is known: taking it costs nothing (a Gauss-Newton step, within the bounds).
   for (int i = 0; i < L.n; ++i) x_[i] = std::clamp(x_[i] - step_left.last_left[i], lower[i], upper[i]);
   return true;

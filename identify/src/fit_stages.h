@@ -52,7 +52,7 @@ class LeastSquares {
   /// The uncertainty budget's warm-started refit: solves from *x until the Gauss-Newton step left at
   /// the current point, (J^T J)^-1 J^T r, is below `tolerance` (internal units) in every unknown,
   /// checked from the start point on, for at most max_iterations; then takes that step. True when
-  /// it stopped so; throws FitError as solve().
+  /// it stopped so or Ceres's own tolerances ended it; throws FitError as solve().
   bool solve_until_step_below(const Eigen::VectorXd& tolerance, int max_iterations);
   const ceres::Solver::Summary& summary() const { return ceres_summary_; }
   /// (J^T J)^-1 at *x by ceres::Covariance (dense SVD), in internal units; false when rank-deficient.

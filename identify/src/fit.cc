@@ -114,9 +114,8 @@ template <class Model>
 FitSummary fit_with_continuation(const ancf::Experiment<Model>& ex, const MeasuredPath& track, const FitOptions& o,
                                  const Observation& obs) {
   o.validate();
-  const double window = o.continuation_window_s;
-  const double span = track.size() > 1 ? track.t_s.back() - track.t_s.front() : 0.0;
-  if (!(window > 0.0) || span <= 1.5 * window) return fit_whole_track(ex, track, o, obs);
+  const std::vector<double> windows = continuation_windows(track, o.continuation_window_s);
+  if (windows.empty()) return fit_whole_track(ex, track, o, obs);
   const auto t_start = Clock::now();
   ancf::Experiment<Model> start = ex;
   FitOptions stage = o;
@@ -125,7 +124,7 @@ FitSummary fit_with_continuation(const ancf::Experiment<Model>& ex, const Measur
   std::vector<std::string> log;
   std::vector<Warning> fallbacks;  // the first stage's starting estimates' caveats
   int doubles = 0, jets = 0, failed = 0;
-  for (double w = window; w < span / 1.5; w *= 2.0) {
+  for (double w : windows) {
     FitSummary s;
     try {
       s = fit_whole_track(start, samples_until(track, track.t_s[0] + w), stage, obs);
@@ -147,7 +146,7 @@ FitSummary fit_with_continuation(const ancf::Experiment<Model>& ex, const Measur
     take_fitted_values(s, &start, &stage);
   }
   stage.uncertainty = o.uncertainty;
-  stage.continuation_window_s = window;  // the budget's refits follow the same windows
+  stage.continuation_window_s = o.continuation_window_s;  // the budget's refits follow the same windows
   FitSummary out = fit_whole_track(start, track, stage, obs);
   report_whole_continuation(ex, o, std::move(log), doubles, jets, failed, &out);
   out.warnings.insert(out.warnings.begin(), fallbacks.begin(), fallbacks.end());

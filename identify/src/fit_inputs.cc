@@ -33,6 +33,23 @@ void check_fit_inputs(const MeasuredPath& track, const FitOptions& options, cons
                                 std::to_string(L.n) + " unknowns");
 }
 
+std::vector<double> continuation_windows(const MeasuredPath& track, double window_s) {
+  const double span = track.size() > 1 ? track.t_s.back() - track.t_s.front() : 0.0;
+  std::vector<double> out;
+  if (!(window_s > 0.0) || span <= 1.5 * window_s) return out;
+  for (double w = window_s; w < span / 1.5; w *= 2.0) out.push_back(w);
+  return out;
+}
+
+void unknown_bounds(const Layout& L, const FitOptions& o, Eigen::VectorXd* lower, Eigen::VectorXd* upper) {
+  lower->resize(L.n);
+  upper->resize(L.n);
+  for (FitUnknown u : L.unknowns) {
+    (*lower)[L.at(u)] = fit_unknown_info(u).lower(o);
+    (*upper)[L.at(u)] = fit_unknown_info(u).upper(o);
+  }
+}
+
 MeasuredPath samples_until(const MeasuredPath& track, double t_end) {
   MeasuredPath p;
   auto keep = [&](const std::vector<double>& from, std::vector<double>& to, size_t k) {

@@ -132,12 +132,11 @@ LeastSquares::LeastSquares(FitModel& model, const FitOptions& o, std::vector<dou
   if (o.loss == FitOptions::Loss::kHuber) loss = new ceres::HuberLoss(o.loss_scale_m);
   if (o.loss == FitOptions::Loss::kCauchy) loss = new ceres::CauchyLoss(o.loss_scale_m);
   problem_.AddResidualBlock(new SimulationCost(&model_), loss, x_.data());
-  const Layout& L = model_.layout();
-  for (FitUnknown u : L.unknowns) {
-    const FitUnknownInfo& info = fit_unknown_info(u);
-    const double lo = info.lower(o), hi = info.upper(o);
-    if (std::isfinite(lo)) problem_.SetParameterLowerBound(x_.data(), L.at(u), lo);
-    if (std::isfinite(hi)) problem_.SetParameterUpperBound(x_.data(), L.at(u), hi);
+  Eigen::VectorXd lower, upper;
+  unknown_bounds(model_.layout(), o, &lower, &upper);
+  for (int i = 0; i < model_.layout().n; ++i) {
+    if (std::isfinite(lower[i])) problem_.SetParameterLowerBound(x_.data(), i, lower[i]);
+    if (std::isfinite(upper[i])) problem_.SetParameterUpperBound(x_.data(), i, upper[i]);
   }
 }
 
@@ -177,12 +176,8 @@ void LeastSquares::solve() {
 bool LeastSquares::solve_until_step_below(const Eigen::VectorXd& tolerance, int max_iterations) {
   ceres::Solver::Options so = solver_options(options_);
   so.max_num_iterations = max_iterations;
-  const Layout& L = model_.layout();
-  Eigen::VectorXd lower(L.n), upper(L.n);
-  for (FitUnknown u : L.unknowns) {
-    lower[L.at(u)] = fit_unknown_info(u).lower(options_);
-    upper[L.at(u)] = fit_unknown_info(u).upper(options_);
-  }
+  Eigen::VectorXd lower, upper;
+  unknown_bounds(model_.layout(), options_, &lower, &upper);
   StepLeftBelow step_left(model_, x_, tolerance, lower, upper);
   so.callbacks.push_back(&step_left);
   ceres::Solve(so, &problem_, &ceres_summary_);
@@ -190,7 +185,8 @@ bool LeastSquares::solve_until_step_below(const Eigen::VectorXd& tolerance, int 
   // Ceres's own tolerances may end it first: converged too, without a step left to take.
   if (!step_left.converged) return ceres_summary_.termination_type == ceres::CONVERGENCE;
   // The step left is known: taking it costs nothing (a Gauss-Newton step, within the bounds).
-  for (int i = 0; i < L.n; ++i) x_[i] = std::clamp(x_[i] - step_left.last_left[i], lower[i], upper[i]);
+  for (Eigen::Index i = 0; i < lower.size(); ++i)
+    x_[i] = std::clamp(x_[i] - step_left.last_left[i], lower[i], upper[i]);
   return true;
 }
 

@@ -24,6 +24,13 @@ void check_fit_inputs(const MeasuredPath& track, const FitOptions& options, cons
 /// The track's samples with t <= t_end (every coordinate it has).
 MeasuredPath samples_until(const MeasuredPath& track, double t_end);
 
+/// The continuation's windows before the whole track (FitOptions::continuation_window_s): w, 2w,
+/// 4w, ... each shorter than the track's span / 1.5; none when w is 0 or the span is at most 1.5 w.
+std::vector<double> continuation_windows(const MeasuredPath& track, double window_s);
+
+/// Every unknown's bounds (fit_unknowns.h) in internal units, in the layout's order (+-inf: none).
+void unknown_bounds(const Layout& layout, const FitOptions& options, Eigen::VectorXd* lower, Eigen::VectorXd* upper);
+
 /// Which part of the track the estimates run on, and the coordinate they follow.
 struct EstimationWindow {
   int coordinate = 1;           ///< the measured coordinate that moves most (by variance)

@@ -279,19 +279,16 @@ Eigen::VectorXd refitted_shift(const ancf::Experiment<Model>& e, const FitOption
                                const Eigen::VectorXd& shift, const Eigen::VectorXd& tolerance, bool* converged,
                                int* simulations) {
   std::vector<double> x = c.x;
-  const Layout& L = c.model.layout();
-  for (FitUnknown u : L.unknowns) {  // the linearised start, within the unknown's bounds
-    const int i = L.at(u);
-    const FitUnknownInfo& info = fit_unknown_info(u);
+  Eigen::VectorXd lower, upper;
+  unknown_bounds(c.model.layout(), o, &lower, &upper);
+  for (size_t i = 0; i < x.size(); ++i) {  // the linearised start, within the unknown's bounds
     const double moved = c.x[i] + shift[i] / c.unit[i];
-    if (moved >= info.lower(o) && moved <= info.upper(o)) x[i] = moved;
+    if (moved >= lower[i] && moved <= upper[i]) x[i] = moved;
   }
   const MeasuredPath& track = c.model.track();
-  const double window = o.continuation_window_s, span = track.t_s.back() - track.t_s.front();
   *simulations = 0;
-  if (window > 0.0 && span > 1.5 * window)
-    for (double w = window; w < span / 1.5; w *= 2.0)
-      refit_from(e, samples_until(track, track.t_s.front() + w), o, c, tolerance, &x, simulations);
+  for (double w : continuation_windows(track, o.continuation_window_s))
+    refit_from(e, samples_until(track, track.t_s.front() + w), o, c, tolerance, &x, simulations);
   *converged = refit_from(e, track, o, c, tolerance, &x, simulations);
   Eigen::VectorXd out(x.size());
   for (Eigen::Index i = 0; i < out.size(); ++i) out[i] = (x[i] - c.x[i]) * c.unit[i];

@@ -51,14 +51,14 @@ void BM_Simulation6sJet(benchmark::State& state) {
 BENCHMARK_TEMPLATE(BM_Simulation6sJet, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_Simulation6sJet, 4)->Unit(benchmark::kMillisecond);
 
-// The whole fit (E and alpha; estimates, least squares, covariance), 0.1 mm noise, start E +20 %,
-// alpha 0.
 // The budget's components, each with how it was had.
 void print_budget(const identify::FitSummary& s) {
   for (const identify::UncertaintyComponent& c : s.uncertainty.components)
     std::fprintf(stderr, "  %-18s %s\n", c.name.c_str(), c.description.c_str());
 }
 
+// The whole fit (E and alpha; estimates, least squares, covariance), 0.1 mm noise, start E +20 %,
+// alpha 0.
 void BM_PaperCaseFit(benchmark::State& state) {
   const ancf::BeamExperiment truth = identify::testing::paper_case(8, 6.0);
   const identify::MeasuredPath track = identify::testing::synthetic_track(truth, 250, 6.0, 0.0, 1e-4, 2026);

@@ -151,8 +151,9 @@ TEST_F(FitCli, RefitToleranceChoosesRefitsOrTheLinearisedInputs) {
   EXPECT_TRUE(std::any_of(refitted.begin(), refitted.end(), [](const std::string& d) {
     return d.find("refitted at +-1 standard uncertainty (") != std::string::npos;
   }));
-  for (const std::string& d : descriptions("linearised", "fit: {refit_tolerance: 0}\n"))
-    EXPECT_NE(d.find(", linearised"), std::string::npos) << d;
+  const std::vector<std::string> linearised = descriptions("linearised", "fit: {refit_tolerance: 0}\n");
+  EXPECT_EQ(linearised.size(), refitted.size());
+  for (const std::string& d : linearised) EXPECT_NE(d.find(", linearised"), std::string::npos) << d;
   const Result bad = run("fit " + write("bad.yaml", std::string(kExperiment) + "fit: {refit_tolerance: 1.5}\n") + " " +
                          trk + " -o " + path("bad.json"));
   EXPECT_EQ(bad.code, 2);

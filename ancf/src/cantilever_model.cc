@@ -104,18 +104,22 @@ BandedMatrix CantileverModel::mass_matrix(const Eigen::VectorXd& q, double tip_m
 }
 
 void CantileverModel::iteration_matrix(const Eigen::VectorXd& q, double c_m, double c_d, double c_k,
-                                       const Parameters<double>& p, double load_factor, BandedMatrix* S) const {
+                                       const Parameters<double>& p, double load_factor, BeamTangentCache* cache,
+                                       BandedMatrix* S) const {
   S->assign_scaled(mass_, c_m + c_d * p.alpha_per_s);
   const double ck = c_k * p.stiffness_factor + c_d * p.beta_s * p.stiffness_factor;
+  const bool cached = cache && cache->valid && cache->q.size() == q.size() && cache->q == q;
+  if (cache) cache->valid = false;
   if (ck != 0.0) {
     Vector8<double> qe;
     Matrix8<double> ke;
     for (int k = 0; k < spec_.elements; ++k) {
-      element_.elastic_forces(element_coordinates<double>(q, k), &qe, &ke);
+      if (!cached) element_.elastic_forces(element_coordinates<double>(q, k), &qe, &ke);
+      const Matrix8<double>& kk = cached ? cache->stiffness[static_cast<size_t>(k)] : ke;
       const int first = k == 0 ? 4 : 0;  // the clamp's rows are not unknowns
       const int offset = 4 * (k - 1);
       for (int j = first; j < 8; ++j)
-        for (int i = first; i < 8; ++i) (*S)(offset + i, offset + j) += ck * ke(i, j);
+        for (int i = first; i < 8; ++i) (*S)(offset + i, offset + j) += ck * kk(i, j);
     }
   }
   if (tip_) {
@@ -192,6 +196,23 @@ void CantileverModel::elastic_forces(const VectorX<T>& q, VectorX<T>* Q, BandedM
 template <typename T>
 void CantileverModel::residual(const VectorX<T>& q, const VectorX<T>& v, const VectorX<T>& a, const Parameters<T>& p,
                                double load_factor, const Eigen::Vector2d& tip_force_n, VectorX<T>* r) const {
+  residual_and_tangents(q, v, a, p, load_factor, tip_force_n, r, nullptr);
+}
+
+void CantileverModel::residual_with_tangents(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                             const Eigen::VectorXd& a, const Parameters<double>& p,
+                                             BeamTangentCache* cache, Eigen::VectorXd* r) const {
+  cache->stiffness.resize(static_cast<size_t>(spec_.elements));
+  residual_and_tangents(q, v, a, p, 1.0, Eigen::Vector2d::Zero(), r, &cache->stiffness);
+  cache->q = q;
+  cache->valid = true;
+}
+
+template <typename T>
+void CantileverModel::residual_and_tangents(const VectorX<T>& q, const VectorX<T>& v, const VectorX<T>& a,
+                                            const Parameters<T>& p, double load_factor,
+                                            const Eigen::Vector2d& tip_force_n, VectorX<T>* r,
+                                            std::vector<Matrix8<double>>* tangents) const {
   const int n = num_dofs();
   r->setZero(n);
   // Elastic forces and, when beta is in use, the stiffness-proportional damping beta K(q) v.
@@ -200,7 +221,10 @@ void CantileverModel::residual(const VectorX<T>& q, const VectorX<T>& v, const V
   Matrix8<T> ke;
   for (int k = 0; k < spec_.elements; ++k) {
     const Vector8<T> e = element_coordinates(q, k);
-    element_.elastic_forces(e, &qe, stiffness_damping ? &ke : nullptr);
+    element_.elastic_forces(e, &qe, stiffness_damping || tangents ? &ke : nullptr);
+    if constexpr (kIsPlainScalar<T>) {
+      if (tangents) (*tangents)[static_cast<size_t>(k)] = ke;
+    }
     const int first = k == 0 ? 4 : 0;
     const int offset = 4 * (k - 1);
     Vector8<T> f = p.stiffness_factor * qe;

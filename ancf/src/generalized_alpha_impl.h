@@ -14,14 +14,6 @@
 
 namespace flexid::ancf {
 
-namespace detail {
-inline void clear_value_part(double&) {}
-template <typename Jet>
-void clear_value_part(Jet& x) {
-  x.a = 0.0;
-}
-}  // namespace detail
-
 template <typename System, typename T>
 GeneralizedAlpha<System, T>::GeneralizedAlpha(const System& system, const Parameters<T>& parameters, const IntegratorOptions& options)
     : sys_(system), p_(parameters), opt_(options), S_(system.make_matrix()) {
@@ -55,10 +47,13 @@ void GeneralizedAlpha<System, T>::initialize(const State<T>& s0) {
   if constexpr (!kIsPlainScalar<T>) {
     // The residual is linear in a with the matrix just factorised, but its T parts (a tip mass
     // factor in M(q)) are not in that matrix: refine so that the derivative parts of a0 converge.
+    // The value parts are the double run's: only the derivative parts are corrected.
     for (int it = 0; it < 3; ++it) {
       sys_.residual(state_.q, state_.v, a_, p_, &r_);
       ++summary_.residual_evaluations;
+      ++summary_.jet_residual_evaluations;
       solve_in_place(r_);
+      for (Eigen::Index i = 0; i < r_.size(); ++i) r_[i].a = 0.0;
       a_ -= r_;
     }
   }
@@ -148,7 +143,6 @@ void GeneralizedAlpha<System, T>::run_until(double t_end, const Observer& observ
 
 template <typename System, typename T>
 bool GeneralizedAlpha<System, T>::advance(double h, double error_limit, std::string* why) {
-  const double cq = h * h * beta_ * da_, cv = h * gamma_ * da_;
   if (h != factor_step_) factor_valid_ = false;
   if (h != acc_step_) {
     // The algorithmic acceleration leads the true one by a fixed fraction of the step
@@ -161,94 +155,27 @@ bool GeneralizedAlpha<System, T>::advance(double h, double error_limit, std::str
   q_base_ = state_.q + h * state_.v + (h * h * (0.5 - beta_)) * acc_;
   v_base_ = state_.v + (h * (1.0 - gamma_)) * acc_;
   acc_base_ = (af_ * a_ - am_ * acc_) / (1.0 - am_);
-  const Eigen::VectorXd& scale = sys_.coordinate_scale();
+  if constexpr (!kIsPlainScalar<T>) {
+    qd_base_ = values_of(q_base_);
+    vd_base_ = values_of(v_base_);
+    accd_base_ = values_of(acc_base_);
+  }
   bool try_stale = opt_.reuse_factorization && !opt_.refactor_every_step && factor_valid_ &&
                    steps_until_stale_try_ <= 0;
   if (steps_until_stale_try_ > 0) --steps_until_stale_try_;
   for (int attempt = 0; attempt < 2; ++attempt) {
     const bool full_newton = attempt == 1 || !opt_.reuse_factorization;
-    bool need_factor = full_newton || !try_stale;
     bool refactored = false;
-    a1_ = a_;  // predictor: the last acceleration
-    double last_err = 0.0;
-    bool ok = false;
-    for (int it = 0; it < opt_.max_newton_iterations; ++it) {
+    if (newton(h, full_newton, /*need_factor=*/full_newton || !try_stale, &refactored)) {
+      if constexpr (!kIsPlainScalar<T>) {
+        a1_ = a_;  // the derivative parts' predictor: the last acceleration's
+        for (Eigen::Index i = 0; i < a1_.size(); ++i) a1_[i].a = a1d_[i];
+        converge_derivatives(h);
+      }
       acc1_ = acc_base_ + da_ * a1_;
       q1_ = q_base_ + (h * h * beta_) * acc1_;
       v1_ = v_base_ + (h * gamma_) * acc1_;
-      const bool factor_now = need_factor || full_newton;
-      // The step's first matrix may reuse cached tangent parts; later ones are exact.
-      if (factor_now) begin_tangent(/*exact=*/full_newton || it > 0);
-      if constexpr (kIsPlainScalar<T> && detail::HasResidualWithTangents<System>::value) {
-        if (factor_now) {
-          sys_.residual_with_tangents(q1_, v1_, a1_, p_, &cache_, &r_);
-        } else {
-          sys_.residual(q1_, v1_, a1_, p_, &r_);
-        }
-      } else {
-        sys_.residual(q1_, v1_, a1_, p_, &r_);
-      }
-      ++summary_.residual_evaluations;
-      if (!all_finite_vector(r_)) break;
-      last_residual_ = 0.0;
-      for (Eigen::Index i = 0; i < r_.size(); ++i) last_residual_ = std::max(last_residual_, std::abs(value_of(r_[i])));
-      if (factor_now) {
-        form_and_factor(values_of_cheap(q1_), 1.0, cv, cq);
-        factor_step_ = h;
-        need_factor = false;
-        refactored = true;
-      }
-      solve_in_place(r_);
-      a1_ -= r_;
-      ++summary_.newton_iterations;
-      // Every decision reads value parts only, so a ceres::Jet run takes the double run's iterations.
-      double err = 0.0;
-      for (Eigen::Index i = 0; i < r_.size(); ++i)
-        err = std::max(err, cq * std::abs(value_of(r_[i])) / (opt_.tolerance * scale[i]));
-      if (!std::isfinite(err)) break;
-      const double theta = it > 0 ? err / last_err : 1.0;
-      if (err <= 1.0 || (it > 0 && theta < 1.0 && err * theta / (1.0 - theta) <= 1.0)) {
-        if constexpr (!kIsPlainScalar<T>) converge_derivatives(h);
-        acc1_ = acc_base_ + da_ * a1_;
-        q1_ = q_base_ + (h * h * beta_) * acc1_;
-        v1_ = v_base_ + (h * gamma_) * acc1_;
-        summary_.max_correction = std::max(summary_.max_correction, err);
-        ok = true;
-        break;
-      }
-      if (it > 0 && theta > opt_.slow_contraction) need_factor = true;
-      last_err = err;
-    }
-    if (ok) {
-      if (std::string bad = sys_.check_state(values_of_cheap(q1_)); !bad.empty()) {
-        factor_valid_ = false;
-        *why = std::move(bad);
-        return false;
-      }
-      if (std::isfinite(error_limit)) {
-        last_estimate_ = local_error(h);
-        if (last_estimate_ > error_limit) {
-          std::ostringstream w;
-          w << "local error estimate " << last_estimate_ << " above local_error_tolerance " << error_limit;
-          *why = w.str();
-          return false;
-        }
-      }
-      note_step(h);
-      acc_ = acc1_;
-      std::swap(state_.q, q1_);
-      std::swap(state_.v, v1_);
-      std::swap(a_, a1_);
-      state_.t += h;
-      if (try_stale && attempt == 0) {
-        if (refactored) {  // the old matrix did not serve: back off before trying one again
-          stale_backoff_ = std::min(2 * stale_backoff_, 32);
-          steps_until_stale_try_ = stale_backoff_;
-        } else {
-          stale_backoff_ = 1;
-        }
-      }
-      return true;
+      return accept_step(h, error_limit, try_stale && attempt == 0, refactored, why);
     }
     factor_valid_ = false;
     try_stale = false;
@@ -264,23 +191,142 @@ bool GeneralizedAlpha<System, T>::advance(double h, double error_limit, std::str
 }
 
 template <typename System, typename T>
-void GeneralizedAlpha<System, T>::converge_derivatives(double h) {
+bool GeneralizedAlpha<System, T>::newton(double h, bool full_newton, bool need_factor, bool* refactored) {
+  // Newton iterates on value parts (double) in every run: a derivative-scalar run takes the double
+  // run's iterations, and its derivative parts are solved for once the values have converged.
+  const double cq = h * h * beta_ * da_, cv = h * gamma_ * da_;
+  const Eigen::VectorXd& q_base = value_buffer(q_base_, qd_base_);
+  const Eigen::VectorXd& v_base = value_buffer(v_base_, vd_base_);
+  const Eigen::VectorXd& acc_base = value_buffer(acc_base_, accd_base_);
+  Eigen::VectorXd& a1 = value_buffer(a1_, a1d_);
+  Eigen::VectorXd& acc1 = value_buffer(acc1_, acc1d_);
+  Eigen::VectorXd& q1 = value_buffer(q1_, q1d_);
+  Eigen::VectorXd& v1 = value_buffer(v1_, v1d_);
+  Eigen::VectorXd& r = value_buffer(r_, rd_);
+  const Parameters<double>& p = double_parameters();
   const Eigen::VectorXd& scale = sys_.coordinate_scale();
-  const double cq = h * h * beta_ * da_;
+  a1 = values_of_cheap(a_);  // predictor: the last acceleration
+  double last_err = 0.0;
+  for (int it = 0; it < opt_.max_newton_iterations; ++it) {
+    acc1 = acc_base + da_ * a1;
+    q1 = q_base + (h * h * beta_) * acc1;
+    v1 = v_base + (h * gamma_) * acc1;
+    const bool factor_now = need_factor || full_newton;
+    // The step's first matrix may reuse cached tangent parts; later ones are exact.
+    if (factor_now) begin_tangent(/*exact=*/full_newton || it > 0);
+    if constexpr (detail::HasResidualWithTangents<System>::value) {
+      if (factor_now) {
+        sys_.residual_with_tangents(q1, v1, a1, p, &cache_, &r);
+      } else {
+        sys_.residual(q1, v1, a1, p, &r);
+      }
+    } else {
+      sys_.residual(q1, v1, a1, p, &r);
+    }
+    ++summary_.residual_evaluations;
+    if (!r.allFinite()) return false;
+    last_residual_ = r.cwiseAbs().maxCoeff();
+    if (factor_now) {
+      form_and_factor(q1, 1.0, cv, cq);
+      factor_step_ = h;
+      need_factor = false;
+      *refactored = true;
+    }
+    solver_.solve_in_place(r);
+    a1 -= r;
+    ++summary_.newton_iterations;
+    double err = 0.0;
+    for (Eigen::Index i = 0; i < r.size(); ++i) err = std::max(err, cq * std::abs(r[i]) / (opt_.tolerance * scale[i]));
+    if (!std::isfinite(err) || !r.allFinite()) return false;
+    const double theta = it > 0 ? err / last_err : 1.0;
+    if (err <= 1.0 || (it > 0 && theta < 1.0 && err * theta / (1.0 - theta) <= 1.0)) {
+      summary_.max_correction = std::max(summary_.max_correction, err);
+      return true;
+    }
+    if (it > 0 && theta > opt_.slow_contraction) need_factor = true;
+    last_err = err;
+  }
+  return false;
+}
+
+template <typename System, typename T>
+bool GeneralizedAlpha<System, T>::accept_step(double h, double error_limit, bool tried_stale, bool refactored,
+                                              std::string* why) {
+  if (std::string bad = sys_.check_state(values_of_cheap(q1_)); !bad.empty()) {
+    factor_valid_ = false;
+    *why = std::move(bad);
+    return false;
+  }
+  if (std::isfinite(error_limit)) {
+    last_estimate_ = local_error(h);
+    if (last_estimate_ > error_limit) {
+      std::ostringstream w;
+      w << "local error estimate " << last_estimate_ << " above local_error_tolerance " << error_limit;
+      *why = w.str();
+      return false;
+    }
+  }
+  note_step(h);
+  acc_ = acc1_;
+  std::swap(state_.q, q1_);
+  std::swap(state_.v, v1_);
+  std::swap(a_, a1_);
+  state_.t += h;
+  if (tried_stale) {
+    if (refactored) {  // the old matrix did not serve: back off before trying one again
+      stale_backoff_ = std::min(2 * stale_backoff_, 32);
+      steps_until_stale_try_ = stale_backoff_;
+    } else {
+      stale_backoff_ = 1;
+    }
+  }
+  return true;
+}
+
+template <typename System, typename T>
+void GeneralizedAlpha<System, T>::converge_derivatives(double h) {
+  // The derivative parts d of a_{n+1} solve the step's residual linearised at the converged values,
+  // J d = -(dR/dp + dR/d(state_n) d(state_n)), iterated with the factorised matrix S from the last
+  // acceleration's d until a correction is within Newton's tolerance (a looser rule, the correction
+  // times its contraction, moved a fit's optimum by a tenth of its statistical std). S was formed
+  // at the step's first iterate, or steps before: where it contracts slowly it is formed anew at the
+  // converged values.
+  const Eigen::VectorXd& scale = sys_.coordinate_scale();
+  const double cq = h * h * beta_ * da_, cv = h * gamma_ * da_;
+  const int nd = derivative_count<T>();
+  double last_err = 0.0;
+  bool own_matrix = false;
   for (int it = 0; it < opt_.max_newton_iterations; ++it) {
     acc1_ = acc_base_ + da_ * a1_;
     q1_ = q_base_ + (h * h * beta_) * acc1_;
     v1_ = v_base_ + (h * gamma_) * acc1_;
     sys_.residual(q1_, v1_, a1_, p_, &r_);
     ++summary_.residual_evaluations;
-    solve_in_place(r_);
-    double err = 0.0;
-    for (Eigen::Index i = 0; i < r_.size(); ++i) {
-      detail::clear_value_part(r_[i]);  // the values have converged: correct the derivative parts only
-      err = std::max(err, cq * max_abs_part(r_[i]) / (opt_.tolerance * scale[i]));
+    ++summary_.jet_residual_evaluations;
+    Eigen::MatrixXd parts = parts_of(r_);
+    Eigen::MatrixXd d = parts.rightCols(nd);  // the values have converged: correct the derivative parts only
+    if (own_matrix) {
+      derivative_solver_.solve_in_place(d);
+    } else {
+      solver_.solve_in_place(d);
     }
-    a1_ -= r_;
+    parts.col(0).setZero();
+    parts.rightCols(nd) = d;
+    double err = 0.0;
+    for (Eigen::Index i = 0; i < d.rows(); ++i)
+      err = std::max(err, cq * d.row(i).cwiseAbs().maxCoeff() / (opt_.tolerance * scale[i]));
+    a1_ -= from_parts<T>(parts);
     if (!(err > 1.0)) return;
+    if (it > 0 && !own_matrix && err > opt_.slow_contraction * last_err) {
+      // Formed apart from Newton's matrix, which the next step may reuse as the double run does.
+      if (!derivative_matrix_) derivative_matrix_.emplace(sys_.make_matrix());
+      sys_.iteration_matrix(values_of(q1_), 1.0, cv, cq, pd_, 1.0, &*derivative_matrix_);
+      if (!derivative_solver_.factorize(*derivative_matrix_))
+        throw SimulationError(failure_text(state_.t, "singular iteration matrix"), state_.t);
+      ++summary_.factorizations;
+      own_matrix = true;
+    }
+    last_err = err;
   }
 }
 

@@ -1,6 +1,7 @@
 // Whole runs: the derivatives of a simulation on ceres::Jet against central differences of double
 // runs (what the fit relies on), failure detection (SimulationError, never NaN), the initial shapes.
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include <ceres/jet.h>
@@ -51,6 +52,47 @@ TEST(Runs, JetDerivativesOfAWholeRunMatchCentralDifferences) {
     }
     EXPECT_GT(ds.cwiseAbs().maxCoeff(), 1e-3);  // the derivatives are not trivially zero
     EXPECT_GT(da.cwiseAbs().maxCoeff(), 1e-4);
+  }
+}
+
+// Newton iterates on the value parts alone and the derivative parts are solved for afterwards, with
+// Newton's matrix, whose tip-body part leaves out the velocity-dependent tangents: with a tip body
+// off the node (centre of mass 12 mm along, 6 mm across, rotary inertia) and the tip mass factor as a
+// third unknown (a parameter inside M(q)), a Jet run's marker is the double run's to round-off (the
+// state's values are the double run's bit for bit) and its derivatives match central differences
+// (tolerances and steps as above; 0.5 s, beta on).
+TEST(Runs, JetRunTakesTheDoubleRunsValuesAndDerivativesThroughAnOffsetTipBody) {
+  using Jet3 = ceres::Jet<double, 3>;
+  BeamExperiment ex = paper_release(0.5);
+  ex.structure.tip_body = TipBodySpec{0.03, {0.012, 0.006}, 2e-6};
+  ex.structure.damping.beta_s = 1e-4;
+  ex.simulation.integrator.tolerance = 1e-12;
+  const CantileverModel model(ex.structure);
+  auto tip = [&](auto s, auto a, auto m) {
+    using T = decltype(s);
+    Parameters<T> p;
+    p.stiffness_factor = s;
+    p.alpha_per_s = a;
+    p.beta_s = T(1e-4);
+    p.tip_mass_factor = m;
+    return simulate_marker(model, ex, p).position_m;
+  };
+  const auto tj = tip(Jet3(1.0, 0), Jet3(0.3, 1), Jet3(1.0, 2));
+  const auto td = tip(1.0, 0.3, 1.0);
+  ASSERT_EQ(tj.size(), td.size());
+  double worst = 0.0;
+  for (size_t i = 0; i < td.size(); ++i)
+    for (int k = 0; k < 2; ++k) worst = std::max(worst, std::abs(tj[i][k].a - td[i][k]));
+  std::printf("largest |Jet value - double| on the marker: %.3g m\n", worst);
+  EXPECT_LT(worst, 1e-14);  // round-off: Jet divides through reciprocals (measured 1.4e-15 m)
+  const double h = 1e-4;
+  const Eigen::Vector2d d[3] = {(tip(1.0 + h, 0.3, 1.0).back() - tip(1.0 - h, 0.3, 1.0).back()) / (2 * h),
+                                (tip(1.0, 0.3 + h, 1.0).back() - tip(1.0, 0.3 - h, 1.0).back()) / (2 * h),
+                                (tip(1.0, 0.3, 1.0 + h).back() - tip(1.0, 0.3, 1.0 - h).back()) / (2 * h)};
+  for (int u = 0; u < 3; ++u) {
+    EXPECT_GT(d[u].cwiseAbs().maxCoeff(), 1e-4) << "unknown " << u << ": the derivative is not trivially zero";
+    for (int k = 0; k < 2; ++k)
+      EXPECT_NEAR(tj.back()[k].v[u], d[u][k], 1e-5 * d[u].cwiseAbs().maxCoeff()) << "unknown " << u << ", coordinate " << k;
   }
 }
 

@@ -107,6 +107,50 @@ TYPED_TEST(Structure, TipForceDirectionsAreTheTransposeOfTheTipVelocity) {
   for (int c = 0; c < TypeParam::kDim; ++c) EXPECT_NEAR(gv[c], fd[c], 1e-8 * (1 + fd.norm())) << c;
 }
 
+// residual_with_tangents (what Newton calls when it will form a matrix) is the residual, and the
+// tangents it leaves make the iteration matrix at the same q what it is without them; at another q
+// they are not used. The matrix is the residual's derivative along a (q = q_b + c_k a,
+// v = v_b + c_d a), by central differences (the tip bodies here are point masses on the tip node, so
+// no velocity-dependent tangent is left out). Deformed state: 0.15 s into the damped release.
+TYPED_TEST(Structure, ResidualWithTangentsServesTheIterationMatrixAtTheSameCoordinates) {
+  using Model = TypeParam;
+  this->ex_.simulation.duration_s = 0.15;
+  std::vector<Eigen::VectorXd> shapes;
+  simulate_marker(this->model_, this->ex_, this->p_, nullptr, &shapes);
+  const Eigen::VectorXd q = shapes.back(), q_other = shapes[shapes.size() / 2];
+  const Eigen::Index n = q.size();
+  Eigen::VectorXd v(n), a(n);
+  for (Eigen::Index i = 0; i < n; ++i) v[i] = 0.3 * std::sin(0.3 + 1.1 * static_cast<double>(i)), a[i] = 5.0 * std::cos(0.7 * static_cast<double>(i));
+  Eigen::VectorXd r, r_fused;
+  typename Model::TangentCache cache;
+  this->model_.residual(q, v, a, this->p_, &r);
+  this->model_.residual_with_tangents(q, v, a, this->p_, &cache, &r_fused);
+  EXPECT_LT((r_fused - r).cwiseAbs().maxCoeff(), 1e-12 * r.cwiseAbs().maxCoeff());
+  const double cm = 1.0, cd = 5e-4, ck = 2.5e-7;  // h = 1 ms: gamma h, beta h^2
+  typename Model::Matrix S = this->model_.make_matrix(), S_cached = this->model_.make_matrix();
+  this->model_.iteration_matrix(q, cm, cd, ck, this->p_, 1.0, &S);
+  this->model_.iteration_matrix(q, cm, cd, ck, this->p_, 1.0, &cache, &S_cached);
+  const Eigen::MatrixXd Sd = dense(S);
+  EXPECT_LT((dense(S_cached) - Sd).cwiseAbs().maxCoeff(), 1e-12 * Sd.cwiseAbs().maxCoeff());
+  // At another q, tangents left at q are not used.
+  this->model_.residual_with_tangents(q, v, a, this->p_, &cache, &r_fused);
+  this->model_.iteration_matrix(q_other, cm, cd, ck, this->p_, 1.0, &S);
+  this->model_.iteration_matrix(q_other, cm, cd, ck, this->p_, 1.0, &cache, &S_cached);
+  EXPECT_LT((dense(S_cached) - dense(S)).cwiseAbs().maxCoeff(), 1e-12 * dense(S).cwiseAbs().maxCoeff());
+  // Central differences of the residual along a few directions of a: 1 m/s^2 moves q by c_k = 2.5e-7 m,
+  // small for the truncation (the residual is linear in v and a), large against the round-off of the
+  // elastic forces.
+  const double eps = 1.0;
+  for (Eigen::Index j : {Eigen::Index(0), n / 3, n - 3}) {
+    Eigen::VectorXd rp, rm;
+    const Eigen::VectorXd e = Eigen::VectorXd::Unit(n, j) * eps;
+    this->model_.residual(Eigen::VectorXd(q + ck * e), Eigen::VectorXd(v + cd * e), Eigen::VectorXd(a + e), this->p_, &rp);
+    this->model_.residual(Eigen::VectorXd(q - ck * e), Eigen::VectorXd(v - cd * e), Eigen::VectorXd(a - e), this->p_, &rm);
+    const Eigen::VectorXd fd = (rp - rm) / (2 * eps);
+    EXPECT_LT((fd - Sd.col(j)).cwiseAbs().maxCoeff(), 1e-6 * Sd.col(j).cwiseAbs().maxCoeff()) << "column " << j;
+  }
+}
+
 // tip_velocity: the gravity equilibrium, the tip moving at the given velocity (G^T v0, exactly by
 // construction), and the kinetic energy of the impulse in the modes the step resolves (omega h < 1):
 // at least 99 % of it, the unresolved ones (omega h > 10) at most 1e-4 of it. A run follows.

@@ -42,11 +42,14 @@ void BM_Simulation6sJet(benchmark::State& state) {
   p.stiffness_factor.v[0] = 1e-2;
   p.alpha_per_s = Jet(0.02);
   p.alpha_per_s.v[1] = 1e-2;
+  ancf::IntegratorSummary summary;
   for (auto _ : state) {
-    auto path = ancf::simulate_marker(model, ex, p);
+    auto path = ancf::simulate_marker(model, ex, p, &summary);
     benchmark::DoNotOptimize(path.position_m.back());
   }
   state.counters["simulations_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["residuals_per_step"] = double(summary.residual_evaluations) / double(summary.steps);
+  state.counters["jet_residuals_per_step"] = double(summary.jet_residual_evaluations) / double(summary.steps);
 }
 BENCHMARK_TEMPLATE(BM_Simulation6sJet, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_Simulation6sJet, 4)->Unit(benchmark::kMillisecond);

@@ -20,6 +20,16 @@
 
 namespace flexid::ancf {
 
+/// The element tangent stiffnesses K_k(q) left by CantileverModel::residual_with_tangents for the
+/// iteration matrix at the same q (the integrator's cache: one element pass instead of two).
+struct BeamTangentCache {
+  std::vector<Matrix8<double>> stiffness;
+  Eigen::VectorXd q;
+  bool valid = false;
+  int max_age = 0;  ///< the integrator's setting; the beam's tangents are always those of q
+  void invalidate() { valid = false; }
+};
+
 /// Generalized coordinates: the free nodes 1..N (node 0 is clamped), each (r_x, r_y, r'_x, r'_y),
 /// so q has 4 N entries [m, m, -, -] and the matrices are banded with 7 sub- and super-diagonals.
 /// Equations of motion (the paper's eq. 7 with the tip body and Rayleigh damping):
@@ -35,6 +45,7 @@ class CantileverModel {
   using Matrix = BandedMatrix;
   using Solver = BandedLU;
   using Load = Eigen::Vector2d;  ///< a force on the free end [N]
+  using TangentCache = BeamTangentCache;
   /// A state is rejected when an axial strain exceeds this: a steel beam would have yielded long
   /// before, so the integration has diverged.
   static constexpr double kMaxAxialStrain = 0.05;
@@ -121,13 +132,23 @@ class CantileverModel {
     residual(q, v, a, p, 1.0, Eigen::Vector2d::Zero(), r);
   }
 
+  /// The free motion's residual (double), with the element tangent stiffnesses at q into *cache for
+  /// iteration_matrix at the same q.
+  void residual_with_tangents(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& a,
+                              const Parameters<double>& p, BeamTangentCache* cache, Eigen::VectorXd* r) const;
+
   /// Empty when q is a state the model describes; otherwise what is wrong with it.
   std::string check_state(const Eigen::VectorXd& q) const;
 
   /// S = c_m M(q) + c_d (alpha M(q) + beta K(q)) + c_k (s K(q) - lambda dQ^g_tip/dq): the Newton
   /// matrix of the residual (the tip body's velocity-dependent tangents are left out).
   void iteration_matrix(const Eigen::VectorXd& q, double c_m, double c_d, double c_k, const Parameters<double>& p,
-                        double load_factor, BandedMatrix* S) const;
+                        double load_factor, BandedMatrix* S) const {
+    iteration_matrix(q, c_m, c_d, c_k, p, load_factor, nullptr, S);
+  }
+  /// The same, taking the element tangents from *cache when residual_with_tangents left them at q.
+  void iteration_matrix(const Eigen::VectorXd& q, double c_m, double c_d, double c_k, const Parameters<double>& p,
+                        double load_factor, BeamTangentCache* cache, BandedMatrix* S) const;
 
   /// A band matrix of the system's shape, zeroed.
   BandedMatrix make_matrix() const { return BandedMatrix(num_dofs(), kBandwidth, kBandwidth); }
@@ -139,6 +160,12 @@ class CantileverModel {
   double max_abs_axial_strain(const Eigen::VectorXd& q) const;
 
  private:
+  // The residual; the element tangents into *tangents when not null (double only).
+  template <typename T>
+  void residual_and_tangents(const VectorX<T>& q, const VectorX<T>& v, const VectorX<T>& a, const Parameters<T>& p,
+                             double load_factor, const Eigen::Vector2d& tip_force_n, VectorX<T>* r,
+                             std::vector<Matrix8<double>>* tangents) const;
+
   CantileverSpec spec_;
   BeamElement element_;
   std::optional<TipBody> tip_;

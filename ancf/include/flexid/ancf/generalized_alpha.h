@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -96,8 +97,8 @@ class GeneralizedAlpha {
   // |(beta - 1/6) h^2 (a1_i - a_i)| / scale_i on the value parts.
   double local_error(double h) const;
   void note_step(double h);
-  // ceres::Jet only, after Newton converged on the value parts: further iterations on the derivative
-  // parts alone (the values stay those of the double run) until they meet the same tolerance.
+  // ceres::Jet only, after Newton converged on the value parts: iterations on the derivative parts
+  // alone (the values stay those of the double run) until they meet the same tolerance.
   void converge_derivatives(double h);
 
   static bool all_finite_vector(const VectorX<T>& x);
@@ -109,6 +110,26 @@ class GeneralizedAlpha {
   void form_and_factor(const Eigen::VectorXd& q, double cm, double cd, double ck);
   void solve_in_place(VectorX<T>& r) const;
   // The value parts of x, without a copy for double.
+  // The double vector Newton iterates on: x itself in a double run, its value parts (copied into
+  // mirror) in a derivative-scalar run.
+  static Eigen::VectorXd& value_buffer(VectorX<T>& x, Eigen::VectorXd& mirror) {
+    if constexpr (kIsPlainScalar<T>) {
+      return x;
+    } else {
+      return mirror;
+    }
+  }
+  const Parameters<double>& double_parameters() const {
+    if constexpr (kIsPlainScalar<T>) {
+      return p_;
+    } else {
+      return pd_;
+    }
+  }
+  // One Newton attempt on the step's value parts (a1_ or a1d_); false when it does not converge.
+  bool newton(double h, bool full_newton, bool need_factor, bool* refactored);
+  // The converged step's checks (state, local error); when they pass, the step becomes the state.
+  bool accept_step(double h, double error_limit, bool tried_stale, bool refactored, std::string* why);
   static decltype(auto) values_of_cheap(const VectorX<T>& x) {
     if constexpr (kIsPlainScalar<T>) {
       return (x);
@@ -124,6 +145,8 @@ class GeneralizedAlpha {
   typename System::Matrix S_;
   typename System::Solver solver_;
   typename detail::TangentCacheOf<System>::type cache_;
+  std::optional<typename System::Matrix> derivative_matrix_;  // derivative-scalar runs, where S_ contracts slowly
+  typename System::Solver derivative_solver_;
   bool factor_valid_ = false;
   bool valid_ = false;
   double am_, af_, gamma_, beta_, da_, cq_, cv_;
@@ -132,6 +155,9 @@ class GeneralizedAlpha {
   VectorX<T> acc_;  // the algorithmic acceleration of Arnold & Brüls
   // Work vectors of step(), kept to avoid allocations.
   VectorX<T> q_base_, v_base_, acc_base_, a1_, acc1_, q1_, v1_, r_;
+  // The value parts' Newton iterates of a derivative-scalar run (unused in a double run, whose
+  // iterates are the members above).
+  Eigen::VectorXd qd_base_, vd_base_, accd_base_, a1d_, acc1d_, q1d_, v1d_, rd_;
   int stale_backoff_ = 1, steps_until_stale_try_ = 0;
   int split_level_ = 0;  // the next step starts as substeps step_s / 2^split_level_ (0: whole)
   double factor_step_ = 0.0;     // the step size of the factorised iteration matrix

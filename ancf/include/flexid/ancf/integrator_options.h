@@ -57,6 +57,7 @@ struct IntegratorSummary {
   long newton_iterations = 0;
   long factorizations = 0;
   long residual_evaluations = 0;
+  long jet_residual_evaluations = 0;  ///< of those, in the derivative scalar (the derivative parts' solves)
   long substepped_steps = 0;  ///< steps split into substeps because Newton failed on the full one
   long substeps = 0;           ///< the accepted substeps of those steps
   long rejected_substeps = 0;  ///< converged steps and substeps the local error estimate rejected (then halved)

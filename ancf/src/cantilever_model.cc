@@ -103,6 +103,29 @@ BandedMatrix CantileverModel::mass_matrix(const Eigen::VectorXd& q, double tip_m
   return M;
 }
 
+namespace {
+// Q + K (e - e*) in T: the value parts as given, the derivative parts K times e's.
+template <typename T>
+void linearised_forces(const Vector8<double>& Q, const Matrix8<double>& K, const Vector8<double>& e_star,
+                       const Vector8<T>& e, Vector8<T>* out) {
+  if constexpr (kIsPlainScalar<T>) {
+    *out = Q + K * (e - e_star);
+  } else {
+    constexpr int np = 1 + derivative_count<T>();
+    Eigen::Matrix<double, 8, np> parts;
+    for (int i = 0; i < 8; ++i) {
+      parts(i, 0) = e[i].a - e_star[i];
+      parts.template block<1, np - 1>(i, 1) = e[i].v.transpose();
+    }
+    const Eigen::Matrix<double, 8, np> kp = K * parts;
+    for (int i = 0; i < 8; ++i) {
+      (*out)[i].a = Q[i] + kp(i, 0);
+      (*out)[i].v = kp.template block<1, np - 1>(i, 1).transpose();
+    }
+  }
+}
+}  // namespace
+
 void CantileverModel::iteration_matrix(const Eigen::VectorXd& q, double c_m, double c_d, double c_k,
                                        const Parameters<double>& p, double load_factor, BeamTangentCache* cache,
                                        BandedMatrix* S) const {
@@ -208,20 +231,40 @@ void CantileverModel::residual_with_tangents(const Eigen::VectorXd& q, const Eig
   cache->valid = true;
 }
 
+void CantileverModel::linearise(const Eigen::VectorXd& q, BeamLinearisation* lin) const {
+  const size_t ne = static_cast<size_t>(spec_.elements);
+  lin->coordinates.resize(ne);
+  lin->forces.resize(ne);
+  lin->tangents.stiffness.resize(ne);
+  for (size_t k = 0; k < ne; ++k) {
+    lin->coordinates[k] = element_coordinates(q, static_cast<int>(k));
+    element_.elastic_forces(lin->coordinates[k], &lin->forces[k], &lin->tangents.stiffness[k]);
+  }
+  lin->tangents.q = q;
+  lin->tangents.valid = true;
+}
+
 template <typename T>
 void CantileverModel::residual_and_tangents(const VectorX<T>& q, const VectorX<T>& v, const VectorX<T>& a,
                                             const Parameters<T>& p, double load_factor,
                                             const Eigen::Vector2d& tip_force_n, VectorX<T>* r,
-                                            std::vector<Matrix8<double>>* tangents) const {
+                                            std::vector<Matrix8<double>>* tangents,
+                                            const BeamLinearisation* lin) const {
   const int n = num_dofs();
   r->setZero(n);
   // Elastic forces and, when beta is in use, the stiffness-proportional damping beta K(q) v.
   const bool stiffness_damping = !is_exactly_zero(p.beta_s);
+  if (stiffness_damping) lin = nullptr;
   Vector8<T> qe;
   Matrix8<T> ke;
   for (int k = 0; k < spec_.elements; ++k) {
     const Vector8<T> e = element_coordinates(q, k);
-    element_.elastic_forces(e, &qe, stiffness_damping || tangents ? &ke : nullptr);
+    if (lin) {
+      const size_t ks = static_cast<size_t>(k);
+      linearised_forces(lin->forces[ks], lin->tangents.stiffness[ks], lin->coordinates[ks], e, &qe);
+    } else {
+      element_.elastic_forces(e, &qe, stiffness_damping || tangents ? &ke : nullptr);
+    }
     if constexpr (kIsPlainScalar<T>) {
       if (tangents) (*tangents)[static_cast<size_t>(k)] = ke;
     }
@@ -261,7 +304,10 @@ void CantileverModel::residual_and_tangents(const VectorX<T>& q, const VectorX<T
 #define FLEXID_INSTANTIATE(T)                                                                             \
   template void CantileverModel::elastic_forces<T>(const VectorX<T>&, VectorX<T>*, BandedMatrix*) const;   \
   template void CantileverModel::residual<T>(const VectorX<T>&, const VectorX<T>&, const VectorX<T>&,      \
-                                             const Parameters<T>&, double, const Eigen::Vector2d&, VectorX<T>*) const;
+                                             const Parameters<T>&, double, const Eigen::Vector2d&, VectorX<T>*) const; \
+  template void CantileverModel::residual_and_tangents<T>(const VectorX<T>&, const VectorX<T>&, const VectorX<T>&, \
+                                                          const Parameters<T>&, double, const Eigen::Vector2d&, VectorX<T>*, \
+                                                          std::vector<Matrix8<double>>*, const BeamLinearisation*) const;
 FLEXID_ANCF_FOR_EACH_SCALAR(FLEXID_INSTANTIATE)
 #undef FLEXID_INSTANTIATE
 

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "flexid/ancf/errors.h"
@@ -286,21 +287,44 @@ bool GeneralizedAlpha<System, T>::accept_step(double h, double error_limit, bool
 template <typename System, typename T>
 void GeneralizedAlpha<System, T>::converge_derivatives(double h) {
   // The derivative parts d of a_{n+1} solve the step's residual linearised at the converged values,
-  // J d = -(dR/dp + dR/d(state_n) d(state_n)), iterated with the factorised matrix S from the last
-  // acceleration's d until a correction is within Newton's tolerance (a looser rule, the correction
-  // times its contraction, moved a fit's optimum by a tenth of its statistical std). S was formed
-  // at the step's first iterate, or steps before: where it contracts slowly it is formed anew at the
-  // converged values.
+  // J d = -(dR/dp + dR/d(state_n) d(state_n)), iterated from the last acceleration's d until a
+  // correction is within Newton's tolerance (a looser rule, the correction times its contraction,
+  // moved a fit's optimum by a tenth of its statistical std). A system with a Linearisation gives its
+  // element forces' tangents at the converged values once: the residuals' derivative parts come from
+  // them, and so does a matrix there (apart from Newton's, which the next step may reuse as the double
+  // run does), with which d converges in one correction and its check. Otherwise d is iterated with
+  // Newton's matrix, formed at the step's first iterate or steps before, and a matrix is formed at the
+  // converged values where that contracts slowly.
   const Eigen::VectorXd& scale = sys_.coordinate_scale();
   const double cq = h * h * beta_ * da_, cv = h * gamma_ * da_;
   const int nd = derivative_count<T>();
   double last_err = 0.0;
   bool own_matrix = false;
+  auto form_own_matrix = [&](auto tangents) {
+    if (!derivative_matrix_) derivative_matrix_.emplace(sys_.make_matrix());
+    if constexpr (std::is_same_v<decltype(tangents), std::nullptr_t>) {
+      sys_.iteration_matrix(values_of(q1_), 1.0, cv, cq, pd_, 1.0, &*derivative_matrix_);
+    } else {
+      sys_.iteration_matrix(values_of(q1_), 1.0, cv, cq, pd_, 1.0, tangents, &*derivative_matrix_);
+    }
+    if (!derivative_solver_.factorize(*derivative_matrix_))
+      throw SimulationError(failure_text(state_.t, "singular iteration matrix"), state_.t);
+    ++summary_.factorizations;
+    own_matrix = true;
+  };
   for (int it = 0; it < opt_.max_newton_iterations; ++it) {
     acc1_ = acc_base_ + da_ * a1_;
     q1_ = q_base_ + (h * h * beta_) * acc1_;
     v1_ = v_base_ + (h * gamma_) * acc1_;
-    sys_.residual(q1_, v1_, a1_, p_, &r_);
+    if constexpr (detail::LinearisationOf<System>::kPresent) {
+      if (it == 0) {  // the values stay: so do the tangents
+        sys_.linearise(values_of(q1_), &linearisation_);
+        form_own_matrix(&linearisation_.tangents);
+      }
+      sys_.residual(q1_, v1_, a1_, p_, linearisation_, &r_);
+    } else {
+      sys_.residual(q1_, v1_, a1_, p_, &r_);
+    }
     ++summary_.residual_evaluations;
     ++summary_.jet_residual_evaluations;
     Eigen::MatrixXd parts = parts_of(r_);
@@ -317,15 +341,7 @@ void GeneralizedAlpha<System, T>::converge_derivatives(double h) {
       err = std::max(err, cq * d.row(i).cwiseAbs().maxCoeff() / (opt_.tolerance * scale[i]));
     a1_ -= from_parts<T>(parts);
     if (!(err > 1.0)) return;
-    if (it > 0 && !own_matrix && err > opt_.slow_contraction * last_err) {
-      // Formed apart from Newton's matrix, which the next step may reuse as the double run does.
-      if (!derivative_matrix_) derivative_matrix_.emplace(sys_.make_matrix());
-      sys_.iteration_matrix(values_of(q1_), 1.0, cv, cq, pd_, 1.0, &*derivative_matrix_);
-      if (!derivative_solver_.factorize(*derivative_matrix_))
-        throw SimulationError(failure_text(state_.t, "singular iteration matrix"), state_.t);
-      ++summary_.factorizations;
-      own_matrix = true;
-    }
+    if (it > 0 && !own_matrix && err > opt_.slow_contraction * last_err) form_own_matrix(nullptr);
     last_err = err;
   }
 }

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include <Eigen/Eigenvalues>
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include "flexid/ancf/experiments.h"
@@ -148,6 +149,51 @@ TYPED_TEST(Structure, ResidualWithTangentsServesTheIterationMatrixAtTheSameCoord
     this->model_.residual(Eigen::VectorXd(q - ck * e), Eigen::VectorXd(v - cd * e), Eigen::VectorXd(a - e), this->p_, &rm);
     const Eigen::VectorXd fd = (rp - rm) / (2 * eps);
     EXPECT_LT((fd - Sd.col(j)).cwiseAbs().maxCoeff(), 1e-6 * Sd.col(j).cwiseAbs().maxCoeff()) << "column " << j;
+  }
+}
+
+// The beam's linearised residual (element forces Q(e*) + K(e*) (e - e*) at e's values = e*), what a
+// Jet run's derivative parts are iterated with, against the residual on Jets throughout (forward-mode
+// differentiation of the element forces, a code path apart from the analytic tangent): equal in the
+// values and the derivative parts to round-off, with derivative parts in q, v, a and every parameter;
+// with beta in use it is the Jet residual itself.
+TEST(BeamLinearisation, ResidualFromTheTangentsIsTheJetResidual) {
+  using J = ceres::Jet<double, 3>;
+  BeamExperiment ex = experiment<CantileverModel>();
+  ex.structure.tip_body = TipBodySpec{0.03, {0.012, 0.006}, 2e-6};
+  const CantileverModel model(ex.structure);
+  ex.simulation.duration_s = 0.15;
+  std::vector<Eigen::VectorXd> shapes;
+  simulate_marker(model, ex, model.nominal_parameters(), nullptr, &shapes);
+  const Eigen::VectorXd q0 = shapes.back();
+  const Eigen::Index n = q0.size();
+  VectorX<J> q(n), v(n), a(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double x = static_cast<double>(i);
+    q[i] = J(q0[i]);
+    v[i] = J(0.3 * std::sin(0.3 + 1.1 * x));
+    a[i] = J(5.0 * std::cos(0.7 * x));
+    q[i].v << 1e-3 * std::sin(x), 2e-3 * std::cos(2 * x), 0.0;
+    v[i].v << 0.0, 0.1 * std::sin(3 * x), 0.2;
+    a[i].v << 1.0, 0.0, -2.0 * std::cos(x);
+  }
+  BeamLinearisation lin;
+  model.linearise(q0, &lin);
+  for (double beta : {0.0, 1e-4}) {
+    Parameters<J> p;
+    p.stiffness_factor = J(1.1, 0);
+    p.alpha_per_s = J(0.3, 1);
+    p.tip_mass_factor = J(1.0, 2);
+    p.beta_s = J(beta);
+    VectorX<J> r, r_lin;
+    model.residual(q, v, a, p, &r);
+    model.residual(q, v, a, p, lin, &r_lin);
+    const Eigen::MatrixXd P = parts_of(r), P_lin = parts_of(r_lin);
+    for (int k = 0; k < P.cols(); ++k) {
+      const double scale = P.col(k).cwiseAbs().maxCoeff();
+      EXPECT_GT(scale, 0.0) << "part " << k;
+      EXPECT_LT((P_lin.col(k) - P.col(k)).cwiseAbs().maxCoeff(), 1e-10 * scale) << "beta " << beta << ", part " << k;
+    }
   }
 }
 

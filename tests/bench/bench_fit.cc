@@ -54,6 +54,32 @@ void BM_Simulation6sJet(benchmark::State& state) {
 BENCHMARK_TEMPLATE(BM_Simulation6sJet, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_Simulation6sJet, 4)->Unit(benchmark::kMillisecond);
 
+// The paper's plate as BM_PaperPlateFit3D's model simulates it: 4 x 2 elements, 3 s at 2 ms, double
+// and Jet<2> (seeded like the fit).
+template <typename T>
+void BM_PlateSimulation3s(benchmark::State& state) {
+  const ancf::PlateExperiment ex = identify::testing::paper_plate(4, 2, 2e-3);
+  ancf::PlateExperiment e3 = ex;
+  e3.simulation.duration_s = 3.0;
+  const ancf::PlateModel model(e3.structure);
+  ancf::Parameters<T> p;
+  p.alpha_per_s = T(0.05);
+  if constexpr (!ancf::kIsPlainScalar<T>) {
+    p.stiffness_factor.v[0] = 1e-2;
+    p.alpha_per_s.v[1] = 1e-2;
+  }
+  ancf::IntegratorSummary summary;
+  for (auto _ : state) {
+    auto path = ancf::simulate_marker(model, e3, p, &summary);
+    benchmark::DoNotOptimize(path.position_m.back());
+  }
+  state.counters["residuals_per_step"] = double(summary.residual_evaluations) / double(summary.steps);
+  state.counters["jet_residuals_per_step"] = double(summary.jet_residual_evaluations) / double(summary.steps);
+  state.counters["factorizations_per_step"] = double(summary.factorizations) / double(summary.steps);
+}
+BENCHMARK_TEMPLATE(BM_PlateSimulation3s, double)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_PlateSimulation3s, ceres::Jet<double, 2>)->Unit(benchmark::kMillisecond);
+
 // The budget's components, each with how it was had.
 void print_budget(const identify::FitSummary& s) {
   for (const identify::UncertaintyComponent& c : s.uncertainty.components)

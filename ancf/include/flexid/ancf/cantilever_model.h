@@ -30,6 +30,14 @@ struct BeamTangentCache {
   void invalidate() { valid = false; }
 };
 
+/// The element forces Q_e and tangents K_e = dQ_e/de at coordinates q* (CantileverModel::linearise):
+/// a derivative-scalar residual at q*'s values takes Q_e(e) = Q_e(e*) + K_e (e - e*), exact in the
+/// derivative parts, instead of the elastic forces in that scalar.
+struct BeamLinearisation {
+  std::vector<Vector8<double>> coordinates, forces;
+  BeamTangentCache tangents;  ///< K_e at q*, also for the iteration matrix there
+};
+
 /// Generalized coordinates: the free nodes 1..N (node 0 is clamped), each (r_x, r_y, r'_x, r'_y),
 /// so q has 4 N entries [m, m, -, -] and the matrices are banded with 7 sub- and super-diagonals.
 /// Equations of motion (the paper's eq. 7 with the tip body and Rayleigh damping):
@@ -46,6 +54,7 @@ class CantileverModel {
   using Solver = BandedLU;
   using Load = Eigen::Vector2d;  ///< a force on the free end [N]
   using TangentCache = BeamTangentCache;
+  using Linearisation = BeamLinearisation;
   /// A state is rejected when an axial strain exceeds this: a steel beam would have yielded long
   /// before, so the integration has diverged.
   static constexpr double kMaxAxialStrain = 0.05;
@@ -137,6 +146,17 @@ class CantileverModel {
   void residual_with_tangents(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& a,
                               const Parameters<double>& p, BeamTangentCache* cache, Eigen::VectorXd* r) const;
 
+  /// The element forces and tangents at q, for the residual below.
+  void linearise(const Eigen::VectorXd& q, BeamLinearisation* lin) const;
+  /// The free motion's residual with the elastic forces from `lin` (made at q's values): the same
+  /// derivative parts as residual() to round-off, at about a third of a Jet's cost. With beta in use
+  /// (its K(q) v needs K's own derivative) it is residual().
+  template <typename T>
+  void residual(const VectorX<T>& q, const VectorX<T>& v, const VectorX<T>& a, const Parameters<T>& p,
+                const BeamLinearisation& lin, VectorX<T>* r) const {
+    residual_and_tangents(q, v, a, p, 1.0, Eigen::Vector2d::Zero(), r, nullptr, &lin);
+  }
+
   /// Empty when q is a state the model describes; otherwise what is wrong with it.
   std::string check_state(const Eigen::VectorXd& q) const;
 
@@ -164,7 +184,7 @@ class CantileverModel {
   template <typename T>
   void residual_and_tangents(const VectorX<T>& q, const VectorX<T>& v, const VectorX<T>& a, const Parameters<T>& p,
                              double load_factor, const Eigen::Vector2d& tip_force_n, VectorX<T>* r,
-                             std::vector<Matrix8<double>>* tangents) const;
+                             std::vector<Matrix8<double>>* tangents, const BeamLinearisation* lin = nullptr) const;
 
   CantileverSpec spec_;
   BeamElement element_;

@@ -44,6 +44,18 @@ template <typename System, typename = void>
 struct HasResidualWithTangents : std::false_type {};
 template <typename System>
 struct HasResidualWithTangents<System, std::void_t<decltype(&System::residual_with_tangents)>> : std::true_type {};
+// System::Linearisation when the system has one: linearise(q, &lin) and residual(q, v, a, p, lin, &r)
+// for derivative-scalar residuals at q's values (the derivative parts' iterations).
+template <typename System, typename = void>
+struct LinearisationOf {
+  struct type {};
+  static constexpr bool kPresent = false;
+};
+template <typename System>
+struct LinearisationOf<System, std::void_t<typename System::Linearisation>> {
+  using type = typename System::Linearisation;
+  static constexpr bool kPresent = true;
+};
 }  // namespace detail
 
 /// Integrates M(q) a + f(q, v) = 0 with generalized-alpha. System is a model (CantileverModel,
@@ -147,6 +159,7 @@ class GeneralizedAlpha {
   typename detail::TangentCacheOf<System>::type cache_;
   std::optional<typename System::Matrix> derivative_matrix_;  // derivative-scalar runs, where S_ contracts slowly
   typename System::Solver derivative_solver_;
+  typename detail::LinearisationOf<System>::type linearisation_;
   bool factor_valid_ = false;
   bool valid_ = false;
   double am_, af_, gamma_, beta_, da_, cq_, cv_;

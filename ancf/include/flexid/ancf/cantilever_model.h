@@ -35,7 +35,7 @@ struct BeamTangentCache {
 /// derivative parts, instead of the elastic forces in that scalar.
 struct BeamLinearisation {
   std::vector<Vector8<double>> coordinates, forces;
-  BeamTangentCache tangents;  ///< K_e at q*, also for the iteration matrix there
+  BeamTangentCache tangents;  ///< K_e at q*: the residual's, and once the iteration matrix's there
 };
 
 /// Generalized coordinates: the free nodes 1..N (node 0 is clamped), each (r_x, r_y, r'_x, r'_y),

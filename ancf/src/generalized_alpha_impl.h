@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <thread>
 #include <utility>
 
 #include "flexid/ancf/errors.h"
@@ -136,6 +137,12 @@ void GeneralizedAlpha<System, T>::note_step(double h) {
 
 template <typename System, typename T>
 void GeneralizedAlpha<System, T>::run_until(double t_end, const Observer& observer) {
+  if constexpr (!kIsPlainScalar<T> && detail::LinearisationOf<System>::kPresent) {
+    if (opt_.derivative_thread && std::thread::hardware_concurrency() >= 2) {
+      run_following(t_end, observer);
+      return;
+    }
+  }
   while (state_.t < t_end - 0.5 * opt_.step_s) {
     step();
     if (observer) observer(state_, a_);
@@ -268,11 +275,13 @@ bool GeneralizedAlpha<System, T>::accept_step(double h, double error_limit, bool
     }
   }
   note_step(h);
-  acc_ = acc1_;
+  if (listener_) std::swap(acc_, acc1_);  // acc1_ keeps the acceleration the bases used
+  else acc_ = acc1_;
   std::swap(state_.q, q1_);
   std::swap(state_.v, v1_);
   std::swap(a_, a1_);
   state_.t += h;
+  if (listener_) listener_(h, acc1_);
   if (tried_stale) {
     if (refactored) {  // the old matrix did not serve: back off before trying one again
       stale_backoff_ = std::min(2 * stale_backoff_, 32);
@@ -401,3 +410,5 @@ void GeneralizedAlpha<System, T>::solve_in_place(VectorX<T>& r) const {
 }
 
 }  // namespace flexid::ancf
+
+#include "derivative_follower.h"  // run_following and follow: GeneralizedAlpha's derivative thread

@@ -8,6 +8,11 @@
 
 namespace flexid::identify::detail {
 
+bool& in_parallel_work() {
+  thread_local bool flag = false;
+  return flag;
+}
+
 HermiteWeights hermite_at(const std::vector<double>& t, double time) {
   HermiteWeights hw;
   const int n = static_cast<int>(t.size());

@@ -32,6 +32,10 @@ class PathSampler {
   virtual PathSample at(double t_s) const = 0;
 };
 
+/// True on a thread that runs one of several simulations at once (the budget's parallel work): a
+/// fit model's Jet runs then take no derivative thread of their own (ancf's derivative_thread).
+bool& in_parallel_work();
+
 class FitModel {
  public:
   /// step_s: the simulation's output step [s]; nominal: the parameters that are not fitted.

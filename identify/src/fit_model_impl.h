@@ -91,6 +91,7 @@ class SimulatedFitModel : public FitModel {
   std::unique_ptr<PathSampler> run(const double* x, double duration_s) {
     ancf::Experiment<Model> ex = ex_;
     ex.simulation.duration_s = duration_s;
+    ex.simulation.integrator.derivative_thread = !in_parallel_work();
     const ancf::Parameters<T> p = simulation_parameters<T>(layout(), x, nominal());
     return std::make_unique<MarkerPathSampler<T, Model::kDim>>(ancf::simulate_marker(*model_, ex, p));
   }

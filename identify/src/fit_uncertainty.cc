@@ -82,10 +82,15 @@ struct BudgetContext {
 template <class F>
 void parallel_for(size_t n, F&& f) {
   std::atomic<size_t> next{0};
+  const size_t threads = std::min<size_t>(n, std::max(1u, std::thread::hardware_concurrency()));
   auto work = [&] {
+    struct Mark {  // the cores are taken: no derivative thread per simulation
+      bool was = in_parallel_work();
+      explicit Mark(bool on) { in_parallel_work() = on; }
+      ~Mark() { in_parallel_work() = was; }
+    } mark(threads > 1);
     for (size_t i = next++; i < n; i = next++) f(i);
   };
-  const size_t threads = std::min<size_t>(n, std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::thread> pool;
   for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
   work();

@@ -55,44 +55,52 @@ TEST(Runs, JetDerivativesOfAWholeRunMatchCentralDifferences) {
   }
 }
 
-// Newton iterates on the value parts alone and the derivative parts are solved for afterwards, with
-// Newton's matrix, whose tip-body part leaves out the velocity-dependent tangents: with a tip body
-// off the node (centre of mass 12 mm along, 6 mm across, rotary inertia) and the tip mass factor as a
+// Newton iterates on the value parts alone and the derivative parts are solved for afterwards,
+// with a matrix whose tip-body part leaves out the velocity-dependent tangents: with a tip body off
+// the node (centre of mass 12 mm along, 6 mm across, rotary inertia) and the tip mass factor as a
 // third unknown (a parameter inside M(q)), a Jet run's marker is the double run's to round-off (the
-// state's values are the double run's bit for bit) and its derivatives match central differences
-// (tolerances and steps as above; 0.5 s, beta on).
+// state's values are the double run's) and its derivatives match central differences (tolerances and
+// steps as above; 0.5 s) — with beta 0 (the elastic forces' derivative parts from the linearisation)
+// and 1e-4 (from Jets), serially and with the values on a second thread (derivative_thread).
 TEST(Runs, JetRunTakesTheDoubleRunsValuesAndDerivativesThroughAnOffsetTipBody) {
   using Jet3 = ceres::Jet<double, 3>;
-  BeamExperiment ex = paper_release(0.5);
-  ex.structure.tip_body = TipBodySpec{0.03, {0.012, 0.006}, 2e-6};
-  ex.structure.damping.beta_s = 1e-4;
-  ex.simulation.integrator.tolerance = 1e-12;
-  const CantileverModel model(ex.structure);
-  auto tip = [&](auto s, auto a, auto m) {
-    using T = decltype(s);
-    Parameters<T> p;
-    p.stiffness_factor = s;
-    p.alpha_per_s = a;
-    p.beta_s = T(1e-4);
-    p.tip_mass_factor = m;
-    return simulate_marker(model, ex, p).position_m;
-  };
-  const auto tj = tip(Jet3(1.0, 0), Jet3(0.3, 1), Jet3(1.0, 2));
-  const auto td = tip(1.0, 0.3, 1.0);
-  ASSERT_EQ(tj.size(), td.size());
-  double worst = 0.0;
-  for (size_t i = 0; i < td.size(); ++i)
-    for (int k = 0; k < 2; ++k) worst = std::max(worst, std::abs(tj[i][k].a - td[i][k]));
-  std::printf("largest |Jet value - double| on the marker: %.3g m\n", worst);
-  EXPECT_LT(worst, 1e-14);  // round-off: Jet divides through reciprocals (measured 1.4e-15 m)
-  const double h = 1e-4;
-  const Eigen::Vector2d d[3] = {(tip(1.0 + h, 0.3, 1.0).back() - tip(1.0 - h, 0.3, 1.0).back()) / (2 * h),
-                                (tip(1.0, 0.3 + h, 1.0).back() - tip(1.0, 0.3 - h, 1.0).back()) / (2 * h),
-                                (tip(1.0, 0.3, 1.0 + h).back() - tip(1.0, 0.3, 1.0 - h).back()) / (2 * h)};
-  for (int u = 0; u < 3; ++u) {
-    EXPECT_GT(d[u].cwiseAbs().maxCoeff(), 1e-4) << "unknown " << u << ": the derivative is not trivially zero";
-    for (int k = 0; k < 2; ++k)
-      EXPECT_NEAR(tj.back()[k].v[u], d[u][k], 1e-5 * d[u].cwiseAbs().maxCoeff()) << "unknown " << u << ", coordinate " << k;
+  for (double beta : {0.0, 1e-4}) {
+    BeamExperiment ex = paper_release(0.5);
+    ex.structure.tip_body = TipBodySpec{0.03, {0.012, 0.006}, 2e-6};
+    ex.simulation.integrator.tolerance = 1e-12;
+    const CantileverModel model(ex.structure);
+    auto tip = [&](auto s, auto a, auto m) {
+      using T = decltype(s);
+      Parameters<T> p;
+      p.stiffness_factor = s;
+      p.alpha_per_s = a;
+      p.beta_s = T(beta);
+      p.tip_mass_factor = m;
+      return simulate_marker(model, ex, p).position_m;
+    };
+    const auto td = tip(1.0, 0.3, 1.0);
+    const double h = 1e-4;
+    const Eigen::Vector2d d[3] = {(tip(1.0 + h, 0.3, 1.0).back() - tip(1.0 - h, 0.3, 1.0).back()) / (2 * h),
+                                  (tip(1.0, 0.3 + h, 1.0).back() - tip(1.0, 0.3 - h, 1.0).back()) / (2 * h),
+                                  (tip(1.0, 0.3, 1.0 + h).back() - tip(1.0, 0.3, 1.0 - h).back()) / (2 * h)};
+    for (bool thread : {false, true}) {
+      SCOPED_TRACE(::testing::Message() << "beta " << beta << ", derivative_thread " << thread);
+      ex.simulation.integrator.derivative_thread = thread;
+      const auto tj = tip(Jet3(1.0, 0), Jet3(0.3, 1), Jet3(1.0, 2));
+      ex.simulation.integrator.derivative_thread = false;
+      ASSERT_EQ(tj.size(), td.size());
+      double worst = 0.0;
+      for (size_t i = 0; i < td.size(); ++i)
+        for (int k = 0; k < 2; ++k) worst = std::max(worst, std::abs(tj[i][k].a - td[i][k]));
+      std::printf("beta %g, thread %d: largest |Jet value - double| on the marker %.3g m\n", beta, thread, worst);
+      EXPECT_LT(worst, 1e-14);  // round-off: Jet divides through reciprocals (measured 1.4e-15 m)
+      for (int u = 0; u < 3; ++u) {
+        EXPECT_GT(d[u].cwiseAbs().maxCoeff(), 1e-4) << "unknown " << u << ": the derivative is not trivially zero";
+        for (int k = 0; k < 2; ++k)
+          EXPECT_NEAR(tj.back()[k].v[u], d[u][k], 1e-5 * d[u].cwiseAbs().maxCoeff())
+              << "unknown " << u << ", coordinate " << k;
+      }
+    }
   }
 }
 
@@ -110,6 +118,25 @@ TEST(Runs, ADivergingRunRaisesSimulationError) {
     EXPECT_GE(e.time_reached(), 0.0);
     EXPECT_NE(std::string(e.what()).find("simulation failed at t ="), std::string::npos) << e.what();
   }
+  // The same failure, the same message and time, where a Jet run takes its values from a double run
+  // on a second thread.
+  std::string serial;
+  try {
+    simulate_marker(ex);
+  } catch (const SimulationError& e) {
+    serial = e.what();
+  }
+  ex.simulation.integrator.derivative_thread = true;
+  const CantileverModel diverging(ex.structure);
+  Parameters<ceres::Jet<double, 2>> pj;
+  pj.stiffness_factor = ceres::Jet<double, 2>(1.0, 0);
+  try {
+    simulate_marker(diverging, ex, pj);
+    ADD_FAILURE() << "no SimulationError with the derivative thread";
+  } catch (const SimulationError& e) {
+    EXPECT_EQ(std::string(e.what()), serial);
+  }
+  ex.simulation.integrator.derivative_thread = false;
   // A NaN parameter is caught at the first force evaluation.
   const CantileverModel model(ex.structure);
   Parameters<double> p;

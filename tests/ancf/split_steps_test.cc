@@ -134,8 +134,11 @@ TEST(SplitSteps, JetRunSplitsLikeTheDoubleRun) {
   pj.stiffness_factor = Jet2(1.0, 0);
   pj.alpha_per_s = Jet2(0.3, 1);
   IntegratorSummary sj, sd;
-  const MarkerPath<Jet2, 2> tj = simulate_marker(model, ex, pj, &sj);
   const MarkerPath<double, 2> td = simulate_marker(model, ex, pd, &sd);
+  for (bool thread : {false, true}) {  // serially, and with the values from a double run on a second thread
+  SCOPED_TRACE(::testing::Message() << "derivative_thread " << thread);
+  ex.simulation.integrator.derivative_thread = thread;
+  const MarkerPath<Jet2, 2> tj = simulate_marker(model, ex, pj, &sj);
   EXPECT_GT(sd.substepped_steps, 0);
   EXPECT_EQ(sj.substepped_steps, sd.substepped_steps);
   EXPECT_EQ(sj.substeps, sd.substeps);
@@ -148,6 +151,7 @@ TEST(SplitSteps, JetRunSplitsLikeTheDoubleRun) {
       ASSERT_TRUE(std::isfinite(tj.position_m[i][k].v[0]) && std::isfinite(tj.position_m[i][k].v[1]));
     }
   EXPECT_GT(std::abs(tj.position_m.back()[1].v[0]), 1e-3);  // the derivatives are not trivially zero
+  }
 }
 
 }  // namespace

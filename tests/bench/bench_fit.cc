@@ -33,7 +33,8 @@ BENCHMARK(BM_Simulation6sDouble)->Unit(benchmark::kMillisecond);
 template <int N>
 void BM_Simulation6sJet(benchmark::State& state) {
   using Jet = ceres::Jet<double, N>;
-  const ancf::BeamExperiment ex = identify::testing::paper_case(8, 6.0);
+  ancf::BeamExperiment ex = identify::testing::paper_case(8, 6.0);
+  ex.simulation.integrator.derivative_thread = state.range(0) == 1;  // argument 1: values on a second thread
   const ancf::CantileverModel model(ex.structure);
   ancf::Parameters<Jet> p;
   // Seeded with 1e-2 as the fit does (identify/src/fit.cc, kSeed): with unit seeds the derivative
@@ -51,8 +52,8 @@ void BM_Simulation6sJet(benchmark::State& state) {
   state.counters["residuals_per_step"] = double(summary.residual_evaluations) / double(summary.steps);
   state.counters["jet_residuals_per_step"] = double(summary.jet_residual_evaluations) / double(summary.steps);
 }
-BENCHMARK_TEMPLATE(BM_Simulation6sJet, 2)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_Simulation6sJet, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_Simulation6sJet, 2)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(BM_Simulation6sJet, 4)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The paper's plate as BM_PaperPlateFit3D's model simulates it: 4 x 2 elements, 3 s at 2 ms, double
 // and Jet<2> (seeded like the fit).

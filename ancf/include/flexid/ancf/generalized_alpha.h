@@ -56,6 +56,14 @@ struct LinearisationOf<System, std::void_t<typename System::Linearisation>> {
   using type = typename System::Linearisation;
   static constexpr bool kPresent = true;
 };
+// What a double run hands a derivative-scalar run that follows it (run_following).
+struct FollowedStep {
+  enum Kind { kAccepted, kStepDone, kFailed } kind = kAccepted;
+  double h = 0.0, t = 0.0;
+  Eigen::VectorXd acc_used, q, v, a, acc;
+  std::string what;              // kFailed: the message
+  bool simulation_error = false;  // kFailed: a SimulationError (else another exception)
+};
 }  // namespace detail
 
 /// Integrates M(q) a + f(q, v) = 0 with generalized-alpha. System is a model (CantileverModel,
@@ -90,10 +98,22 @@ class GeneralizedAlpha {
   /// t + step_s either way (the output times stay those asked for).
   void step();
 
-  /// Steps until t_end (within half a step), calling observer after every step.
+  /// Steps until t_end (within half a step), calling observer after every step. With
+  /// IntegratorOptions::derivative_thread, a ceres::Jet run of a system with a Linearisation takes
+  /// its values from a double run on a second thread and solves for the derivative parts here.
   void run_until(double t_end, const Observer& observer);
 
+  /// Called after every accepted step or substep with its size and the algorithmic acceleration
+  /// its Newmark bases were made with (state() and acceleration() are then the step's end).
+  using StepListener = std::function<void(double h, const VectorX<T>& acc_used)>;
+  void set_step_listener(StepListener listener) { listener_ = std::move(listener); }
+  const VectorX<T>& algorithmic_acceleration() const { return acc_; }
+
  private:
+  // run_until with the values from a double run on a second thread (derivative_thread).
+  void run_following(double t_end, const Observer& observer);
+  // One step or substep of the double run (h, its end state), its derivative parts solved here.
+  void follow(const detail::FollowedStep& e);
   // One step of size h; false (the state unchanged, *why set) when it cannot be taken or when its
   // local error estimate (local_error) exceeds error_limit (infinity: not checked).
   bool advance(double h, double error_limit, std::string* why);
@@ -178,6 +198,7 @@ class GeneralizedAlpha {
   double last_residual_ = 0.0;   // the largest |residual| of the last Newton attempt
   double last_estimate_ = -1.0;  // the local error estimate of the last converged step (-1: none)
   IntegratorSummary summary_;
+  StepListener listener_;
 };
 
 }  // namespace flexid::ancf

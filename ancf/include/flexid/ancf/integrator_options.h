@@ -46,6 +46,11 @@ struct IntegratorOptions {
   /// The beam's default is 2e-4 (CantileverModel::default_simulation); the plate's is infinity. A
   /// fit's model uses infinity: its substeps must not depend on the parameters being fitted.
   double local_error_tolerance = std::numeric_limits<double>::infinity();
+  /// A ceres::Jet run of a system with a Linearisation (the beam) computes its values on a second
+  /// thread, a double run ahead of it, while this one solves for the derivative parts step by step
+  /// (the values do not depend on them): the same results, in about half the wall time where a core
+  /// is free. Off by default; the fit turns it on where it runs one simulation at a time.
+  bool derivative_thread = false;
 
   /// Throws std::invalid_argument naming the first bad option.
   void validate() const;

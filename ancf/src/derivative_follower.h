@@ -74,14 +74,7 @@ template <typename System, typename T>
 void GeneralizedAlpha<System, T>::follow(const detail::FollowedStep& e) {
   if constexpr (!kIsPlainScalar<T>) {
     const double h = e.h;
-    if (h != acc_step_) {  // as advance does; the values are the double run's
-      acc_ = a_ + (h / acc_step_) * (acc_ - a_);
-      acc_step_ = h;
-    }
-    detail::set_values(&acc_, e.acc_used);
-    q_base_ = state_.q + h * state_.v + (h * h * (0.5 - beta_)) * acc_;
-    v_base_ = state_.v + (h * (1.0 - gamma_)) * acc_;
-    acc_base_ = (af_ * a_ - am_ * acc_) / (1.0 - am_);
+    make_bases(h, &e.acc_used);  // the values: the double run's
     a1_ = a_;  // the derivative parts' predictor: the last acceleration's
     detail::set_values(&a1_, e.a);
     converge_derivatives(h);

@@ -152,17 +152,7 @@ void GeneralizedAlpha<System, T>::run_until(double t_end, const Observer& observ
 template <typename System, typename T>
 bool GeneralizedAlpha<System, T>::advance(double h, double error_limit, std::string* why) {
   if (h != factor_step_) factor_valid_ = false;
-  if (h != acc_step_) {
-    // The algorithmic acceleration leads the true one by a fixed fraction of the step
-    // (acc_n = a(t_n + (alpha_m - alpha_f) h) + O(h^2)): rescale that lead to the new step, or a change of
-    // step costs the method its second order.
-    acc_ = a_ + (h / acc_step_) * (acc_ - a_);
-    acc_step_ = h;
-  }
-  // Newmark parts that do not depend on a_{n+1}.
-  q_base_ = state_.q + h * state_.v + (h * h * (0.5 - beta_)) * acc_;
-  v_base_ = state_.v + (h * (1.0 - gamma_)) * acc_;
-  acc_base_ = (af_ * a_ - am_ * acc_) / (1.0 - am_);
+  make_bases(h, nullptr);
   if constexpr (!kIsPlainScalar<T>) {
     qd_base_ = values_of(q_base_);
     vd_base_ = values_of(v_base_);
@@ -196,6 +186,25 @@ bool GeneralizedAlpha<System, T>::advance(double h, double error_limit, std::str
     }
   }
   return false;
+}
+
+template <typename System, typename T>
+void GeneralizedAlpha<System, T>::make_bases(double h, const Eigen::VectorXd* acc_values) {
+  if (h != acc_step_) {
+    // The algorithmic acceleration leads the true one by a fixed fraction of the step
+    // (acc_n = a(t_n + (alpha_m - alpha_f) h) + O(h^2)): rescale that lead to the new step, or a change of
+    // step costs the method its second order.
+    acc_ = a_ + (h / acc_step_) * (acc_ - a_);
+    acc_step_ = h;
+  }
+  if constexpr (!kIsPlainScalar<T>) {
+    if (acc_values)
+      for (Eigen::Index i = 0; i < acc_.size(); ++i) acc_[i].a = (*acc_values)[i];
+  }
+  // Newmark parts that do not depend on a_{n+1}.
+  q_base_ = state_.q + h * state_.v + (h * h * (0.5 - beta_)) * acc_;
+  v_base_ = state_.v + (h * (1.0 - gamma_)) * acc_;
+  acc_base_ = (af_ * a_ - am_ * acc_) / (1.0 - am_);
 }
 
 template <typename System, typename T>

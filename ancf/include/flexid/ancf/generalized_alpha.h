@@ -158,6 +158,9 @@ class GeneralizedAlpha {
       return pd_;
     }
   }
+  // The Newmark parts of a step of size h that do not depend on a_{n+1}, the algorithmic
+  // acceleration rescaled to h first (its value parts then set to *acc_values when given).
+  void make_bases(double h, const Eigen::VectorXd* acc_values);
   // One Newton attempt on the step's value parts (a1_ or a1d_); false when it does not converge.
   bool newton(double h, bool full_newton, bool need_factor, bool* refactored);
   // The converged step's checks (state, local error); when they pass, the step becomes the state.

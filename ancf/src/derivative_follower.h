@@ -63,11 +63,6 @@ class FollowedStepQueue {
   bool closed_ = false, stopped_ = false;
 };
 
-template <typename T>
-void set_values(VectorX<T>* x, const Eigen::VectorXd& values) {
-  for (Eigen::Index i = 0; i < values.size(); ++i) (*x)[i].a = values[i];
-}
-
 }  // namespace detail
 
 template <typename System, typename T>

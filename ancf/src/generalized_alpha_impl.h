@@ -16,6 +16,14 @@
 
 namespace flexid::ancf {
 
+namespace detail {
+// The value parts of a derivative-scalar vector set to `values`.
+template <typename T>
+void set_values(VectorX<T>* x, const Eigen::VectorXd& values) {
+  for (Eigen::Index i = 0; i < values.size(); ++i) (*x)[i].a = values[i];
+}
+}  // namespace detail
+
 template <typename System, typename T>
 GeneralizedAlpha<System, T>::GeneralizedAlpha(const System& system, const Parameters<T>& parameters, const IntegratorOptions& options)
     : sys_(system), p_(parameters), opt_(options), S_(system.make_matrix()) {
@@ -167,7 +175,7 @@ bool GeneralizedAlpha<System, T>::advance(double h, double error_limit, std::str
     if (newton(h, full_newton, /*need_factor=*/full_newton || !try_stale, &refactored)) {
       if constexpr (!kIsPlainScalar<T>) {
         a1_ = a_;  // the derivative parts' predictor: the last acceleration's
-        for (Eigen::Index i = 0; i < a1_.size(); ++i) a1_[i].a = a1d_[i];
+        detail::set_values(&a1_, a1d_);
         converge_derivatives(h);
       }
       acc1_ = acc_base_ + da_ * a1_;
@@ -198,8 +206,7 @@ void GeneralizedAlpha<System, T>::make_bases(double h, const Eigen::VectorXd* ac
     acc_step_ = h;
   }
   if constexpr (!kIsPlainScalar<T>) {
-    if (acc_values)
-      for (Eigen::Index i = 0; i < acc_.size(); ++i) acc_[i].a = (*acc_values)[i];
+    if (acc_values) detail::set_values(&acc_, *acc_values);
   }
   // Newmark parts that do not depend on a_{n+1}.
   q_base_ = state_.q + h * state_.v + (h * h * (0.5 - beta_)) * acc_;
@@ -284,8 +291,7 @@ bool GeneralizedAlpha<System, T>::accept_step(double h, double error_limit, bool
     }
   }
   note_step(h);
-  if (listener_) std::swap(acc_, acc1_);  // acc1_ keeps the acceleration the bases used
-  else acc_ = acc1_;
+  std::swap(acc_, acc1_);  // acc1_ keeps the acceleration the bases used (for the listener)
   std::swap(state_.q, q1_);
   std::swap(state_.v, v1_);
   std::swap(a_, a1_);

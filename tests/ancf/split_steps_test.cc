@@ -120,8 +120,8 @@ TEST(SplitSteps, FailsLoudlyBelowTheSmallestStep) {
 
 // The fit differentiates through simulations: a ceres::Jet run of a split run takes the same
 // substeps as the double run (every decision reads value parts; the derivative parts get their own
-// iterations after the values converged), so its values are the double run's to Newton's tolerance
-// and its derivatives finite. (Central differences are no reference here: a run 1e-4 stiffer takes
+// iterations after the values converged), so its values are the double run's to round-off (Newton
+// runs on them in double; the marker is then evaluated on Jets) and its derivatives finite. (Central differences are no reference here: a run 1e-4 stiffer takes
 // one substep more or less, which moves the tip by the local error, ~1e-5 m, far above h * dtip.)
 TEST(SplitSteps, JetRunSplitsLikeTheDoubleRun) {
   using Jet2 = ceres::Jet<double, 2>;
@@ -136,21 +136,21 @@ TEST(SplitSteps, JetRunSplitsLikeTheDoubleRun) {
   IntegratorSummary sj, sd;
   const MarkerPath<double, 2> td = simulate_marker(model, ex, pd, &sd);
   for (bool thread : {false, true}) {  // serially, and with the values from a double run on a second thread
-  SCOPED_TRACE(::testing::Message() << "derivative_thread " << thread);
-  ex.simulation.integrator.derivative_thread = thread;
-  const MarkerPath<Jet2, 2> tj = simulate_marker(model, ex, pj, &sj);
-  EXPECT_GT(sd.substepped_steps, 0);
-  EXPECT_EQ(sj.substepped_steps, sd.substepped_steps);
-  EXPECT_EQ(sj.substeps, sd.substeps);
-  EXPECT_EQ(sj.rejected_substeps, sd.rejected_substeps);
-  EXPECT_EQ(sj.newton_iterations, sd.newton_iterations);
-  ASSERT_EQ(tj.size(), td.size());
-  for (size_t i = 0; i < td.size(); ++i)
-    for (int k = 0; k < 2; ++k) {
-      ASSERT_NEAR(tj.position_m[i][k].a, td.position_m[i][k], 1e-9) << "t = " << td.t_s[i];
-      ASSERT_TRUE(std::isfinite(tj.position_m[i][k].v[0]) && std::isfinite(tj.position_m[i][k].v[1]));
-    }
-  EXPECT_GT(std::abs(tj.position_m.back()[1].v[0]), 1e-3);  // the derivatives are not trivially zero
+    SCOPED_TRACE(::testing::Message() << "derivative_thread " << thread);
+    ex.simulation.integrator.derivative_thread = thread;
+    const MarkerPath<Jet2, 2> tj = simulate_marker(model, ex, pj, &sj);
+    EXPECT_GT(sd.substepped_steps, 0);
+    EXPECT_EQ(sj.substepped_steps, sd.substepped_steps);
+    EXPECT_EQ(sj.substeps, sd.substeps);
+    EXPECT_EQ(sj.rejected_substeps, sd.rejected_substeps);
+    EXPECT_EQ(sj.newton_iterations, sd.newton_iterations);
+    ASSERT_EQ(tj.size(), td.size());
+    for (size_t i = 0; i < td.size(); ++i)
+      for (int k = 0; k < 2; ++k) {
+        ASSERT_NEAR(tj.position_m[i][k].a, td.position_m[i][k], 1e-14) << "t = " << td.t_s[i];
+        ASSERT_TRUE(std::isfinite(tj.position_m[i][k].v[0]) && std::isfinite(tj.position_m[i][k].v[1]));
+      }
+    EXPECT_GT(std::abs(tj.position_m.back()[1].v[0]), 1e-3);  // the derivatives are not trivially zero
   }
 }
 

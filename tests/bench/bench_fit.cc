@@ -30,6 +30,14 @@ void BM_Simulation6sDouble(benchmark::State& state) {
 }
 BENCHMARK(BM_Simulation6sDouble)->Unit(benchmark::kMillisecond);
 
+// Residual evaluations (of them in Jets) and factorisations per step of the last run.
+void per_step_counters(const ancf::IntegratorSummary& s, benchmark::State* state) {
+  const double steps = static_cast<double>(s.steps);
+  state->counters["residuals_per_step"] = static_cast<double>(s.residual_evaluations) / steps;
+  state->counters["jet_residuals_per_step"] = static_cast<double>(s.jet_residual_evaluations) / steps;
+  state->counters["factorizations_per_step"] = static_cast<double>(s.factorizations) / steps;
+}
+
 template <int N>
 void BM_Simulation6sJet(benchmark::State& state) {
   using Jet = ceres::Jet<double, N>;
@@ -49,8 +57,7 @@ void BM_Simulation6sJet(benchmark::State& state) {
     benchmark::DoNotOptimize(path.position_m.back());
   }
   state.counters["simulations_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["residuals_per_step"] = double(summary.residual_evaluations) / double(summary.steps);
-  state.counters["jet_residuals_per_step"] = double(summary.jet_residual_evaluations) / double(summary.steps);
+  per_step_counters(summary, &state);
 }
 BENCHMARK_TEMPLATE(BM_Simulation6sJet, 2)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_Simulation6sJet, 4)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -59,10 +66,9 @@ BENCHMARK_TEMPLATE(BM_Simulation6sJet, 4)->Arg(0)->Arg(1)->Unit(benchmark::kMill
 // and Jet<2> (seeded like the fit).
 template <typename T>
 void BM_PlateSimulation3s(benchmark::State& state) {
-  const ancf::PlateExperiment ex = identify::testing::paper_plate(4, 2, 2e-3);
-  ancf::PlateExperiment e3 = ex;
-  e3.simulation.duration_s = 3.0;
-  const ancf::PlateModel model(e3.structure);
+  ancf::PlateExperiment ex = identify::testing::paper_plate(4, 2, 2e-3);
+  ex.simulation.duration_s = 3.0;
+  const ancf::PlateModel model(ex.structure);
   ancf::Parameters<T> p;
   p.alpha_per_s = T(0.05);
   if constexpr (!ancf::kIsPlainScalar<T>) {
@@ -71,12 +77,10 @@ void BM_PlateSimulation3s(benchmark::State& state) {
   }
   ancf::IntegratorSummary summary;
   for (auto _ : state) {
-    auto path = ancf::simulate_marker(model, e3, p, &summary);
+    auto path = ancf::simulate_marker(model, ex, p, &summary);
     benchmark::DoNotOptimize(path.position_m.back());
   }
-  state.counters["residuals_per_step"] = double(summary.residual_evaluations) / double(summary.steps);
-  state.counters["jet_residuals_per_step"] = double(summary.jet_residual_evaluations) / double(summary.steps);
-  state.counters["factorizations_per_step"] = double(summary.factorizations) / double(summary.steps);
+  per_step_counters(summary, &state);
 }
 BENCHMARK_TEMPLATE(BM_PlateSimulation3s, double)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_PlateSimulation3s, ceres::Jet<double, 2>)->Unit(benchmark::kMillisecond);

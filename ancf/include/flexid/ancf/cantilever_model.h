@@ -149,8 +149,8 @@ class CantileverModel {
   /// The element forces and tangents at q, for the residual below.
   void linearise(const Eigen::VectorXd& q, BeamLinearisation* lin) const;
   /// The free motion's residual with the elastic forces from `lin` (made at q's values): the same
-  /// derivative parts as residual() to round-off, at about a third of a Jet's cost. With beta in use
-  /// (its K(q) v needs K's own derivative) it is residual().
+  /// derivative parts as residual() to round-off, without the element forces on Jets. With beta in
+  /// use (its K(q) v needs K's own derivative) it is residual().
   template <typename T>
   void residual(const VectorX<T>& q, const VectorX<T>& v, const VectorX<T>& a, const Parameters<T>& p,
                 const BeamLinearisation& lin, VectorX<T>* r) const {

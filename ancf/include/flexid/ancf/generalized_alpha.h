@@ -141,7 +141,6 @@ class GeneralizedAlpha {
   void begin_tangent(bool exact);
   void form_and_factor(const Eigen::VectorXd& q, double cm, double cd, double ck);
   void solve_in_place(VectorX<T>& r) const;
-  // The value parts of x, without a copy for double.
   // The double vector Newton iterates on: x itself in a double run, its value parts (copied into
   // mirror) in a derivative-scalar run.
   static Eigen::VectorXd& value_buffer(VectorX<T>& x, Eigen::VectorXd& mirror) {
@@ -165,6 +164,7 @@ class GeneralizedAlpha {
   bool newton(double h, bool full_newton, bool need_factor, bool* refactored);
   // The converged step's checks (state, local error); when they pass, the step becomes the state.
   bool accept_step(double h, double error_limit, bool tried_stale, bool refactored, std::string* why);
+  // The value parts of x, without a copy for double.
   static decltype(auto) values_of_cheap(const VectorX<T>& x) {
     if constexpr (kIsPlainScalar<T>) {
       return (x);
@@ -180,7 +180,8 @@ class GeneralizedAlpha {
   typename System::Matrix S_;
   typename System::Solver solver_;
   typename detail::TangentCacheOf<System>::type cache_;
-  std::optional<typename System::Matrix> derivative_matrix_;  // derivative-scalar runs, where S_ contracts slowly
+  // A derivative-scalar run's matrix at a step's converged values (converge_derivatives).
+  std::optional<typename System::Matrix> derivative_matrix_;
   typename System::Solver derivative_solver_;
   typename detail::LinearisationOf<System>::type linearisation_;
   bool factor_valid_ = false;

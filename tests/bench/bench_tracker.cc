@@ -8,7 +8,10 @@
 //  - BM_DecodeBoth/MJPG: two such videos read frame by frame in one loop (the stereo baseline);
 //  - BM_FlexidTrackStereo/MJPG: the whole `flexid track LEFT RIGHT --calibration STEREO.yaml` on them.
 //  - BM_DecodeReader/<codec>/<size>: flexid's own footage reader (open_footage, colour frames as
-//    `flexid track` asks for them), nothing else: the yardstick for BM_FlexidTrack/<codec>/<size>.
+//    `flexid track` asks for them), nothing else: the yardstick for BM_FlexidTrack/<codec>/<size>;
+//  - BM_PrefetchReader/MJPG/512x160: the same reader behind prefetch() (decoded on a second thread,
+//    taken on this one, nothing else): what the hand-over between the threads costs;
+//  - BM_RepeatedFrames: the repeated-frame check on 640 x 560 colour frames not in the cache.
 // The videos (1500 frames of a disk-and-ring target on a damped path, noise sigma 2) are written once
 // to the temporary folder.
 #include <benchmark/benchmark.h>
@@ -24,6 +27,7 @@
 
 #include "../tracker/test_scene.h"
 #include "flexid/tracker/footage.h"
+#include "flexid/tracker/repeated_frames.h"
 #include "flexid/tracker/target.h"
 #include "flexid/tracker/tracker.h"
 #include "verb_track.h"
@@ -188,12 +192,37 @@ void BM_DecodeReader_H264_640x560(benchmark::State& s) { decode_reader(s, video(
 void BM_FlexidTrack_H264_640x560(benchmark::State& s) { flexid_track(s, video(".mp4", kH264, 640, 560)); }
 void BM_DecodeReader_MJPG_512x160(benchmark::State& s) { decode_reader(s, video(".avi", kMJPG, 512, 160)); }
 void BM_FlexidTrack_MJPG_512x160(benchmark::State& s) { flexid_track(s, video(".avi", kMJPG, 512, 160)); }
+void BM_PrefetchReader_MJPG_512x160(benchmark::State& state) {
+  const std::string path = video(".avi", kMJPG, 512, 160);
+  long n = 0;
+  FootageOptions o;
+  o.keep_colour = true;
+  for (auto _ : state) {
+    const auto reader = prefetch(open_footage(path, o), 16);
+    cv::Mat m;
+    while (reader->read(m)) ++n;
+  }
+  state.SetItemsProcessed(n);
+}
+void BM_RepeatedFrames(benchmark::State& state) {
+  std::vector<cv::Mat> f(48);  // 48 MB: beyond the caches, as frames fresh from a decoder
+  cv::RNG rng(3);
+  for (cv::Mat& m : f) {
+    m.create(560, 640, CV_8UC3);
+    rng.fill(m, cv::RNG::NORMAL, 128, 2);
+  }
+  RepeatedFrames r;
+  size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(r.next(f[i++ % f.size()]));
+}
 void BM_DecodeReader_MJPG_512x160_6000(benchmark::State& s) { decode_reader(s, video(".avi", kMJPG, 512, 160, 6000)); }
 void BM_FlexidTrack_MJPG_512x160_6000(benchmark::State& s) { flexid_track(s, video(".avi", kMJPG, 512, 160, 6000), 6000); }
 BENCHMARK(BM_DecodeReader_H264_640x560)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_FlexidTrack_H264_640x560)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_DecodeReader_MJPG_512x160)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_FlexidTrack_MJPG_512x160)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_PrefetchReader_MJPG_512x160)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_RepeatedFrames);
 BENCHMARK(BM_DecodeReader_MJPG_512x160_6000)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_FlexidTrack_MJPG_512x160_6000)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_DecodeBoth_MJPG)->Unit(benchmark::kMillisecond)->MinTime(3.0)->MeasureProcessCPUTime()->UseRealTime();

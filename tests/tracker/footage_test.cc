@@ -115,6 +115,31 @@ TEST(Footage, KeepColourDeliversTheDecodedBgrFrames) {
   EXPECT_EQ(mean_abs_diff(g, frame_of(0, 96, 64, CV_8U)), 0.0);
 }
 
+/// Colour frames are buffers of their own: a frame the caller keeps is never written again, and a
+/// frame only the caller holds (the one the next frame replaces) is decoded into in place, keeping
+/// its pages. FFV1 is lossless: every frame equals its original exactly.
+TEST(Footage, ColourFramesAreOwnBuffersDecodedInPlaceWhenNobodyKeepsThem) {
+  TempDir d;
+  write_video(d / "a.mkv", cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 6, 250.0);
+  FootageOptions o;
+  o.keep_colour = true;
+  auto r = open_footage(d / "a.mkv", o);
+  cv::Mat f, g;
+  ASSERT_TRUE(r->read(f));
+  const cv::Mat kept = f;  // held: frame 1 must go into a buffer of its own
+  ASSERT_TRUE(r->read(f));
+  EXPECT_NE(f.data, kept.data);
+  const uchar* in_place = f.data;
+  for (int i = 2; i < 6; ++i) {
+    ASSERT_TRUE(r->read(f));
+    EXPECT_EQ(f.data, in_place) << "frame " << i << ": only the caller held the buffer";
+    cv::cvtColor(f, g, cv::COLOR_BGR2GRAY);
+    EXPECT_EQ(mean_abs_diff(g, frame_of(i, 96, 64, CV_8U)), 0.0) << "frame " << i;
+  }
+  cv::cvtColor(kept, g, cv::COLOR_BGR2GRAY);
+  EXPECT_EQ(mean_abs_diff(g, frame_of(0, 96, 64, CV_8U)), 0.0);
+}
+
 TEST(Footage, Mp4H264) {
   TempDir d;
   write_video(d / "a.mp4", cv::VideoWriter::fourcc('a', 'v', 'c', '1'), 40, 1000.0);
@@ -269,6 +294,49 @@ class CountingReader : public FootageReader {
   int frames_, error_after_, max_pause_us_;
   cv::RNG rng_;
 };
+
+/// Frames 0, 1, ... as 1 x 1 images holding their number, written into the Mat it is given when
+/// only that Mat holds its buffer (as flexid's video reader decodes), else into a new buffer; counts
+/// the new buffers.
+class InPlaceReader : public FootageReader {
+ public:
+  explicit InPlaceReader(int frames) : frames_(frames) {}
+  bool read(cv::Mat& frame) override {
+    if (frames_read_ == frames_) return false;
+    if (!frame.u || __atomic_load_n(&frame.u->refcount, __ATOMIC_ACQUIRE) != 1) {
+      frame = cv::Mat(1, 1, CV_32S);
+      ++allocations;
+    }
+    frame.at<int>(0, 0) = static_cast<int>(frames_read_++);
+    return true;
+  }
+  bool fresh_frames() const override { return true; }
+  int allocations = 0;
+
+ private:
+  int frames_;
+};
+
+TEST(Footage, PrefetchReusesOnlyBuffersNobodyHolds) {
+  // A reader that keeps every 10th frame and the last one: each frame it holds keeps its number to
+  // the end, and the decoding thread fills the same few buffers (at most the queue's depth, the
+  // frames held and two in hand-over), not one a frame.
+  const size_t depth = 8;
+  auto inner = std::make_unique<InPlaceReader>(500);
+  const InPlaceReader* counts = inner.get();
+  std::vector<cv::Mat> kept;
+  {
+    auto p = prefetch(std::move(inner), depth);
+    cv::Mat f;
+    for (int n = 0; p->read(f); ++n) {
+      ASSERT_EQ(f.at<int>(0, 0), n);
+      if (n % 10 == 0) kept.push_back(f);
+    }
+    for (size_t k = 0; k < kept.size(); ++k) EXPECT_EQ(kept[k].at<int>(0, 0), static_cast<int>(10 * k));
+    EXPECT_LE(counts->allocations, static_cast<int>(depth + kept.size() + 3));
+  }
+  for (size_t k = 0; k < kept.size(); ++k) EXPECT_EQ(kept[k].at<int>(0, 0), static_cast<int>(10 * k));
+}
 
 TEST(Footage, PrefetchDeliversEveryFrameInOrderThenTheError) {
   // Every depth (1: no batch; 2, 3: odd; 16: the default) with the decoder and the reader each

@@ -1,6 +1,7 @@
 #include "flexid/tracker/footage.h"
 
 #include <algorithm>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -78,7 +79,7 @@ class VideoReader : public FootageReader {
       held_ = false;
       return deliver(frame);
     }
-    if (keep_colour_) buf_ = cv::Mat();  // a buffer of its own for every frame: no copy downstream
+    if (keep_colour_) own_buffer(frame);  // a buffer of its own for every frame: no copy downstream
     long failed = 0;
     while (!cap_->read(buf_) || buf_.empty()) {
       ++failed;
@@ -112,6 +113,14 @@ class VideoReader : public FootageReader {
  private:
   static constexpr long kMaxFailedReads = 64;  ///< failed reads in a row taken for the end (no frame count)
   /// buf_ as the next frame.
+  // buf_ for the next colour frame: the caller's frame when nothing else holds it (the frame it
+  // replaces: decoding into it keeps its pages), else a new buffer.
+  void own_buffer(const cv::Mat& frame) {
+    buf_ = cv::Mat();
+    if (frame.u && frame.data == frame.datastart && frame.isContinuous() &&
+        __atomic_load_n(&frame.u->refcount, __ATOMIC_ACQUIRE) == 1)
+      buf_ = frame;
+  }
   bool deliver(cv::Mat& frame) {
     if (buf_.depth() != CV_8U && buf_.depth() != CV_16U)
       throw FootageError("frame " + std::to_string(frames_read_) + " has an unsupported pixel depth", frames_read_);
@@ -321,18 +330,18 @@ class PrefetchReader : public FootageReader {
     not_full_.notify_one();
     worker_.join();
   }
-  // The two threads hand frames over in batches: a reader that finds the queue empty sleeps until two
-  // frames are there (or the footage ends), a decoder that finds it full sleeps until two are taken.
-  // A tracker is much faster than a decoder, and waking a sleeping thread costs a futex call and, in
-  // a virtual machine, an interrupt to the other core: once per batch, not per frame. (Batches of
-  // half the queue were tried: one wake-up per 8 frames; MJPG decoding ran faster beside it, H.264's
-  // own decoding threads slower, docs/performance.md.)
+  // The two threads hand frames over without waking each other while frames flow: a reader that
+  // finds the queue empty sleeps for about the time the decoder takes for a frame (its measured
+  // pace) and looks again; the decoder wakes it only at the end of the footage. (Naps of 2, 4 and 8
+  // frames' time: H.264's own decoding threads ran slower beside the bursts of tracking.) A decoder that finds
+  // the queue full sleeps until two frames are taken (then the reader is the slower one). Waking a
+  // sleeping thread costs a futex call and, in a virtual machine, an interrupt to the other core,
+  // which lands on the decoding path; the reader's own timer does not (docs/performance.md).
   bool read(cv::Mat& frame) override {
     std::unique_lock<std::mutex> l(m_);
-    if (q_.empty()) {
-      reader_waits_ = true;
-      not_empty_.wait(l, [this] { return q_.size() >= batch_ || done_; });
-      reader_waits_ = false;
+    while (q_.empty() && !done_) {
+      const auto nap = std::chrono::duration<double>(std::clamp(frame_interval_s_, 20e-6, 2e-3));
+      not_empty_.wait_for(l, nap);
     }
     if (q_.empty()) {
       if (error_) std::rethrow_exception(error_);
@@ -348,9 +357,26 @@ class PrefetchReader : public FootageReader {
   }
 
  private:
+  using Clock = std::chrono::steady_clock;
+  // A buffer for the next frame: one of the decoder's own that nobody holds any more (the reader
+  // and whoever it handed the frame to have let it go), or none (the reader allocates). Decoding
+  // into the same few buffers keeps their pages: buffers freed by the tracking thread and allocated
+  // anew by this one were returned to the system and faulted in again, and the TLB shootdown of
+  // returning them interrupts the other core (a virtual machine's costliest interrupt;
+  // docs/performance.md).
+  cv::Mat take_buffer() {
+    for (size_t i = 0; i < pool_.size(); ++i) {
+      if (__atomic_load_n(&pool_[i].u->refcount, __ATOMIC_ACQUIRE) != 1) continue;
+      cv::Mat b = std::move(pool_[i]);
+      pool_[i] = std::move(pool_.back());
+      pool_.pop_back();
+      return b;
+    }
+    return cv::Mat();
+  }
   void run() {
     try {
-      cv::Mat f;
+      Clock::time_point last = Clock::now();
       while (true) {
         {
           std::unique_lock<std::mutex> l(m_);
@@ -358,17 +384,27 @@ class PrefetchReader : public FootageReader {
             decoder_waits_ = true;
             not_full_.wait(l, [this] { return q_.size() <= depth_ - batch_ || stop_; });
             decoder_waits_ = false;
+            last = Clock::now();  // the pace of decoding, not of waiting
           }
           if (stop_) break;
         }
+        cv::Mat f;
+        if (inner_->fresh_frames()) f = take_buffer();  // such a reader decodes into a Mat only it holds
         if (!inner_->read(f)) break;
-        cv::Mat copy = inner_->fresh_frames() ? f : f.clone();
-        f = cv::Mat();
-        std::unique_lock<std::mutex> l(m_);
+        if (!inner_->fresh_frames()) {  // the reader's buffer serves its next read: a copy of our own
+          cv::Mat own = take_buffer();
+          f.copyTo(own);
+          f = std::move(own);
+        }
+        if (f.u) pool_.push_back(f);
+        cv::Mat copy = std::move(f);
+        const Clock::time_point now = Clock::now();
+        const double dt = std::chrono::duration<double>(now - last).count();
+        last = now;
+        std::lock_guard<std::mutex> l(m_);
         q_.push_back(std::move(copy));
-        const bool wake = reader_waits_ && q_.size() >= batch_;
-        l.unlock();
-        if (wake) not_empty_.notify_one();
+        // The decoder's pace: a running mean over about eight frames.
+        frame_interval_s_ = frames_decoded_++ == 0 ? dt : frame_interval_s_ + 0.125 * (dt - frame_interval_s_);
       }
     } catch (...) {
       std::lock_guard<std::mutex> l(m_);
@@ -386,7 +422,10 @@ class PrefetchReader : public FootageReader {
   std::mutex m_;
   std::condition_variable not_empty_, not_full_;
   std::deque<cv::Mat> q_;
-  bool reader_waits_ = false, decoder_waits_ = false;
+  bool decoder_waits_ = false;
+  std::vector<cv::Mat> pool_;  ///< the decoder's buffers (its thread only)
+  double frame_interval_s_ = 1e-3;
+  long frames_decoded_ = 0;
   bool stop_ = false, done_ = false;
   std::exception_ptr error_;
 };

@@ -72,8 +72,9 @@ class FootageReader {
 std::unique_ptr<FootageReader> open_footage(const std::string& path, const FootageOptions& options = {});
 
 /// Wraps `reader` so that the next `depth` frames are decoded on a second thread while the caller
-/// works on the current one (each frame is a private copy). Errors are re-thrown in order, after the
-/// frames before them.
+/// works on the current one. Each frame is a buffer of its own: the decoding thread reuses a buffer
+/// only once nobody holds it any more (a frame the caller keeps is never written again). Errors are
+/// re-thrown in order, after the frames before them.
 std::unique_ptr<FootageReader> prefetch(std::unique_ptr<FootageReader> reader, size_t depth = 8);
 
 }  // namespace flexid::tracker

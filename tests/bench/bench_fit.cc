@@ -3,11 +3,14 @@
 // derivatives; the fit's evaluation with its Jacobian), and the whole fit from 20 % off in E.
 // The plate: one 3D fit of the paper's plate (400 x 204 x 0.4 mm, 400 g, gravity; 4 x 2 mesh, 2 ms
 // steps, 3 s of track at 250 fps with x, y, z) from 15 % off in E. BM_LongTrackFit: 10, 20 and 60 s
-// of track at 1000 fps.
+// of track at 1000 fps; BM_LongReleaseSensitivityToE: how far the 60 s path moves for tiny changes
+// of E.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include <ceres/jet.h>
 
@@ -172,6 +175,36 @@ void BM_LongTrackFit(benchmark::State& state) {
   state.counters["E_std_GPa"] = s.youngs_modulus_std_pa * 1e-9;
 }
 BENCHMARK(BM_LongTrackFit)->Arg(10)->Arg(20)->Arg(60)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+// How the paper's large release (8 elements, 60 s at 1 ms, fixed steps) answers a change of E by
+// 1e-9 and by 1e-7 relative, at Newton tolerance 1e-8 and 1e-11: the largest distance of the marker
+// from the unperturbed run's over the 0.5 s before each time. A path smooth in E moves 100 times as
+// far for the larger change; printed to stderr.
+void BM_LongReleaseSensitivityToE(benchmark::State& state) {
+  for (auto _ : state) {
+    for (double tol : {1e-8, 1e-11}) {
+      ancf::BeamExperiment ex = identify::testing::paper_case(8, 60.0);
+      ex.simulation.integrator.local_error_tolerance = std::numeric_limits<double>::infinity();
+      ex.simulation.integrator.tolerance = tol;
+      const auto a = ancf::simulate_marker(ex);
+      ex.structure.youngs_modulus_pa = 2e11 * (1 + 1e-9);
+      const auto b = ancf::simulate_marker(ex);
+      ex.structure.youngs_modulus_pa = 2e11 * (1 + 1e-7);
+      const auto c = ancf::simulate_marker(ex);
+      std::fprintf(stderr, "Newton tolerance %g\n", tol);
+      for (double t : {1.0, 5.0, 10.0, 15.0, 20.0, 30.0, 45.0, 60.0}) {
+        const size_t end = static_cast<size_t>(std::lround(t / 1e-3)), begin = end - 500;
+        double d9 = 0, d7 = 0;
+        for (size_t k = begin; k <= end; ++k) {
+          d9 = std::max(d9, (a.position_m[k] - b.position_m[k]).norm());
+          d7 = std::max(d7, (a.position_m[k] - c.position_m[k]).norm());
+        }
+        std::fprintf(stderr, "  t %4.0f s: dE 1e-9 moves it %.2e m, dE 1e-7 %.2e m (ratio %.0f)\n", t, d9, d7, d7 / d9);
+      }
+    }
+  }
+}
+BENCHMARK(BM_LongReleaseSensitivityToE)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

@@ -102,17 +102,28 @@ TEST(Footage, AviMjpg) {
   EXPECT_DOUBLE_EQ(open_footage(d / "a.avi")->info().fps, 500.0);
 }
 
-TEST(Footage, KeepColourDeliversTheDecodedBgrFrames) {
-  TempDir d;
-  write_video(d / "a.mkv", cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 3, 250.0);
+// An FFV1 (lossless) .mkv of n frames in d, opened for colour frames.
+std::unique_ptr<FootageReader> open_colour_ffv1(const TempDir& d, int n) {
+  write_video(d / "a.mkv", cv::VideoWriter::fourcc('F', 'F', 'V', '1'), n, 250.0);
   FootageOptions o;
   o.keep_colour = true;
-  auto r = open_footage(d / "a.mkv", o);
-  cv::Mat f, g;
+  return open_footage(d / "a.mkv", o);
+}
+
+// How far the grey of a decoded colour frame is from frame i's original.
+double grey_error(const cv::Mat& bgr, int i) {
+  cv::Mat g;
+  cv::cvtColor(bgr, g, cv::COLOR_BGR2GRAY);
+  return mean_abs_diff(g, frame_of(i, 96, 64, CV_8U));
+}
+
+TEST(Footage, KeepColourDeliversTheDecodedBgrFrames) {
+  TempDir d;
+  auto r = open_colour_ffv1(d, 3);
+  cv::Mat f;
   ASSERT_TRUE(r->read(f));
   EXPECT_EQ(f.type(), CV_8UC3);
-  cv::cvtColor(f, g, cv::COLOR_BGR2GRAY);
-  EXPECT_EQ(mean_abs_diff(g, frame_of(0, 96, 64, CV_8U)), 0.0);
+  EXPECT_EQ(grey_error(f, 0), 0.0);
 }
 
 /// Colour frames are buffers of their own: a frame the caller keeps is never written again, and a
@@ -120,11 +131,8 @@ TEST(Footage, KeepColourDeliversTheDecodedBgrFrames) {
 /// its pages. FFV1 is lossless: every frame equals its original exactly.
 TEST(Footage, ColourFramesAreOwnBuffersDecodedInPlaceWhenNobodyKeepsThem) {
   TempDir d;
-  write_video(d / "a.mkv", cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 6, 250.0);
-  FootageOptions o;
-  o.keep_colour = true;
-  auto r = open_footage(d / "a.mkv", o);
-  cv::Mat f, g;
+  auto r = open_colour_ffv1(d, 6);
+  cv::Mat f;
   ASSERT_TRUE(r->read(f));
   const cv::Mat kept = f;  // held: frame 1 must go into a buffer of its own
   ASSERT_TRUE(r->read(f));
@@ -133,11 +141,9 @@ TEST(Footage, ColourFramesAreOwnBuffersDecodedInPlaceWhenNobodyKeepsThem) {
   for (int i = 2; i < 6; ++i) {
     ASSERT_TRUE(r->read(f));
     EXPECT_EQ(f.data, in_place) << "frame " << i << ": only the caller held the buffer";
-    cv::cvtColor(f, g, cv::COLOR_BGR2GRAY);
-    EXPECT_EQ(mean_abs_diff(g, frame_of(i, 96, 64, CV_8U)), 0.0) << "frame " << i;
+    EXPECT_EQ(grey_error(f, i), 0.0) << "frame " << i;
   }
-  cv::cvtColor(kept, g, cv::COLOR_BGR2GRAY);
-  EXPECT_EQ(mean_abs_diff(g, frame_of(0, 96, 64, CV_8U)), 0.0);
+  EXPECT_EQ(grey_error(kept, 0), 0.0);
 }
 
 TEST(Footage, Mp4H264) {

@@ -112,7 +112,6 @@ class VideoReader : public FootageReader {
 
  private:
   static constexpr long kMaxFailedReads = 64;  ///< failed reads in a row taken for the end (no frame count)
-  /// buf_ as the next frame.
   // buf_ for the next colour frame: the caller's frame when nothing else holds it (the frame it
   // replaces: decoding into it keeps its pages), else a new buffer.
   void own_buffer(const cv::Mat& frame) {
@@ -121,6 +120,7 @@ class VideoReader : public FootageReader {
         __atomic_load_n(&frame.u->refcount, __ATOMIC_ACQUIRE) == 1)
       buf_ = frame;
   }
+  /// buf_ as the next frame.
   bool deliver(cv::Mat& frame) {
     if (buf_.depth() != CV_8U && buf_.depth() != CV_16U)
       throw FootageError("frame " + std::to_string(frames_read_) + " has an unsupported pixel depth", frames_read_);
@@ -332,11 +332,12 @@ class PrefetchReader : public FootageReader {
   }
   // The two threads hand frames over without waking each other while frames flow: a reader that
   // finds the queue empty sleeps for about the time the decoder takes for a frame (its measured
-  // pace) and looks again; the decoder wakes it only at the end of the footage. (Naps of 2, 4 and 8
-  // frames' time: H.264's own decoding threads ran slower beside the bursts of tracking.) A decoder that finds
-  // the queue full sleeps until two frames are taken (then the reader is the slower one). Waking a
-  // sleeping thread costs a futex call and, in a virtual machine, an interrupt to the other core,
-  // which lands on the decoding path; the reader's own timer does not (docs/performance.md).
+  // pace) and looks again; the decoder wakes it only at the end of the footage. A decoder that
+  // finds the queue full sleeps until two frames are taken (then the reader is the slower one).
+  // Waking a sleeping thread costs a futex call and, in a virtual machine, an interrupt to the other
+  // core, which lands on the decoding path; the reader's own timer does not. (Naps of 2, 4 and 8
+  // frames' time: H.264's own decoding threads ran slower beside the bursts of tracking;
+  // docs/performance.md.)
   bool read(cv::Mat& frame) override {
     std::unique_lock<std::mutex> l(m_);
     while (q_.empty() && !done_) {

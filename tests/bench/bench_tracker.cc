@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
+
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -121,16 +123,29 @@ void decode_only(benchmark::State& state, const std::string& path) {
   state.SetItemsProcessed(n);
 }
 
-// The whole `flexid track` with arguments a (quiet), `frames` frames per iteration.
+// CPU time of the calling thread [s].
+double thread_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_THREAD, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// The whole `flexid track` with arguments a (quiet), `frames` frames per iteration; the counter
+// tracking_thread_us: this thread's CPU per frame (tracking, the repeated-frame check, waiting for
+// frames; decoding is on other threads).
 void run_track_verb(benchmark::State& state, flexid::app::TrackArgs a, int frames = kFrames) {
   a.progress = false;
   a.quiet = true;
   long n = 0;
+  double cpu = 0.0;
   for (auto _ : state) {
+    const double c0 = thread_cpu_s();
     flexid::app::run_track(a);
+    cpu += thread_cpu_s() - c0;
     n += frames;
   }
   state.SetItemsProcessed(n);
+  state.counters["tracking_thread_us"] = 1e6 * cpu / static_cast<double>(n);
 }
 
 void flexid_track(benchmark::State& state, const std::string& path, int frames = kFrames) {

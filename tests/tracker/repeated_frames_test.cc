@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -133,6 +134,49 @@ TEST_F(RepeatedFramesTest, FlaggedExactlyAndLeftOutByIdentify) {
 
 namespace flexid::tracker {
 namespace {
+
+/// The nearly-repeated rule on frames of known noise, 8-bit colour and 12-bit grey in 16-bit words:
+/// frames of their own differ by |N(0, 2 sqrt 2)| levels, 2.26 on average, so the bound is 0.34; a
+/// copy plus noise of sigma 0.25 level (mean difference under 0.2) is nearly repeated, one plus 0.6
+/// (0.42-0.48, the 8-bit one rounded) is not. Every 16th row of 560 or 160: 10 000-67 000 samples,
+/// so the means are known to about 1 %. Where 12-bit frames of their own differ by under one level
+/// (noise 0.5), a copy plus noise 0.05 is not nearly repeated: the rule is off.
+TEST(RepeatedFrames, NearRuleOnFramesOfKnownNoise) {
+  for (const auto& [type, bits, rows, cols] : {std::tuple{CV_8UC3, 8, 560, 640}, std::tuple{CV_16UC1, 12, 160, 512}}) {
+    const double level = (std::ldexp(1.0, bits) - 1.0) / 255.0;
+    cv::RNG rng(5);
+    auto noisy = [&](const cv::Mat* base, double sigma) {
+      cv::Mat f(rows, cols, CV_MAKETYPE(CV_32F, CV_MAT_CN(type))), out;
+      rng.fill(f, cv::RNG::NORMAL, 0.0, sigma * level);
+      if (base) {
+        cv::Mat b;
+        base->convertTo(b, f.type());
+        f += b;
+      } else {
+        f += cv::Scalar::all(128.0 * level);
+      }
+      f.convertTo(out, type);
+      return out;
+    };
+    RepeatedFrames r(bits);
+    cv::Mat f;
+    for (int k = 0; k < 20; ++k) {
+      f = noisy(nullptr, 2.0);
+      EXPECT_FALSE(r.next(f)) << bits << " bit, frame " << k;
+    }
+    const cv::Mat near = noisy(&f, 0.25);
+    EXPECT_TRUE(r.next(near)) << bits << " bit";
+    EXPECT_FALSE(r.next(noisy(&near, 0.6))) << bits << " bit";
+    if (bits == 8) continue;  // below, a copy of an 8-bit frame would round to an exact repeat
+    // Frames of their own that differ by 0.56 levels on average, under one: equality alone judges.
+    RepeatedFrames quiet(bits);
+    for (int k = 0; k < 20; ++k) {
+      f = noisy(nullptr, 0.5);
+      EXPECT_FALSE(quiet.next(f)) << bits << " bit, quiet frame " << k;
+    }
+    EXPECT_FALSE(quiet.next(noisy(&f, 0.05))) << bits << " bit";
+  }
+}
 
 /// H.264 (crf 23) codes a duplicate again: nearly, not exactly, the previous frame. RepeatedFrames on
 /// the decoded frames against the known duplicates, at two noise levels.

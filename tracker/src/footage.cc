@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include <opencv2/imgproc.hpp>
+#include <pthread.h>
 
 #include "flexid/tracker/footage_io.h"
 #include "flexid/tracker/photron.h"
@@ -320,7 +321,10 @@ class PrefetchReader : public FootageReader {
   PrefetchReader(std::unique_ptr<FootageReader> inner, size_t depth)
       : inner_(std::move(inner)), depth_(std::max<size_t>(depth, 1)), batch_(std::min<size_t>(2, depth_)) {
     info_ = inner_->info();
-    worker_ = std::thread([this] { run(); });
+    worker_ = std::thread([this] {
+      pthread_setname_np(pthread_self(), "flexid-decode");  // for top -H, perf and debuggers
+      run();
+    });
   }
   ~PrefetchReader() override {
     {

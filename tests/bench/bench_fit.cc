@@ -178,20 +178,23 @@ BENCHMARK(BM_LongTrackFit)->Arg(10)->Arg(20)->Arg(60)->Unit(benchmark::kSecond)-
 
 // How the paper's large release (8 elements, 60 s at 1 ms, fixed steps) answers a change of E by
 // 1e-9 and by 1e-7 relative, at Newton tolerance 1e-8 and 1e-11: the largest distance of the marker
-// from the unperturbed run's over the 0.5 s before each time. A path smooth in E moves 100 times as
-// far for the larger change; printed to stderr.
+// from the unperturbed run's over the 0.5 s before each time, and how many steps each run split
+// because Newton failed on them. A path smooth in E moves 100 times as far for the larger change;
+// printed to stderr.
 void BM_LongReleaseSensitivityToE(benchmark::State& state) {
   for (auto _ : state) {
     for (double tol : {1e-8, 1e-11}) {
       ancf::BeamExperiment ex = identify::testing::paper_case(8, 60.0);
       ex.simulation.integrator.local_error_tolerance = std::numeric_limits<double>::infinity();
       ex.simulation.integrator.tolerance = tol;
-      const auto a = ancf::simulate_marker(ex);
+      ancf::IntegratorSummary sa, sb, sc;
+      const auto a = ancf::simulate_marker(ex, &sa);
       ex.structure.youngs_modulus_pa = 2e11 * (1 + 1e-9);
-      const auto b = ancf::simulate_marker(ex);
+      const auto b = ancf::simulate_marker(ex, &sb);
       ex.structure.youngs_modulus_pa = 2e11 * (1 + 1e-7);
-      const auto c = ancf::simulate_marker(ex);
-      std::fprintf(stderr, "Newton tolerance %g\n", tol);
+      const auto c = ancf::simulate_marker(ex, &sc);
+      std::fprintf(stderr, "Newton tolerance %g: steps split where Newton failed %ld, %ld, %ld (E, +1e-9, +1e-7)\n", tol,
+                   sa.substepped_steps, sb.substepped_steps, sc.substepped_steps);
       for (double t : {1.0, 5.0, 10.0, 15.0, 20.0, 30.0, 45.0, 60.0}) {
         const size_t end = static_cast<size_t>(std::lround(t / 1e-3)), begin = end - 500;
         double d9 = 0, d7 = 0;

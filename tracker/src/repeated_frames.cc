@@ -47,11 +47,18 @@ bool RepeatedFrames::next(const cv::Mat& frame) {
   if (frame.depth() != CV_8U && frame.depth() != CV_16U) throw std::invalid_argument("frames must be 8 or 16 bit");
   bool repeated = false;
   if (!prev_.empty() && prev_.size() == frame.size() && prev_.type() == frame.type()) {
-    const size_t row_bytes = frame.cols * frame.elemSize();
-    repeated = true;
-    for (int y = 0; y < frame.rows && repeated; y += kExactRowStep) repeated = std::memcmp(frame.ptr(y), prev_.ptr(y), row_bytes) == 0;
+    // The near rule's rows first: they are among the exact rule's, so a difference there settles
+    // that the frame is no exact repeat (a codec's skipped blocks leave long runs of equal rows,
+    // which comparing every 4th row from the top would scan first).
+    static_assert(kNearRowStep % kExactRowStep == 0);
+    const double d = mean_abs_diff_of_rows(frame, prev_, kNearRowStep) / level_;
+    if (d == 0.0) {
+      const size_t row_bytes = frame.cols * frame.elemSize();
+      repeated = true;
+      for (int y = 0; y < frame.rows && repeated; y += kExactRowStep)
+        repeated = y % kNearRowStep == 0 || std::memcmp(frame.ptr(y), prev_.ptr(y), row_bytes) == 0;
+    }
     if (!repeated) {
-      const double d = mean_abs_diff_of_rows(frame, prev_, kNearRowStep) / level_;
       if (recent_.size() >= 5) {
         std::vector<double> r(recent_.begin(), recent_.end());
         std::nth_element(r.begin(), r.begin() + static_cast<long>(r.size() / 2), r.end());

@@ -51,6 +51,10 @@ void to_grey(const cv::Mat& in, cv::Mat& out) {
 }
 
 // ---- video files ------------------------------------------------------------------------------
+// True when m is the only header holding its buffer (OpenCV counts the headers atomically; the
+// acquire pairs with the release of the last other one let go, on whatever thread).
+bool held_only_by(const cv::Mat& m) { return m.u && __atomic_load_n(&m.u->refcount, __ATOMIC_ACQUIRE) == 1; }
+
 class VideoReader : public FootageReader {
  public:
   VideoReader(const std::string& path, bool keep_colour) : path_(path), keep_colour_(keep_colour) {
@@ -117,9 +121,7 @@ class VideoReader : public FootageReader {
   // replaces: decoding into it keeps its pages), else a new buffer.
   void own_buffer(const cv::Mat& frame) {
     buf_ = cv::Mat();
-    if (frame.u && frame.data == frame.datastart && frame.isContinuous() &&
-        __atomic_load_n(&frame.u->refcount, __ATOMIC_ACQUIRE) == 1)
-      buf_ = frame;
+    if (held_only_by(frame) && frame.data == frame.datastart && frame.isContinuous()) buf_ = frame;
   }
   /// buf_ as the next frame.
   bool deliver(cv::Mat& frame) {
@@ -371,7 +373,7 @@ class PrefetchReader : public FootageReader {
   // docs/performance.md).
   cv::Mat take_buffer() {
     for (size_t i = 0; i < pool_.size(); ++i) {
-      if (__atomic_load_n(&pool_[i].u->refcount, __ATOMIC_ACQUIRE) != 1) continue;
+      if (!held_only_by(pool_[i])) continue;
       cv::Mat b = std::move(pool_[i]);
       pool_[i] = std::move(pool_.back());
       pool_.pop_back();

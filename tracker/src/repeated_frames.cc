@@ -14,18 +14,13 @@ constexpr int kExactRowStep = 4;   // rows compared byte for byte
 constexpr int kNearRowStep = 16;   // rows whose mean absolute difference is taken
 constexpr size_t kRecent = 15;
 
-// Sum of |a_i - b_i| over n samples. The compiler turns the 8-bit loop into SAD instructions
-// (cv::norm's NORM_L1 on the same rows took 29 us a 640 x 560 colour frame, this 2-3 us).
-template <typename P>
-uint64_t sum_abs_diff(const P* a, const P* b, size_t n) {
-  uint64_t s = 0;
-  for (size_t i = 0; i < n; ++i) s += static_cast<uint64_t>(std::abs(static_cast<int>(a[i]) - static_cast<int>(b[i])));
-  return s;
-}
-template <>
-uint64_t sum_abs_diff(const uchar* a, const uchar* b, size_t n) {
-  uint32_t s = 0;  // at most 255 n: a row of up to 16 million bytes
-  for (size_t i = 0; i < n; ++i) s += static_cast<uint32_t>(std::abs(static_cast<int>(a[i]) - static_cast<int>(b[i])));
+// Sum of |a_i - b_i| over n samples in Acc. The compiler turns the 8-bit loop with a 32-bit sum
+// into SAD instructions (cv::norm's NORM_L1 on the same rows took 29 us a 640 x 560 colour frame,
+// this 2-3 us).
+template <typename Acc, typename P>
+Acc sum_abs_diff(const P* a, const P* b, size_t n) {
+  Acc s = 0;
+  for (size_t i = 0; i < n; ++i) s += static_cast<Acc>(std::abs(static_cast<int>(a[i]) - static_cast<int>(b[i])));
   return s;
 }
 
@@ -34,8 +29,8 @@ double mean_abs_diff_of_rows(const cv::Mat& a, const cv::Mat& b, int step) {
   const size_t n = static_cast<size_t>(a.cols) * static_cast<size_t>(a.channels());
   uint64_t s = 0, rows = 0;
   for (int y = 0; y < a.rows; y += step, ++rows)
-    s += a.depth() == CV_8U ? sum_abs_diff(a.ptr<uchar>(y), b.ptr<uchar>(y), n)
-                            : sum_abs_diff(a.ptr<ushort>(y), b.ptr<ushort>(y), n);
+    s += a.depth() == CV_8U ? sum_abs_diff<uint32_t>(a.ptr<uchar>(y), b.ptr<uchar>(y), n)  // <= 255 n: rows under 16 MB
+                            : sum_abs_diff<uint64_t>(a.ptr<ushort>(y), b.ptr<ushort>(y), n);
   return static_cast<double>(s) / (static_cast<double>(rows) * static_cast<double>(n));
 }
 

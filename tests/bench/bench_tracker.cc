@@ -85,8 +85,24 @@ void decode_reader(benchmark::State& state, const std::string& path) {
   state.SetItemsProcessed(n);
 }
 
+// The frames above as the BGR colour frames a video reader hands the tracker.
+const std::vector<cv::Mat>& colour_frames() {
+  static std::vector<cv::Mat> f = [] {
+    std::vector<cv::Mat> v;
+    for (const cv::Mat& g : frames()) {
+      cv::Mat c;
+      cv::cvtColor(g, c, cv::COLOR_GRAY2BGR);
+      v.push_back(c);
+    }
+    return v;
+  }();
+  return f;
+}
+
+// The tracker alone on frames in memory (grey, argument 0; colour, 1: the grey levels of the
+// pixels it looks at converted on the way).
 void BM_TrackOnly(benchmark::State& state) {
-  const auto& f = frames();
+  const auto& f = state.range(0) == 1 ? colour_frames() : frames();
   const auto d = detect_targets(f[0], {});
   if (d.empty()) {
     state.SkipWithError("no target");
@@ -103,7 +119,7 @@ void BM_TrackOnly(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
   state.counters["lost"] = static_cast<double>(lost);
 }
-BENCHMARK(BM_TrackOnly)->MinTime(2.0);
+BENCHMARK(BM_TrackOnly)->Arg(0)->Arg(1)->MinTime(2.0);
 
 // The first frame's detection (once per file: `flexid track` cannot track before it).
 void BM_DetectFirstFrame(benchmark::State& state) {

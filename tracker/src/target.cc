@@ -204,12 +204,13 @@ double model_correlation(const cv::Mat& frame, cv::Point2d c, const TargetModel&
       const double a = f(y, x), dx = box.x + x - c.x, dy = box.y + y - c.y;
       double b;
       if (k == 1) {
-        b = profile_at(m, std::hypot(dx, dy));
+        b = profile_at(m, std::sqrt(dx * dx + dy * dy));
       } else {  // the mean over the streak
         b = 0;
         for (int j = 0; j < k; ++j) {
           const double s = static_cast<double>(j) / (k - 1) - 0.5;
-          b += profile_at(m, std::hypot(dx - s * streak.x, dy - s * streak.y));
+          const double ex = dx - s * streak.x, ey = dy - s * streak.y;
+          b += profile_at(m, std::sqrt(ex * ex + ey * ey));
         }
         b /= k;
       }

@@ -58,7 +58,9 @@ struct FitOptions {
   double max_unexplained_share = 0.5;
   double max_damping_ratio = 0.3;
   /// Evaluate trial steps with derivatives too (one Jet simulation per trial instead of a double
-  /// one plus a Jet one when the step is accepted): faster when few steps are rejected.
+  /// one plus a Jet one when the step is accepted): faster when few steps are rejected. The fit's
+  /// unknowns have bounds, and Ceres's projected line search on a bounded problem asks for the
+  /// gradient at every trial point, so false saves nothing while that search runs (docs/fit.md).
   bool derivatives_on_trial_steps = true;
   bool verbose = false;  ///< Ceres's per-iteration log on stdout
 

@@ -85,13 +85,14 @@ void decode_reader(benchmark::State& state, const std::string& path) {
   state.SetItemsProcessed(n);
 }
 
-// The frames above as the BGR colour frames a video reader hands the tracker.
+// The first 300 frames above as the BGR colour frames a video reader hands the tracker (280 MB:
+// still far beyond the caches).
 const std::vector<cv::Mat>& colour_frames() {
   static std::vector<cv::Mat> f = [] {
     std::vector<cv::Mat> v;
-    for (const cv::Mat& g : frames()) {
+    for (size_t i = 0; i < 300; ++i) {
       cv::Mat c;
-      cv::cvtColor(g, c, cv::COLOR_GRAY2BGR);
+      cv::cvtColor(frames()[i], c, cv::COLOR_GRAY2BGR);
       v.push_back(c);
     }
     return v;

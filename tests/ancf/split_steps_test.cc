@@ -121,8 +121,9 @@ TEST(SplitSteps, FailsLoudlyBelowTheSmallestStep) {
 // The fit differentiates through simulations: a ceres::Jet run of a split run takes the same
 // substeps as the double run (every decision reads value parts; the derivative parts get their own
 // iterations after the values converged), so its values are the double run's to round-off (Newton
-// runs on them in double; the marker is then evaluated on Jets) and its derivatives finite. (Central differences are no reference here: a run 1e-4 stiffer takes
-// one substep more or less, which moves the tip by the local error, ~1e-5 m, far above h * dtip.)
+// runs on them in double; the marker is then evaluated on Jets) and its derivatives finite.
+// (Central differences are no reference here: a run 1e-4 stiffer takes one substep more or less,
+// which moves the tip by the local error, ~1e-5 m, far above h * dtip.)
 TEST(SplitSteps, JetRunSplitsLikeTheDoubleRun) {
   using Jet2 = ceres::Jet<double, 2>;
   BeamExperiment ex = paper_release(sanitized() ? 1.0 : 1.2, 1e-2);

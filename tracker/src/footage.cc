@@ -404,12 +404,11 @@ class PrefetchReader : public FootageReader {
           f = std::move(own);
         }
         if (f.u) pool_.push_back(f);
-        cv::Mat copy = std::move(f);
         const Clock::time_point now = Clock::now();
         const double dt = std::chrono::duration<double>(now - last).count();
         last = now;
         std::lock_guard<std::mutex> l(m_);
-        q_.push_back(std::move(copy));
+        q_.push_back(std::move(f));
         // The decoder's pace: a running mean over about eight frames.
         frame_interval_s_ = frames_decoded_++ == 0 ? dt : frame_interval_s_ + 0.125 * (dt - frame_interval_s_);
       }

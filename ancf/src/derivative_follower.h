@@ -2,12 +2,17 @@
 // second thread (IntegratorOptions::derivative_thread). The double run hands over each accepted
 // step or substep (its size, its end state and the algorithmic acceleration its Newmark bases used)
 // in batches; this thread takes the same steps, the values copied and the derivative parts solved
-// for (converge_derivatives). Internal to ancf; included at the end of generalized_alpha_impl.h.
+// for (converge_derivatives): with the element tangents at the step's values when the system has a
+// Linearisation, else with the double run's own Newton factorisations, handed over with the steps
+// (copied once each, a batch holding at most 4 MB of them beyond its first; where one cannot be
+// copied, the derivative side forms its own at the step's values). Internal to ancf;
+// included at the end of generalized_alpha_impl.h.
 #pragma once
 
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -72,7 +77,9 @@ void GeneralizedAlpha<System, T>::follow(const detail::FollowedStep& e) {
     make_bases(h, &e.acc_used);  // the values: the double run's
     a1_ = a_;  // the derivative parts' predictor: the last acceleration's
     detail::set_values(&a1_, e.a);
-    converge_derivatives(h);
+    // Without a Linearisation: the leader's Newton matrix, or (when it could not be copied) one formed here.
+    const auto* newton_factor = static_cast<const typename System::Solver*>(e.newton_factor.get());
+    converge_derivatives(h, newton_factor, !detail::LinearisationOf<System>::kPresent && !newton_factor);
     acc1_ = acc_base_ + da_ * a1_;
     q1_ = q_base_ + (h * h * beta_) * acc1_;
     v1_ = v_base_ + (h * gamma_) * acc1_;
@@ -103,7 +110,11 @@ void GeneralizedAlpha<System, T>::run_following(double t_end, const Observer& ob
     IntegratorSummary leader_summary;
     std::thread worker([&] {
       constexpr int kStepsPerBatch = 32;
+      constexpr size_t kMaxBatchBytes = size_t{4} << 20;  // the Newton factorisations a batch holds
       std::vector<FollowedStep> batch;
+      std::shared_ptr<const void> factor;  // the leader's current factorisation, copied once
+      int handed_generation = -1;
+      size_t batch_bytes = 0;
       leader.set_step_listener([&](double h, const Eigen::VectorXd& acc_used) {
         FollowedStep e;
         e.h = h;
@@ -113,6 +124,15 @@ void GeneralizedAlpha<System, T>::run_following(double t_end, const Observer& ob
         e.v = leader.state().v;
         e.a = leader.acceleration();
         e.acc = leader.algorithmic_acceleration();
+        if constexpr (!detail::LinearisationOf<System>::kPresent) {
+          if (leader.factor_generation_ != handed_generation) {
+            const auto snapshot = leader.solver_.snapshot();
+            handed_generation = leader.factor_generation_;
+            batch_bytes += snapshot ? snapshot->memory_bytes() : 0;
+            factor = snapshot;
+          }
+          e.newton_factor = factor;
+        }
         batch.push_back(std::move(e));
       });
       auto fail = [&](const char* what, double t, bool simulation) {
@@ -131,10 +151,12 @@ void GeneralizedAlpha<System, T>::run_following(double t_end, const Observer& ob
           done.kind = FollowedStep::kStepDone;
           done.t = leader.state().t;
           batch.push_back(std::move(done));
-          if (++steps % kStepsPerBatch == 0) {
+          if (++steps == kStepsPerBatch || batch_bytes >= kMaxBatchBytes) {
             if (queue.stopped()) break;
             queue.push(std::move(batch));
             batch.clear();
+            steps = 0;
+            batch_bytes = 0;
           }
         }
       } catch (const SimulationError& e) {

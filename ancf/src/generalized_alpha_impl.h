@@ -145,7 +145,7 @@ void GeneralizedAlpha<System, T>::note_step(double h) {
 
 template <typename System, typename T>
 void GeneralizedAlpha<System, T>::run_until(double t_end, const Observer& observer) {
-  if constexpr (!kIsPlainScalar<T> && detail::LinearisationOf<System>::kPresent) {
+  if constexpr (!kIsPlainScalar<T>) {
     if (opt_.derivative_thread && std::thread::hardware_concurrency() >= 2) {
       run_following(t_end, observer);
       return;
@@ -309,7 +309,8 @@ bool GeneralizedAlpha<System, T>::accept_step(double h, double error_limit, bool
 }
 
 template <typename System, typename T>
-void GeneralizedAlpha<System, T>::converge_derivatives(double h) {
+void GeneralizedAlpha<System, T>::converge_derivatives(double h, const typename System::Solver* newton_factor,
+                                                        bool own_matrix_first) {
   // The derivative parts d of a_{n+1} solve the step's residual linearised at the converged values,
   // J d = -(dR/dp + dR/d(state_n) d(state_n)), iterated from the last acceleration's d until a
   // correction is within Newton's tolerance (a looser rule, the correction times its contraction,
@@ -319,6 +320,7 @@ void GeneralizedAlpha<System, T>::converge_derivatives(double h) {
   // run does), with which d converges in one correction and its check. Otherwise d is iterated with
   // Newton's matrix, formed at the step's first iterate or steps before, and a matrix is formed at the
   // converged values where that contracts slowly.
+  const typename System::Solver& newton_solver = newton_factor ? *newton_factor : solver_;
   const Eigen::VectorXd& scale = sys_.coordinate_scale();
   const double cq = h * h * beta_ * da_, cv = h * gamma_ * da_;
   const int nd = derivative_count<T>();
@@ -347,6 +349,7 @@ void GeneralizedAlpha<System, T>::converge_derivatives(double h) {
       }
       sys_.residual(q1_, v1_, a1_, p_, linearisation_, &r_);
     } else {
+      if (it == 0 && own_matrix_first) form_own_matrix(nullptr);
       sys_.residual(q1_, v1_, a1_, p_, &r_);
     }
     ++summary_.residual_evaluations;
@@ -356,7 +359,7 @@ void GeneralizedAlpha<System, T>::converge_derivatives(double h) {
     if (own_matrix) {
       derivative_solver_.solve_in_place(d);
     } else {
-      solver_.solve_in_place(d);
+      newton_solver.solve_in_place(d);
     }
     parts.col(0).setZero();
     parts.rightCols(nd) = d;
@@ -410,6 +413,7 @@ void GeneralizedAlpha<System, T>::form_and_factor(const Eigen::VectorXd& q, doub
   }
   factor_valid_ = solver_.factorize(S_);
   ++summary_.factorizations;
+  ++factor_generation_;
   if (!factor_valid_) throw SimulationError(failure_text(state_.t, "singular iteration matrix"), state_.t);
 }
 

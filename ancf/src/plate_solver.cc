@@ -4,6 +4,26 @@
 
 namespace flexid::ancf {
 
+std::shared_ptr<const PlateSolver> PlateSolver::snapshot() const {
+  if (!blocks_valid_) return nullptr;
+  auto s = std::make_shared<PlateSolver>();
+  s->analysed_ = analysed_;
+  s->use_blocks_ = use_blocks_;
+  s->blocks_valid_ = true;
+  s->block_ = block_;
+  s->blocks_ = blocks_;
+  s->diag_ = diag_;
+  s->sub_ = sub_;
+  return s;
+}
+
+size_t PlateSolver::memory_bytes() const {
+  size_t n = 0;
+  for (const Eigen::MatrixXd& m : diag_) n += static_cast<size_t>(m.size());
+  for (const Eigen::MatrixXd& m : sub_) n += static_cast<size_t>(m.size());
+  return sizeof(*this) + n * sizeof(double);
+}
+
 bool PlateSolver::factorize(const Eigen::SparseMatrix<double>& a) {
   if (!analysed_) {
     analysed_ = true;

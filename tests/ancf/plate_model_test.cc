@@ -1,6 +1,7 @@
 // The plate model against references that are not this code: Kirchhoff plate frequencies (Ritz),
 // the Euler-Bernoulli beam, the large-deflection benchmarks of Sze, Liu & Lo (2004), the closed-form
 // roll-up of a strip under an end moment; and the model's own consistency (tangents, energy).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -327,6 +328,11 @@ TEST(PlateModel, JetDerivativesOfTheMotionMatchFiniteDifferences) {
   // What a fit of E and alpha to a 3D track needs: the marker path in ceres::Jet, its derivatives
   // with respect to the stiffness factor and alpha against central differences of double runs
   // (h = 1e-4: truncation ~1e-8 relative, the solutions' round-off ~1e-10 m / h -> 1e-4 is safe).
+  // With the values from a double run on a second thread (derivative_thread, which hands its Newton
+  // factorisations over with the steps), the marker's values are the double run's to round-off and
+  // the derivative parts the serial run's within Newton's tolerance (the same iterations with
+  // matrices equal to round-off: the serial run's values differ from the double run's by ~1e-15 m;
+  // measured 6e-10 of 1e-3 + the part, bound 1e-8).
   using J = ceres::Jet<double, 2>;
   const PlateModel model(paper_plate(2, 1, true));
   PlateExperiment ex;
@@ -337,7 +343,30 @@ TEST(PlateModel, JetDerivativesOfTheMotionMatchFiniteDifferences) {
   Parameters<J> pj;
   pj.stiffness_factor = J(1.0, 0);
   pj.alpha_per_s = J(0.5, 1);
-  const MarkerPath<J, 3> path = simulate_marker(model, ex, pj);
+  IntegratorSummary serial, threaded;
+  const MarkerPath<J, 3> path = simulate_marker(model, ex, pj, &serial);
+  ex.simulation.integrator.derivative_thread = true;
+  const MarkerPath<J, 3> followed = simulate_marker(model, ex, pj, &threaded);
+  ex.simulation.integrator.derivative_thread = false;
+  Parameters<double> pd;
+  pd.alpha_per_s = 0.5;
+  const MarkerPath<double, 3> values = simulate_marker(model, ex, pd);
+  ASSERT_EQ(followed.size(), path.size());
+  ASSERT_EQ(values.size(), path.size());
+  EXPECT_EQ(threaded.jet_residual_evaluations, serial.jet_residual_evaluations);
+  double worst = 0.0;
+  for (size_t i = 0; i < path.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_NEAR(followed.position_m[i][c].a, values.position_m[i][c], 1e-14) << "t = " << path.t_s[i];
+      ASSERT_NEAR(path.position_m[i][c].a, values.position_m[i][c], 1e-14) << "t = " << path.t_s[i];
+      for (int k = 0; k < 2; ++k) {
+        const double d = std::abs(followed.position_m[i][c].v[k] - path.position_m[i][c].v[k]);
+        worst = std::max(worst, d / (1e-3 + std::abs(path.position_m[i][c].v[k])));
+        ASSERT_LT(d, 1e-8 * (1e-3 + std::abs(path.position_m[i][c].v[k])))
+            << "t = " << path.t_s[i] << ", coordinate " << c << ", part " << k;
+      }
+    }
+  std::printf("derivative thread: largest relative difference of the derivative parts %.3g\n", worst);
   const Vec3<J> end = path.position_m.back();
   for (int k = 0; k < 2; ++k) {
     const double h = 1e-4;

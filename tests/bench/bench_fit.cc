@@ -66,11 +66,12 @@ BENCHMARK_TEMPLATE(BM_Simulation6sJet, 2)->Arg(0)->Arg(1)->Unit(benchmark::kMill
 BENCHMARK_TEMPLATE(BM_Simulation6sJet, 4)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The paper's plate as BM_PaperPlateFit3D's model simulates it: 4 x 2 elements, 3 s at 2 ms, double
-// and Jet<2> (seeded like the fit).
+// and Jet<2> (seeded like the fit; argument 1: the values from a double run on a second thread).
 template <typename T>
 void BM_PlateSimulation3s(benchmark::State& state) {
   ancf::PlateExperiment ex = identify::testing::paper_plate(4, 2, 2e-3);
   ex.simulation.duration_s = 3.0;
+  ex.simulation.integrator.derivative_thread = state.range(0) == 1;
   const ancf::PlateModel model(ex.structure);
   ancf::Parameters<T> p;
   p.alpha_per_s = T(0.05);
@@ -85,8 +86,8 @@ void BM_PlateSimulation3s(benchmark::State& state) {
   }
   per_step_counters(summary, &state);
 }
-BENCHMARK_TEMPLATE(BM_PlateSimulation3s, double)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_PlateSimulation3s, ceres::Jet<double, 2>)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_PlateSimulation3s, double)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_PlateSimulation3s, ceres::Jet<double, 2>)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The budget's components, each with how it was had.
 void print_budget(const identify::FitSummary& s) {

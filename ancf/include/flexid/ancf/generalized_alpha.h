@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -63,6 +64,10 @@ struct FollowedStep {
   Eigen::VectorXd acc_used, q, v, a, acc;
   std::string what;              // kFailed: the message
   bool simulation_error = false;  // kFailed: a SimulationError (else another exception)
+  // A system without a Linearisation: the factorised Newton matrix the step ended with (a
+  // System::Solver, shared by the steps that used the same one), which a serial run's derivative
+  // parts would be iterated with.
+  std::shared_ptr<const void> newton_factor;
 };
 }  // namespace detail
 
@@ -131,7 +136,9 @@ class GeneralizedAlpha {
   void note_step(double h);
   // ceres::Jet only, after Newton converged on the value parts: iterations on the derivative parts
   // alone (the values stay those of the double run) until they meet the same tolerance.
-  void converge_derivatives(double h);
+  // newton_factor: the Newton matrix to iterate with (null: solver_); own_matrix: form one at the
+  // converged values first instead (a follower whose leader's matrix could not be handed over).
+  void converge_derivatives(double h, const typename System::Solver* newton_factor = nullptr, bool own_matrix = false);
 
   static bool all_finite_vector(const VectorX<T>& x);
   void check_finite(const VectorX<T>& x, const char* what) const;
@@ -173,6 +180,9 @@ class GeneralizedAlpha {
     }
   }
 
+  template <typename, typename>
+  friend class GeneralizedAlpha;  // a derivative run reads its double leader's Newton factorisation
+
   const System& sys_;
   Parameters<T> p_;
   Parameters<double> pd_;
@@ -198,6 +208,7 @@ class GeneralizedAlpha {
   int stale_backoff_ = 1, steps_until_stale_try_ = 0;
   int split_level_ = 0;  // the next step starts as substeps step_s / 2^split_level_ (0: whole)
   double factor_step_ = 0.0;     // the step size of the factorised iteration matrix
+  int factor_generation_ = 0;    // solver_'s factorisations so far
   double acc_step_ = 0.0;        // the step size acc_ belongs to
   double last_residual_ = 0.0;   // the largest |residual| of the last Newton attempt
   double last_estimate_ = -1.0;  // the local error estimate of the last converged step (-1: none)

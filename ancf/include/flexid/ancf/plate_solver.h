@@ -1,6 +1,8 @@
 // The factorisation of a plate's iteration matrix: block-tridiagonal Cholesky, sparse LDL^T fallback.
 #pragma once
 
+#include <cstddef>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -22,6 +24,11 @@ class PlateSolver {
   bool factorize(const Eigen::SparseMatrix<double>& a);
   void solve_in_place(Eigen::VectorXd& b) const;
   void solve_in_place(Eigen::MatrixXd& b) const;
+  /// A copy of the block factorisation, for solves elsewhere while this one is refactorised; null
+  /// when the sparse LDL^T is in use (Eigen's is not copyable).
+  std::shared_ptr<const PlateSolver> snapshot() const;
+  /// The memory the block factorisation holds [bytes].
+  size_t memory_bytes() const;
   /// The block size in use (0 before the first factorisation or when the sparse LDL^T is in use).
   int block_size() const { return blocks_valid_ ? block_ : 0; }
 

@@ -29,11 +29,31 @@ void PlateElement::setup_stacked() {
     ms1t_.col(i) = samples_[i].s.row(0).transpose();
     ms2t_.col(i) = samples_[i].s.row(1).transpose();
   }
+  hess_a_.resize(16, ns);
+  hess_b_.resize(16, ns);
+  for (int i = 0; i < ns; ++i) {
+    hess_a_.col(i) = samples_[i].kind == 1 ? ms2t_.col(i) : ms1t_.col(i);
+    hess_b_.col(i) = samples_[i].kind == 0 ? ms1t_.col(i) : ms2t_.col(i);
+  }
   bend_c_.resize(5 * ng, 16);
   for (int g = 0; g < ng; ++g) bend_c_.middleRows<5>(5 * g) = bending_[g].s.middleRows<5>(1);
   const Eigen::LLT<Eigen::MatrixXd> llt(membrane_energy_);
   membrane_chol_ok_ = llt.info() == Eigen::Success;
-  if (membrane_chol_ok_) membrane_u_ = llt.matrixU();
+  if (!membrane_chol_ok_) return;
+  // U's nonzeros row by row (row j of U is column j of U^T): Qm couples eps_11 with eps_22 only, so
+  // most of the triangle is exactly zero (72 of 231 entries at the default integration).
+  const Eigen::MatrixXd u = llt.matrixU();
+  membrane_u_start_.assign(1, 0);
+  membrane_u_index_.clear();
+  membrane_u_value_.clear();
+  for (int j = 0; j < ns; ++j) {
+    for (int i = j; i < ns; ++i)
+      if (u(j, i) != 0.0) {
+        membrane_u_index_.push_back(i);
+        membrane_u_value_.push_back(u(j, i));
+      }
+    membrane_u_start_.push_back(static_cast<int>(membrane_u_index_.size()));
+  }
 }
 
 void PlateElement::split_forces(const Vector48<double>& e, Vector48<double>* forces, Matrix48* membrane_stiffness,
@@ -86,34 +106,25 @@ void PlateElement::split_membrane(const Eigen::Matrix<double, 16, 3>& E, Eigen::
   if (f) f->noalias() = Gt * sz;
   if (K) {
     if (membrane_chol_ok_) {
-      // G^T Qm G = (U G)^T (U G) with Qm = U^T U.
-      const Eigen::Matrix<double, 48, Eigen::Dynamic, 0, 48, kMaxSamples> Ft =
-          Gt * membrane_u_.transpose().triangularView<Eigen::Lower>();
+      // G^T Qm G = (U G)^T (U G) with Qm = U^T U, U's nonzeros only.
+      Eigen::Matrix<double, 48, Eigen::Dynamic, 0, 48, kMaxSamples> Ft(48, ns);
+      for (int j = 0; j < ns; ++j) {
+        auto fj = Ft.col(j);
+        const int k0 = membrane_u_start_[j], k1 = membrane_u_start_[j + 1];
+        fj = membrane_u_value_[k0] * Gt.col(membrane_u_index_[k0]);
+        for (int k = k0 + 1; k < k1; ++k) fj += membrane_u_value_[k] * Gt.col(membrane_u_index_[k]);
+      }
       K->selfadjointView<Eigen::Lower>().rankUpdate(Ft);
     } else {
       const Eigen::Matrix<double, 48, Eigen::Dynamic, 0, 48, kMaxSamples> QGt = Gt * membrane_energy_;
       K->noalias() += QGt * Gt.transpose();
     }
-    // sum_i sz_i d2 z_i on the three diagonal blocks: Hs = X + X^T, X = S1^T W1 + S2^T W2 with
-    // W1 = sz/2 S1 (eps_11), sz/2 S2 (eps_12); W2 = sz/2 S2 (eps_22) row by row.
-    Eigen::Matrix<double, 16, Eigen::Dynamic, 0, 16, kMaxSamples> W1t(16, ns), W2t(16, ns);
-    for (int i = 0; i < ns; ++i) {
-      const int kind = samples_[i].kind;
-      const double h = 0.5 * sz[i];
-      if (kind == 0) {
-        W1t.col(i) = h * ms1t_.col(i);
-        W2t.col(i).setZero();
-      } else if (kind == 1) {
-        W1t.col(i).setZero();
-        W2t.col(i) = h * ms2t_.col(i);
-      } else {
-        W1t.col(i) = h * ms2t_.col(i);
-        W2t.col(i).setZero();
-      }
-    }
+    // sum_i sz_i d2 z_i on the three diagonal blocks: Hs = X + X^T, X = sum_i sz_i/2 a_i b_i^T with
+    // (a_i, b_i) = (S1_i, S1_i) for eps_11, (S2_i, S2_i) for eps_22, (S1_i, S2_i) for eps_12.
+    Eigen::Matrix<double, 16, Eigen::Dynamic, 0, 16, kMaxSamples> Wt(16, ns);
+    for (int i = 0; i < ns; ++i) Wt.col(i) = (0.5 * sz[i]) * hess_b_.col(i);
     Eigen::Matrix<double, 16, 16> X;
-    X.noalias() = ms1t_ * W1t.transpose();
-    X.noalias() += ms2t_ * W2t.transpose();
+    X.noalias() = hess_a_ * Wt.transpose();
     const Eigen::Matrix<double, 16, 16> Hs = X + X.transpose();
     for (int c = 0; c < 3; ++c) K->block<16, 16>(16 * c, 16 * c) += Hs;
   }

@@ -176,8 +176,10 @@ class PlateElement {
   PlateIntegration integration_;
   SampleMatrix ms1_, ms2_;
   Eigen::Matrix<double, 16, Eigen::Dynamic, 0, 16, kMaxSamples> ms1t_, ms2t_;
+  Eigen::Matrix<double, 16, Eigen::Dynamic, 0, 16, kMaxSamples> hess_a_, hess_b_;  // a_i, b_i of d2 z_i
   BendingMatrix bend_c_;
-  Eigen::MatrixXd membrane_u_;
+  std::vector<int> membrane_u_start_, membrane_u_index_;  // Qm = U^T U: U's nonzeros, row by row
+  std::vector<double> membrane_u_value_;
   bool membrane_chol_ok_ = false;
   Eigen::Matrix3d memb_, bend_;
   std::vector<Point> bending_;

@@ -245,11 +245,7 @@ void PlateModel::iteration_matrix(const Eigen::VectorXd& q, double c_m, double c
   if (cache) cache->membrane_valid = false;
   if (cstiff != 0.0 && fused) {
     // The residual's pass left the tangents at this q.
-    PlateElement::Matrix48 ke;
-    for (int k = 0; k < num_elements(); ++k) {
-      ke = cache->membrane[k] + cache->bending[k];
-      add_element_matrix(k, ke, cstiff, S);
-    }
+    for (int k = 0; k < num_elements(); ++k) add_element_matrix(k, cache->membrane[k] + cache->bending[k], cstiff, S);
     cache->age = cache->bending_fresh ? 1 : cache->age + 1;
   } else if (cstiff != 0.0) {
     PlateElement::Matrix48 ke;

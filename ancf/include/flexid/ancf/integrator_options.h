@@ -46,10 +46,13 @@ struct IntegratorOptions {
   /// The beam's default is 2e-4 (CantileverModel::default_simulation); the plate's is infinity. A
   /// fit's model uses infinity: its substeps must not depend on the parameters being fitted.
   double local_error_tolerance = std::numeric_limits<double>::infinity();
-  /// A ceres::Jet run of a system with a Linearisation (the beam) computes its values on a second
-  /// thread, a double run ahead of it, while this one solves for the derivative parts step by step
-  /// (the values do not depend on them): the same results, in about half the wall time where a core
-  /// is free. Off by default; the fit turns it on where it runs one simulation at a time.
+  /// A ceres::Jet run computes its values on a second thread, a double run ahead of it, while this
+  /// one solves for the derivative parts step by step (the values do not depend on them), with the
+  /// element tangents at the step's values where the system has a Linearisation (the beam), else
+  /// with the double run's Newton factorisations, handed over with the steps (the plate): the same
+  /// values, the derivative parts within Newton's tolerance of a serial run's, in 0.6-0.7 of the
+  /// wall time where a core is free. Off by default; the fit turns it on where it runs one
+  /// simulation at a time.
   bool derivative_thread = false;
 
   /// Throws std::invalid_argument naming the first bad option.

@@ -1,6 +1,7 @@
 // The plate element's double path: elastic forces and the membrane and bending parts of the tangent
 // on stacked shape matrices (no heap allocation). The element's coordinates as E (16 x 3,
-// E(m, c) = e[3m + c]), every sample's and Gauss point's r_i = S_i E in one product each, and the
+// E(m, c) = e[3m + c]), every sample's r_i = S_i E in one product, every bending point's by sum
+// factorisation over the tensor-product shape functions (bending_rows), and the
 // tangent assembled component-major (index 16 c + m), block (d, c), d >= c, as Ctot^T Y with
 // Y = blockdiag(H_dc at each point) Ctot, the membrane part as F^T F with F = U G (Qm = U^T U); the
 // lower triangle is mirrored into the dof-major output.
@@ -9,6 +10,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "flexid/ancf/hermite.h"
 #include "flexid/ancf/plate_element.h"
 #include "plate_element_kernels.h"
 
@@ -34,6 +36,20 @@ void PlateElement::setup_stacked() {
   for (int i = 0; i < ns; ++i) {
     hess_a_.col(i) = samples_[i].kind == 1 ? ms2t_.col(i) : ms1t_.col(i);
     hess_b_.col(i) = samples_[i].kind == 0 ? ms1t_.col(i) : ms2t_.col(i);
+  }
+  // The bending points' shape rows as tensor products (sum factorisation in bending_rows): the beam
+  // functions s, s', s'' at the Gauss abscissae along p1 (length a) and along p2 (width b).
+  const GaussRule gb = GaussRule::points(integration_.bending_points);
+  for (int d = 0; d < 3; ++d) {
+    bend_p1_[d].resize(gb.n, 4);
+    bend_p2_[d].resize(gb.n, 4);
+  }
+  for (int i = 0; i < gb.n; ++i) {
+    const HermiteShape h1 = HermiteShape::at(gb.xi[i], a_), h2 = HermiteShape::at(gb.xi[i], b_);
+    for (int k = 0; k < 4; ++k) {
+      bend_p1_[0](i, k) = h1.s[k], bend_p1_[1](i, k) = h1.ds[k], bend_p1_[2](i, k) = h1.d2s[k];
+      bend_p2_[0](i, k) = h2.s[k], bend_p2_[1](i, k) = h2.ds[k], bend_p2_[2](i, k) = h2.d2s[k];
+    }
   }
   bend_c_.resize(5 * ng, 16);
   for (int g = 0; g < ng; ++g) bend_c_.middleRows<5>(5 * g) = bending_[g].s.middleRows<5>(1);
@@ -130,11 +146,31 @@ void PlateElement::split_membrane(const Eigen::Matrix<double, 16, 3>& E, Eigen::
   }
 }
 
+PlateElement::BendingRows PlateElement::bending_rows(const Eigen::Matrix<double, 16, 3>& E) const {
+  // Row 5 (n i + j) + r is sum_kl A_r(xi_i)_k B_r(eta_j)_l E_(m(k, l)) for the row's pair of beam
+  // derivatives (A_r, B_r): (s', s), (s, s'), (s'', s), (s, s''), (s', s'). First P_a = A_a Er over k
+  // for each A, then the sums over l: about 2.5 times fewer multiply-adds than bend_c_ E.
+  static constexpr int kA[5] = {1, 0, 2, 0, 1}, kB[5] = {0, 1, 0, 2, 1};
+  const int n = static_cast<int>(bend_p1_[0].rows());
+  Eigen::Matrix<double, 4, 12> Er;  // Er(k, 3 l + c) = E(m(k, l), c)
+  for (int m = 0; m < 16; ++m) Er.block<1, 3>(index_p1(m), 3 * index_p2(m)) = E.row(m);
+  Eigen::Matrix<double, Eigen::Dynamic, 12, Eigen::RowMajor, 5, 12> P[3];
+  for (int a = 0; a < 3; ++a) P[a].noalias() = bend_p1_[a].lazyProduct(Er);
+  BendingRows X(5 * n * n, 3);
+  for (int i = 0; i < n; ++i)
+    for (int r = 0; r < 5; ++r) {
+      const Eigen::Map<const Eigen::Matrix<double, 4, 3, Eigen::RowMajor>> Pi(P[kA[r]].row(i).data());
+      const Eigen::Matrix<double, Eigen::Dynamic, 3, 0, 5, 3> Y = bend_p2_[kB[r]].lazyProduct(Pi);
+      for (int j = 0; j < n; ++j) X.row(5 * (n * i + j) + r) = Y.row(j);
+    }
+  return X;
+}
+
 void PlateElement::split_bending(const Eigen::Matrix<double, 16, 3>& E, Eigen::Matrix<double, 48, 1>* f,
                                  Matrix48* K) const {
   using V3 = Eigen::Vector3d;
   const int ng = static_cast<int>(bending_.size());
-  const Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxBendingRows, 3> X = bend_c_.lazyProduct(E);  // row 5 g + k: x_k at point g
+  const BendingRows X = bending_rows(E);  // row 5 g + k: x_k at point g
   Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxBendingRows, 3> grad(5 * ng, 3);
   std::array<BendingMatrix, 6> Y;  // pairs (d, c), d >= c: (0,0) (1,0) (2,0) (1,1) (2,1) (2,2)
   static constexpr int kPairD[6] = {0, 1, 2, 1, 2, 2}, kPairC[6] = {0, 0, 0, 1, 1, 2};

@@ -160,6 +160,7 @@ class PlateElement {
   static constexpr int kMaxSamples = 75, kMaxBendingRows = 125;
   using SampleMatrix = Eigen::Matrix<double, Eigen::Dynamic, 16, 0, kMaxSamples, 16>;
   using BendingMatrix = Eigen::Matrix<double, Eigen::Dynamic, 16, 0, kMaxBendingRows, 16>;
+  using BendingRows = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxBendingRows, 3>;
 
  private:
   void setup_membrane();
@@ -171,6 +172,8 @@ class PlateElement {
   // The double path's membrane part into f and the component-major lower-triangle tangent K.
   void split_membrane(const Eigen::Matrix<double, 16, 3>& E, Eigen::Matrix<double, 48, 1>* f, Matrix48* K) const;
   void split_bending(const Eigen::Matrix<double, 16, 3>& E, Eigen::Matrix<double, 48, 1>* f, Matrix48* K) const;
+  // bend_c_ E (r_1, r_2, r_11, r_22, r_12 at every bending point) by sum factorisation.
+  BendingRows bending_rows(const Eigen::Matrix<double, 16, 3>& E) const;
 
   double a_, b_, h_, mu_;
   PlateIntegration integration_;
@@ -178,6 +181,7 @@ class PlateElement {
   Eigen::Matrix<double, 16, Eigen::Dynamic, 0, 16, kMaxSamples> ms1t_, ms2t_;
   Eigen::Matrix<double, 16, Eigen::Dynamic, 0, 16, kMaxSamples> hess_a_, hess_b_;  // a_i, b_i of d2 z_i
   BendingMatrix bend_c_;
+  std::array<Eigen::Matrix<double, Eigen::Dynamic, 4, 0, 5, 4>, 3> bend_p1_, bend_p2_;  // s, s', s'' at the abscissae
   std::vector<int> membrane_u_start_, membrane_u_index_;  // Qm = U^T U: U's nonzeros, row by row
   std::vector<double> membrane_u_value_;
   bool membrane_chol_ok_ = false;

@@ -86,6 +86,17 @@ PlateModel::PlateModel(const PlateSpec& spec)
         slots_[k][48 * jl + il] = static_cast<int>(pos - pattern_.innerIndexPtr());
       }
     }
+  // Each node's 12 coordinates are consecutive in the element and in a column of the pattern: one
+  // run of 12 values per (column, node), or -1 (clamped, or not consecutive: entry by entry).
+  runs_.assign(num_elements(), std::array<int, 4 * 48>{});
+  for (int k = 0; k < num_elements(); ++k)
+    for (int jl = 0; jl < 48; ++jl)
+      for (int nl = 0; nl < 4; ++nl) {
+        const int* slot = &slots_[k][48 * jl + 12 * nl];
+        bool run = slot[0] >= 0;
+        for (int t = 1; t < 12 && run; ++t) run = slot[t] == slot[0] + t;
+        runs_[k][4 * jl + nl] = run ? slot[0] : -1;
+      }
   // Constant mass matrix and gravity forces.
   mass_ = make_matrix();
   gravity_.setZero(n);
@@ -225,10 +236,18 @@ template <typename ElementMatrix>
 void PlateModel::add_element_matrix(int k, const ElementMatrix& ke, double c, Matrix* S) const {
   double* val = S->valuePtr();
   const std::vector<int>& slot = slots_[k];
+  const std::array<int, 4 * 48>& run = runs_[k];
   for (int jl = 0; jl < 48; ++jl)
-    for (int il = 0; il < 48; ++il) {
-      const int s = slot[48 * jl + il];
-      if (s >= 0) val[s] += c * ke(il, jl);
+    for (int nl = 0; nl < 4; ++nl) {
+      const int s0 = run[4 * jl + nl];
+      if (s0 >= 0) {
+        Eigen::Map<Eigen::Matrix<double, 12, 1>>(val + s0) += c * ke.col(jl).template segment<12>(12 * nl);
+        continue;
+      }
+      for (int il = 12 * nl; il < 12 * nl + 12; ++il) {
+        const int s = slot[48 * jl + il];
+        if (s >= 0) val[s] += c * ke(il, jl);
+      }
     }
 }
 

@@ -239,6 +239,7 @@ class PlateModel {
   std::vector<std::array<int, 48>> dofs_;      // global dof of each element coordinate, -1 when clamped
   std::vector<Vector48<double>> clamp_;        // the clamped values
   std::vector<std::vector<int>> slots_;        // element (i, j) -> index into the matrix values, -1 if none
+  std::vector<std::array<int, 4 * 48>> runs_;  // element (column, node) -> first of 12 consecutive slots, or -1
   std::vector<double> edge_weights_;           // share of the edge moment of free-edge node j
   Matrix pattern_, mass_;
   // The mass matrix is M_scalar (x) I3 (positions and slopes interpolated alike in x, y, z): its

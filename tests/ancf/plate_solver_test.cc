@@ -4,6 +4,7 @@
 // tangent against runs with an exact Newton matrix (the converged motion must not change).
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 
 #include <Eigen/Cholesky>
 #include <gtest/gtest.h>
@@ -95,6 +96,36 @@ TEST(PlateSolver, IndefiniteMatrixFallsBackToSparseLDLT) {
   x = b;
   solver.solve_in_place(x);
   EXPECT_LT(relative_residual(P, x, b), 1e-13);
+}
+
+TEST(PlateSolver, SnapshotSolvesWithTheFactorisationItWasTakenFrom) {
+  // What a derivative thread's Jet run iterates with (its double leader's Newton matrix): a snapshot
+  // of the block factorisation solves A x = b to round-off (the backward error against A) and keeps
+  // doing so after the original is refactorised with another matrix; the sparse LDL^T (not
+  // copyable) gives none.
+  const PlateModel model(paper_plate(4, 2));
+  PlateModel::Matrix A = model.make_matrix(), B = model.make_matrix(), S = model.make_matrix();
+  const Parameters<double> p = model.nominal_parameters();
+  model.iteration_matrix(model.reference_configuration(), 1.0, 0.0, 1e-6, p, 1.0, &A);
+  model.iteration_matrix(deformed(model), 1.0, 0.0, 1e-7, p, 1.0, &B);
+  model.iteration_matrix(model.reference_configuration(), 1.0, 0.0, -1e-3, p, 1.0, &S);
+  PlateSolver solver;
+  EXPECT_EQ(solver.snapshot(), nullptr);  // nothing factorised yet
+  ASSERT_TRUE(solver.factorize(A));
+  const std::shared_ptr<const PlateSolver> copy = solver.snapshot();
+  ASSERT_NE(copy, nullptr);
+  EXPECT_GT(copy->memory_bytes(), 7 * 36 * 36 * sizeof(double));  // 4 diagonal and 3 off-diagonal blocks
+  ASSERT_TRUE(solver.factorize(B));
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(model.num_dofs(), -1.0, 2.0).array().cos();
+  Eigen::VectorXd x = b, y = b;
+  copy->solve_in_place(x);
+  solver.solve_in_place(y);
+  EXPECT_LT(relative_residual(A, x, b), 1e-13);
+  EXPECT_LT(relative_residual(B, y, b), 1e-13);
+  EXPECT_GT((x - y).norm(), 1e-3 * x.norm());  // the two matrices differ: the check can fail
+  ASSERT_TRUE(solver.factorize(S));
+  EXPECT_EQ(solver.block_size(), 0);
+  EXPECT_EQ(solver.snapshot(), nullptr);
 }
 
 TEST(PlateElement, MembraneAndBendingTangentsSumToTheWholeOne) {

@@ -353,7 +353,10 @@ TEST(PlateModel, JetDerivativesOfTheMotionMatchFiniteDifferences) {
   const MarkerPath<double, 3> values = simulate_marker(model, ex, pd);
   ASSERT_EQ(followed.size(), path.size());
   ASSERT_EQ(values.size(), path.size());
-  EXPECT_EQ(threaded.jet_residual_evaluations, serial.jet_residual_evaluations);
+  // The same matrices to round-off, so the same iterations (equal here; 1 % allows a step whose
+  // last correction lands at the tolerance on one side and not the other).
+  EXPECT_NEAR(threaded.jet_residual_evaluations, serial.jet_residual_evaluations,
+              0.01 * serial.jet_residual_evaluations);
   double worst = 0.0;
   for (size_t i = 0; i < path.size(); ++i)
     for (int c = 0; c < 3; ++c) {

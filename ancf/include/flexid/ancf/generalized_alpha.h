@@ -136,9 +136,10 @@ class GeneralizedAlpha {
   void note_step(double h);
   // ceres::Jet only, after Newton converged on the value parts: iterations on the derivative parts
   // alone (the values stay those of the double run) until they meet the same tolerance.
-  // newton_factor: the Newton matrix to iterate with (null: solver_); own_matrix: form one at the
+  // newton_factor: the Newton matrix to iterate with (null: solver_); own_matrix_first: form one at the
   // converged values first instead (a follower whose leader's matrix could not be handed over).
-  void converge_derivatives(double h, const typename System::Solver* newton_factor = nullptr, bool own_matrix = false);
+  void converge_derivatives(double h, const typename System::Solver* newton_factor = nullptr,
+                            bool own_matrix_first = false);
 
   static bool all_finite_vector(const VectorX<T>& x);
   void check_finite(const VectorX<T>& x, const char* what) const;

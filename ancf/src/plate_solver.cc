@@ -1,5 +1,7 @@
 #include "flexid/ancf/plate_solver.h"
 
+#include <algorithm>
+
 #include <Eigen/Cholesky>
 
 namespace flexid::ancf {
@@ -65,19 +67,22 @@ bool PlateSolver::factorize_blocks(const Eigen::SparseMatrix<double>& a) {
   sub_.resize(blocks_ - 1);
   for (Eigen::MatrixXd& d : diag_) d.setZero(b, b);
   for (Eigen::MatrixXd& d : sub_) d.setZero(b, b);
-  // The lower triangle of A into its blocks.
+  // The lower triangle of A into its blocks: in column j, the entries from the diagonal to the end
+  // of j's block row go to the diagonal block, the rest to the one below (rows are sorted).
+  const int* outer = a.outerIndexPtr();
+  const int* inner = a.innerIndexPtr();
+  const double* value = a.valuePtr();
   for (int j = 0; j < a.outerSize(); ++j) {
-    const int kj = j / b, jl = j - kj * b;
-    for (Eigen::SparseMatrix<double>::InnerIterator it(a, j); it; ++it) {
-      const int i = static_cast<int>(it.row());
-      if (i < j) continue;
-      const int ki = i / b;
-      if (ki == kj) {
-        diag_[kj](i - ki * b, jl) = it.value();
-      } else {
-        sub_[kj](i - ki * b, jl) = it.value();
-      }
-    }
+    const int kj = j / b, jl = j - kj * b, end_of_block = (kj + 1) * b;
+    const int* first = std::lower_bound(inner + outer[j], inner + outer[j + 1], j);
+    const int* split = std::lower_bound(first, inner + outer[j + 1], end_of_block);
+    double* d = diag_[kj].col(jl).data() - kj * b;  // indexed by the global row
+    for (const int* r = first; r != split; ++r) d[*r] = value[r - inner];
+    const int* end = inner + outer[j + 1];
+    if (split == end) continue;
+    if (kj + 1 >= blocks_ || end[-1] >= end_of_block + b) return false;  // not block tridiagonal
+    double* sb = sub_[kj].col(jl).data() - end_of_block;
+    for (const int* r = split; r != end; ++r) sb[*r] = value[r - inner];
   }
   // A_kk - L_k(k-1) L_k(k-1)^T = L_kk L_kk^T,  L_(k+1)k = A_(k+1)k L_kk^-T.
   for (int k = 0; k < blocks_; ++k) {

@@ -164,7 +164,8 @@ VectorX<T> PlateElement::membrane_samples(const Vector48<T>& e) const {
 
 double PlateElement::max_abs_membrane_sample(const Vector48<double>& e) const {
   const Eigen::Matrix<double, 16, 3> E = Eigen::Map<const Eigen::Matrix<double, 3, 16>>(e.data()).transpose();
-  const Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxSamples, 3> R1 = ms1_.lazyProduct(E), R2 = ms2_.lazyProduct(E);
+  SampleRows R1, R2;
+  slope_samples(E, &R1, &R2);
   double m = 0.0;
   for (int i = 0; i < R1.rows(); ++i)
     m = std::max(m, std::abs(sample_strain<double>(samples_[i].kind, R1.row(i).transpose(), R2.row(i).transpose())));

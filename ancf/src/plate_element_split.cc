@@ -7,6 +7,7 @@
 // lower triangle is mirrored into the dof-major output.
 #include <array>
 #include <cmath>
+#include <stdexcept>
 
 #include <Eigen/Cholesky>
 
@@ -30,6 +31,12 @@ void PlateElement::setup_stacked() {
     ms2_.row(i) = samples_[i].s.row(1);
     ms1t_.col(i) = samples_[i].s.row(0).transpose();
     ms2t_.col(i) = samples_[i].s.row(1).transpose();
+  }
+  kind_counts_ = {0, 0, 0};
+  for (int i = 0; i < ns; ++i) {
+    // slope_samples relies on the order setup_membrane gives: every eps_11, then eps_22, then eps_12.
+    if (i > 0 && samples_[i].kind < samples_[i - 1].kind) throw std::logic_error("PlateElement: samples out of order");
+    ++kind_counts_[samples_[i].kind];
   }
   hess_a_.resize(16, ns);
   hess_b_.resize(16, ns);
@@ -93,13 +100,27 @@ void PlateElement::split_forces(const Vector48<double>& e, Vector48<double>* for
   if (kb) to_dof_major(K, bending_stiffness);
 }
 
+void PlateElement::slope_samples(const Eigen::Matrix<double, 16, 3>& E, SampleRows* R1, SampleRows* R2) const {
+  // The samples come as eps_11 (n0 of them), eps_22 (n1), eps_12 (n2): eps_11 needs only r_1, eps_22
+  // only r_2 (the rows no strain reads are zero). Products with 3 columns: coefficient-based
+  // (lazyProduct), faster than GEMM's packing here.
+  const int ns = static_cast<int>(samples_.size()), n0 = kind_counts_[0], n1 = kind_counts_[1], n2 = kind_counts_[2];
+  R1->resize(ns, 3);
+  R2->resize(ns, 3);
+  R1->topRows(n0).noalias() = ms1_.topRows(n0).lazyProduct(E);
+  R1->middleRows(n0, n1).setZero();
+  R1->bottomRows(n2).noalias() = ms1_.bottomRows(n2).lazyProduct(E);
+  R2->topRows(n0).setZero();
+  R2->bottomRows(n1 + n2).noalias() = ms2_.bottomRows(n1 + n2).lazyProduct(E);
+}
+
 void PlateElement::split_membrane(const Eigen::Matrix<double, 16, 3>& E, Eigen::Matrix<double, 48, 1>* f,
                                   Matrix48* K) const {
   const int ns = static_cast<int>(samples_.size());
   using SampleVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSamples, 1>;
   using Sample3 = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxSamples, 3>;
-  // Products with 3 columns: coefficient-based (lazyProduct), faster than GEMM's packing here.
-  const Sample3 R1 = ms1_.lazyProduct(E), R2 = ms2_.lazyProduct(E);
+  Sample3 R1, R2;
+  slope_samples(E, &R1, &R2);
   SampleVec z(ns);
   for (int i = 0; i < ns; ++i) z[i] = sample_strain<double>(samples_[i].kind, R1.row(i).transpose(), R2.row(i).transpose());
   const SampleVec sz = membrane_energy_ * z;

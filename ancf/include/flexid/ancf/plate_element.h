@@ -161,6 +161,7 @@ class PlateElement {
   using SampleMatrix = Eigen::Matrix<double, Eigen::Dynamic, 16, 0, kMaxSamples, 16>;
   using BendingMatrix = Eigen::Matrix<double, Eigen::Dynamic, 16, 0, kMaxBendingRows, 16>;
   using BendingRows = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxBendingRows, 3>;
+  using SampleRows = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxSamples, 3>;
 
  private:
   void setup_membrane();
@@ -172,6 +173,8 @@ class PlateElement {
   // The double path's membrane part into f and the component-major lower-triangle tangent K.
   void split_membrane(const Eigen::Matrix<double, 16, 3>& E, Eigen::Matrix<double, 48, 1>* f, Matrix48* K) const;
   void split_bending(const Eigen::Matrix<double, 16, 3>& E, Eigen::Matrix<double, 48, 1>* f, Matrix48* K) const;
+  // r_1 and r_2 at the membrane samples (rows of ms1_ E and ms2_ E), where a strain reads them.
+  void slope_samples(const Eigen::Matrix<double, 16, 3>& E, SampleRows* R1, SampleRows* R2) const;
   // bend_c_ E (r_1, r_2, r_11, r_22, r_12 at every bending point) by sum factorisation.
   BendingRows bending_rows(const Eigen::Matrix<double, 16, 3>& E) const;
 
@@ -188,6 +191,7 @@ class PlateElement {
   Eigen::Matrix3d memb_, bend_;
   std::vector<Point> bending_;
   std::vector<Sample> samples_;
+  std::array<int, 3> kind_counts_{};  // samples of eps_11, eps_22, eps_12
   Eigen::MatrixXd membrane_energy_;
   Matrix48 mass_;
   std::array<double, 16> gravity_weight_{};

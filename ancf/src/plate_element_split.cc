@@ -118,8 +118,7 @@ void PlateElement::split_membrane(const Eigen::Matrix<double, 16, 3>& E, Eigen::
                                   Matrix48* K) const {
   const int ns = static_cast<int>(samples_.size());
   using SampleVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSamples, 1>;
-  using Sample3 = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxSamples, 3>;
-  Sample3 R1, R2;
+  SampleRows R1, R2;
   slope_samples(E, &R1, &R2);
   SampleVec z(ns);
   for (int i = 0; i < ns; ++i) z[i] = sample_strain<double>(samples_[i].kind, R1.row(i).transpose(), R2.row(i).transpose());
